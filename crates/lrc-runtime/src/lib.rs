@@ -1,0 +1,57 @@
+//! The runtime of lrc: what a module needs on board to execute a rule table.
+//!
+//! A module sees the 5×5 window centred on itself, encodes it as a 50-bit
+//! [`WindowKey`], and asks a [`Controller`] for a [`Label`]: STAY or one of
+//! the eight directions. Rule tables compiled by lrc, trained models and
+//! generated Rust `match` code all answer through the same trait.
+//!
+//! A key design decision of this crate is that it depends on nothing and does
+//! no I/O and no allocation per decision, so that generated controllers can
+//! link it alone on a small processor. Everything heavy (parsing, learning,
+//! simulation) lives in the `lrc` crate, which re-exports this one as
+//! `lrc::runtime`.
+//!
+//! The encoding is the contract of `MODEL.md` ("The 5×5 view"): column c = 0..4
+//! runs west to east, row r = 0..4 north to south, cell k = 5c + r owns bit 2k
+//! (robot) and bit 2k + 1 (obstacle); both clear means empty.
+
+#![forbid(unsafe_code)]
+
+mod label;
+mod rules;
+mod window;
+
+pub use label::{Label, ParseLabelError};
+pub use rules::{CompiledRule, RuleSet};
+pub use window::{Cell, KeyError, WindowKey, CENTRE, KEY_BITS, SIDE};
+
+/// A local controller: the decision of one module from its window alone.
+///
+/// Implementations must be pure functions of the key (the simulator, the
+/// distiller and the verifier all assume that asking twice gives the same
+/// answer) and cheap: no I/O, no allocation.
+pub trait Controller: Sync {
+    /// The label this controller decides for a module that sees `key`.
+    fn decide(&self, key: WindowKey) -> Label;
+}
+
+impl<C: Controller + ?Sized> Controller for &C {
+    fn decide(&self, key: WindowKey) -> Label {
+        (**self).decide(key)
+    }
+}
+
+impl<C: Controller + ?Sized> Controller for Box<C> {
+    fn decide(&self, key: WindowKey) -> Label {
+        (**self).decide(key)
+    }
+}
+
+/// A controller given by a plain function, handy for tests and examples.
+pub struct FnController<F>(pub F);
+
+impl<F: Fn(WindowKey) -> Label + Sync> Controller for FnController<F> {
+    fn decide(&self, key: WindowKey) -> Label {
+        (self.0)(key)
+    }
+}

@@ -1,0 +1,142 @@
+//! The one place where lrc touches the file system.
+//!
+//! Every pass takes text and returns values; this module reads sources
+//! (checking UTF-8 and reporting where it breaks), finds input files in
+//! folders in a fixed order, and writes outputs atomically: a temporary file
+//! in the destination's folder, renamed over the destination only when it is
+//! whole, so an interrupted run leaves the previous file intact.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::diag::{Diagnostic, Error, Result, Source};
+
+/// Reads a UTF-8 text file. A file that is not UTF-8 is bad input, reported
+/// at the line and column of its first invalid byte.
+pub fn read_source(path: &Path) -> Result<Source> {
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| io_error(&shown, &e))?;
+    match String::from_utf8(bytes) {
+        Ok(text) => Ok(Source::new(shown, text)),
+        Err(e) => {
+            let valid = e.utf8_error().valid_up_to();
+            let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();
+            let src = Source::new(shown, prefix);
+            Err(Diagnostic::at(&src, valid, "the file is not UTF-8 text").into())
+        }
+    }
+}
+
+/// The files named by `paths`: a file as itself, a folder as every file
+/// under it whose extension is `ext`, recursively, sorted by path. A path
+/// that does not exist is bad input.
+pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        let meta = std::fs::metadata(p).map_err(|e| io_error(&p.display().to_string(), &e))?;
+        if meta.is_dir() {
+            let mut found = Vec::new();
+            walk(p, ext, &mut found)?;
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn walk(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|e| io_error(&dir.display().to_string(), &e))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| io_error(&dir.display().to_string(), &e))?;
+        let path = entry.path();
+        if path.is_dir() {
+            walk(&path, ext, out)?;
+        } else if path.extension().is_some_and(|e| e == ext) {
+            out.push(path);
+        }
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to `path` atomically (temporary file, then rename). The
+/// folder must exist: lrc does not create folders it was not asked for.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let shown = path.display().to_string();
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        return Err(Error::Io {
+            path: shown,
+            message: format!("the folder {} does not exist", dir.display()),
+        });
+    }
+    let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(|e| io_error(&shown, &e))?;
+    tmp.write_all(bytes).map_err(|e| io_error(&shown, &e))?;
+    tmp.as_file().sync_all().map_err(|e| io_error(&shown, &e))?;
+    tmp.persist(path).map_err(|e| io_error(&shown, &e.error))?;
+    Ok(())
+}
+
+fn io_error(path: &str, e: &std::io::Error) -> Error {
+    let message = match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file or folder".to_string(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+        _ => e.to_string(),
+    };
+    Error::Io {
+        path: path.to_string(),
+        message,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_utf8_is_located() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("bad.demo");
+        std::fs::write(&p, b"ok\nab\xff\n").unwrap();
+        let err = read_source(&p).unwrap_err().to_string();
+        assert!(
+            err.contains("bad.demo:2:3: error: the file is not UTF-8 text"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn atomic_write_refuses_a_missing_folder_and_replaces_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.lr");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        let missing = dir.path().join("nope").join("out.lr");
+        let err = write_atomic(&missing, b"x").unwrap_err().to_string();
+        assert!(err.contains("does not exist"), "{err}");
+        assert!(!missing.exists());
+        // Nothing but the output is left behind.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn folders_are_walked_in_sorted_order() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        for f in ["b.demo", "a.demo", "sub/c.demo", "note.txt"] {
+            std::fs::write(dir.path().join(f), "").unwrap();
+        }
+        let files = collect_files(&[dir.path().to_path_buf()], "demo").unwrap();
+        let names: Vec<_> = files
+            .iter()
+            .map(|p| p.strip_prefix(dir.path()).unwrap().display().to_string())
+            .collect();
+        assert_eq!(names, ["a.demo", "b.demo", "sub/c.demo"]);
+        assert!(collect_files(&[dir.path().join("missing")], "demo").is_err());
+    }
+}

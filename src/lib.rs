@@ -1,0 +1,38 @@
+//! lrc, the lattice rule compiler: from a few human demonstrations of a
+//! lattice robot's gait to an explicit, checked rule table that every module
+//! can execute on its own.
+//!
+//! # Steps
+//! The data flows one way; the modules follow it in order.
+//! - **syntax**: demonstration files (`grammar/demo.pest`) and rule files
+//!   (`grammar/rules.pest`) are parsed into plain values; pest types never
+//!   leave that layer.
+//! - **demo**: each demonstration is replayed under the [`lattice`] model;
+//!   an illegal move is a located diagnostic.
+//! - **dataset**: the replayed moves become the training set of labelled
+//!   5×5 windows.
+//! - **learn**: an RBF SVM (dual solved by clarabel) or kernel RLS, with
+//!   parameters chosen by leave-one-out cross-validation.
+//! - **enumerate**: the windows a controller reaches in episodes from a
+//!   start set.
+//! - **minimise**: a rule table with don't-care cells that reproduces the
+//!   model on every reached window.
+//! - **emit**: the `.lr` text (and generated Rust) with provenance.
+//!
+//! Beside the pipeline: [`runtime`] (keys, labels, the `Controller` trait,
+//! rule execution; its own dependency-free crate), [`lattice`] (the model of
+//! `MODEL.md`), `sim` (episodes and traces), [`diag`] (diagnostics as data),
+//! [`io`] (all file access), [`svg`] and [`progress`] (what a person looks
+//! at).
+
+#![forbid(unsafe_code)]
+
+pub use lrc_runtime as runtime;
+
+pub mod diag;
+pub mod io;
+pub mod lattice;
+pub mod progress;
+pub mod svg;
+
+pub use diag::{Diagnostic, Error, Result, Source};
