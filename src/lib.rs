@@ -33,6 +33,8 @@ pub mod diag;
 pub mod io;
 pub mod lattice;
 pub mod progress;
+pub mod rules;
 pub mod svg;
+pub mod syntax;
 
 pub use diag::{Diagnostic, Error, Result, Source};

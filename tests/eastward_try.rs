@@ -1,0 +1,75 @@
+//! THROWAWAY episode loop to try rules before lrc::sim lands. Delete then.
+use lrc::lattice::{check_move, Illegal, Label, Pos, World};
+use lrc::runtime::Controller;
+use rand_core::{RngCore, SeedableRng};
+
+#[derive(Debug)]
+enum Out { Success(usize), Stuck(usize), Disc(usize, Pos, Label, usize), Timeout }
+
+fn episode(t: &lrc::rules::TableController, mut w: World, random: Option<u64>, budget: usize) -> (Out, World) {
+    let x0 = w.centre_of_mass_x();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(random.unwrap_or(0));
+    let mut moves = 0;
+    loop {
+        let mut order: Vec<Pos> = w.modules().iter().copied().collect();
+        if random.is_some() {
+            for i in (1..order.len()).rev() {
+                let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+                order.swap(i, j);
+            }
+        }
+        let mut moved = false;
+        let mut current = order.clone();
+        for i in 0..current.len() {
+            let p = current[i];
+            let key = w.window(p);
+            let l = t.decide(key);
+            if l == Label::Stay { continue; }
+            match check_move(&w, p, l) {
+                Ok(()) => {
+                    w.make_move(p, l).unwrap();
+                    current[i] = p.step(l);
+                    moved = true;
+                    moves += 1;
+                    if w.centre_of_mass_x() - x0 >= 5.0 { return (Out::Success(moves), w); }
+                    if moves >= budget { return (Out::Timeout, w); }
+                }
+                Err(Illegal::Disconnects) => return (Out::Disc(moves, p, l, t.deciding_rule(key).unwrap()), w),
+                Err(_) => {}
+            }
+        }
+        if !moved { return (Out::Stuck(moves), w); }
+    }
+}
+
+#[test]
+fn try_eastward() {
+    let src = lrc::io::read_source(std::path::Path::new("rules/eastward.lr")).unwrap();
+    let table = lrc::rules::parse(&src).unwrap();
+    let c = table.controller();
+    let max: u32 = std::env::var("MAXR").ok().and_then(|s| s.parse().ok()).unwrap_or(6);
+    let seeds: u64 = std::env::var("SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let mut fails = 0;
+    let mut rfails = 0; let mut rtotal = 0;
+    for rows in 2..=max { for cols in 2..=max {
+        let (o, w) = episode(&c, World::rectangle(rows, cols), None, 100_000);
+        if !matches!(o, Out::Success(_)) {
+            fails += 1;
+            println!("seq {rows}x{cols}: {o:?}");
+            if let Some((lo, hi)) = w.bounds() { print!("{}", lrc::lattice::render_around(&w, Pos::new((lo.x+hi.x)/2, (lo.y+hi.y)/2), ((hi.x-lo.x).max(hi.y-lo.y)/2+2), &[])); }
+        }
+        for s in 0..seeds {
+            rtotal += 1;
+            let (o, w) = episode(&c, World::rectangle(rows, cols), Some(s), 100_000);
+            if !matches!(o, Out::Success(_)) {
+                rfails += 1;
+                if rfails <= 6 {
+                println!("random {rows}x{cols} seed {s}: {o:?}");
+                if let Out::Disc(_, p, _, _) = o { print!("{}", lrc::lattice::render_around(&w, p, 3, &[(p, 'A')])); }
+                else if let Some((lo, hi)) = w.bounds() { print!("{}", lrc::lattice::render_around(&w, Pos::new((lo.x+hi.x)/2, (lo.y+hi.y)/2), ((hi.x-lo.x).max(hi.y-lo.y)/2+2), &[])); }
+                }
+            }
+        }
+    }}
+    println!("sequential fails {fails}; random fails {rfails}/{rtotal}");
+}
