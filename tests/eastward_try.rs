@@ -27,6 +27,7 @@ fn episode(t: &lrc::rules::TableController, mut w: World, random: Option<u64>, b
             if l == Label::Stay { continue; }
             match check_move(&w, p, l) {
                 Ok(()) => {
+                    if std::env::var("TRACE").is_ok() { println!("{p:?} {l} rule {:?}", t.deciding_rule(key)); }
                     w.make_move(p, l).unwrap();
                     current[i] = p.step(l);
                     moved = true;
@@ -58,7 +59,7 @@ fn try_eastward() {
             println!("seq {rows}x{cols}: {o:?}");
             if let Some((lo, hi)) = w.bounds() { print!("{}", lrc::lattice::render_around(&w, Pos::new((lo.x+hi.x)/2, (lo.y+hi.y)/2), ((hi.x-lo.x).max(hi.y-lo.y)/2+2), &[])); }
         }
-        for s in 0..seeds {
+        for s in std::env::var("SEED0").ok().and_then(|s| s.parse().ok()).unwrap_or(0)..seeds {
             rtotal += 1;
             let (o, w) = episode(&c, World::rectangle(rows, cols), Some(s), 100_000);
             if !matches!(o, Out::Success(_)) {

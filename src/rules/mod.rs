@@ -409,3 +409,19 @@ pub(crate) fn is_word(s: &str, dots: bool) -> bool {
     chars.next().is_some_and(|c| c.is_ascii_alphabetic())
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || (dots && c == '.'))
 }
+
+/// A `.lr` source in canonical form.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Formatted {
+    /// The canonical text (`print(parse(source))`).
+    pub text: String,
+    /// Whether the source already was exactly that text.
+    pub canonical: bool,
+}
+
+/// Parses `source` and prints it canonically (`lrc fmt`).
+pub fn format(source: &Source) -> Result<Formatted> {
+    let text = print(&parse(source)?);
+    let canonical = text == source.text;
+    Ok(Formatted { text, canonical })
+}

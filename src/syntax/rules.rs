@@ -365,9 +365,18 @@ fn syntax_error(source: &Source, e: &pest::error::Error<Rule>) -> Diagnostic {
         pest::error::ErrorVariant::ParsingError { positives, .. } => positives.clone(),
         pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
     };
-    let at_line_start = offset == 0 || source.text.as_bytes().get(offset - 1) == Some(&b'\n');
-    let line_text = source.text[offset..].lines().next().unwrap_or("");
-    let (message, note) = if expected.contains(&Rule::magic) {
+    let before = &source.text[..offset.min(source.text.len())];
+    let header_started = before.lines().any(|l| l.trim_start().starts_with("lrc-rules"));
+    let mut offset = offset;
+    if offset >= source.text.len() && header_started {
+        // Failing at the end: point at the last line that says something.
+        let trimmed = source.text.trim_end();
+        offset = trimmed.rfind('\n').map_or(0, |i| i + 1);
+        offset += trimmed[offset..].len() - trimmed[offset..].trim_start().len();
+    }
+    let line_text = source.text[offset..].lines().next().unwrap_or("").trim();
+    let first_word = line_text.split_whitespace().next().unwrap_or("");
+    let (message, note) = if !header_started || expected.contains(&Rule::magic) {
         (
             "expected the header's first line `lrc-rules 1`".to_string(),
             "a .lr file starts with comments (`// ...`), then `lrc-rules 1`, `name`, `window`, `combine` and `meta` lines",
@@ -377,20 +386,20 @@ fn syntax_error(source: &Source, e: &pest::error::Error<Rule>) -> Diagnostic {
             "expected a string in double quotes".to_string(),
             "names and meta values are written \"like this\"",
         )
-    } else if line_text.trim_start().starts_with("//") || offset >= source.text.len() {
+    } else if matches!(first_word, "name" | "window" | "combine" | "meta") {
+        (
+            format!("header line `{first_word}` after the header has ended"),
+            "the header's lines come together right after `lrc-rules 1`, with no comment or rule between them",
+        )
+    } else if line_text.starts_with("//") {
         (
             "a comment here must be followed by a rule".to_string(),
             "comments go above the header (about the file) or above a rule (about that rule)",
         )
-    } else if at_line_start || expected.contains(&Rule::rule_head) {
-        (
-            format!("expected a rule, found `{}`", line_text.trim()),
-            "a rule is `rule NAME -> DIR` followed by its 5x5 picture, each row indented",
-        )
     } else {
         (
-            "unexpected text".to_string(),
-            "see grammar/rules.pest for the form of a .lr file",
+            format!("expected a rule, found `{line_text}`"),
+            "a rule is `rule NAME -> DIR` followed by its 5x5 picture, each row indented",
         )
     };
     Diagnostic::at(source, offset, message).with_note(note)

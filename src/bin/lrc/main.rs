@@ -9,6 +9,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod fmt;
+
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
 #[derive(Parser)]
@@ -19,11 +21,15 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    Fmt(fmt::Args),
+}
 
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
-    match command {}
+    match command {
+        Command::Fmt(args) => fmt::run(args),
+    }
 }
 
 fn main() -> ExitCode {
