@@ -425,3 +425,6 @@ pub fn format(source: &Source) -> Result<Formatted> {
     let canonical = text == source.text;
     Ok(Formatted { text, canonical })
 }
+
+#[cfg(test)]
+mod tests;
