@@ -29,6 +29,7 @@ fn episode(t: &lrc::rules::TableController, mut w: World, random: Option<u64>, b
                 Ok(()) => {
                     if std::env::var("TRACE").is_ok() { println!("{p:?} {l} rule {:?}", t.deciding_rule(key)); }
                     w.make_move(p, l).unwrap();
+                    if std::env::var("TRACEW").is_ok() { print!("{}", lrc::lattice::render_around(&w, p, 3, &[(p.step(l), 'A')])); }
                     current[i] = p.step(l);
                     moved = true;
                     moves += 1;
@@ -64,7 +65,9 @@ fn try_eastward() {
             let (o, w) = episode(&c, World::rectangle(rows, cols), Some(s), 100_000);
             if !matches!(o, Out::Success(_)) {
                 rfails += 1;
-                if rfails <= 6 {
+                let kind = match &o { Out::Stuck(_) => "stuck".to_string(), Out::Disc(_,_,_,r) => format!("disc rule {r}"), Out::Timeout => "timeout".into(), _ => "?".into() };
+                println!("KIND {kind}");
+                if std::env::var("SHOW").is_ok() && rfails <= 40 {
                 println!("random {rows}x{cols} seed {s}: {o:?}");
                 if let Out::Disc(_, p, _, _) = o { print!("{}", lrc::lattice::render_around(&w, p, 3, &[(p, 'A')])); }
                 else if let Some((lo, hi)) = w.bounds() { print!("{}", lrc::lattice::render_around(&w, Pos::new((lo.x+hi.x)/2, (lo.y+hi.y)/2), ((hi.x-lo.x).max(hi.y-lo.y)/2+2), &[])); }
