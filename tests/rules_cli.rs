@@ -37,18 +37,31 @@ fn bad_rule_files_are_located_diagnostics_with_exit_2() {
         assert_eq!(code, 2, "{shown}: {stderr}");
         assert_eq!(stdout, "", "{shown} printed something");
         assert!(stderr.starts_with(&format!("{shown}:")), "{stderr}");
-        insta::assert_snapshot!(format!("bad_rules__{name}"), format!("exit {code}\n{stderr}"));
+        insta::assert_snapshot!(
+            format!("bad_rules__{name}"),
+            format!("exit {code}\n{stderr}")
+        );
     }
 }
 
 #[test]
 fn fmt_check_passes_on_canonical_files() {
-    for file in ["rules/eastward.lr", "tests/rules/eastward_one_rule_changed.lr"] {
+    for file in [
+        "rules/eastward.lr",
+        "tests/rules/eastward_one_rule_changed.lr",
+    ] {
         let (code, stdout, stderr) = lrc(&["fmt", "--check", file]);
-        assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""), "{file}");
+        assert_eq!(
+            (code, stdout.as_str(), stderr.as_str()),
+            (0, "", ""),
+            "{file}"
+        );
         let (code, stdout, _) = lrc(&["fmt", file]);
         assert_eq!(code, 0);
-        assert_eq!(stdout, std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap());
+        assert_eq!(
+            stdout,
+            std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap()
+        );
     }
 }
 

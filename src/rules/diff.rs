@@ -197,7 +197,10 @@ impl Report {
                 let _ = writeln!(out, "  only in B: {n}");
             }
             for (x, y, la, lb) in &d.other_action {
-                let _ = writeln!(out, "  same pattern, other action: A {x} -> {la}, B {y} -> {lb}");
+                let _ = writeln!(
+                    out,
+                    "  same pattern, other action: A {x} -> {la}, B {y} -> {lb}"
+                );
             }
             for (x, y) in &d.overlapping {
                 let _ = writeln!(out, "  overlapping patterns: A {x}, B {y}");
@@ -266,5 +269,67 @@ impl Report {
             structural: self.structural.as_ref(),
         };
         serde_json::to_string_pretty(&json).expect("plain data serialises") + "\n"
+    }
+}
+
+/// Inclusive ranges of rows and of columns.
+pub type RectRange = ((u32, u32), (u32, u32));
+
+/// Parses `ROWSxCOLS` where each side is `N` or an inclusive range `A..B`
+/// (1 ≤ A ≤ B ≤ 64), as in `--rect 2..8x2..8`.
+pub fn parse_rect_range(s: &str) -> Result<RectRange, String> {
+    let bad =
+        || format!("`{s}` is not a rectangle range: expected ROWSxCOLS such as 2..8x2..8 or 4x4");
+    let (r, c) = s.split_once('x').ok_or_else(bad)?;
+    let side = |t: &str| -> Result<(u32, u32), String> {
+        let (lo, hi) = match t.split_once("..") {
+            Some((a, b)) => (a.trim().parse::<u32>(), b.trim().parse::<u32>()),
+            None => (t.trim().parse::<u32>(), t.trim().parse::<u32>()),
+        };
+        match (lo, hi) {
+            (Ok(lo), Ok(hi)) if 1 <= lo && lo <= hi && hi <= 64 => Ok((lo, hi)),
+            (Ok(_), Ok(_)) => Err(format!("`{s}`: each side needs 1 <= A <= B <= 64")),
+            _ => Err(bad()),
+        }
+    };
+    Ok((side(r)?, side(c)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rect_ranges() {
+        assert_eq!(parse_rect_range("2..8x2..8"), Ok(((2, 8), (2, 8))));
+        assert_eq!(parse_rect_range("4x3..5"), Ok(((4, 4), (3, 5))));
+        assert!(parse_rect_range("8..2x2").is_err());
+        assert!(parse_rect_range("0x2").is_err());
+        assert!(parse_rect_range("2..8").is_err());
+        assert!(parse_rect_range("axb").is_err());
+    }
+
+    #[test]
+    fn semantic_counts_every_pair() {
+        use crate::runtime::FnController;
+        let a = FnController(|_| Label::E);
+        let b = FnController(|k: WindowKey| {
+            if k == WindowKey::LONE {
+                Label::E
+            } else {
+                Label::N
+            }
+        });
+        let other = WindowKey::LONE.with_cell(0, crate::runtime::Cell::Module);
+        let windows = BTreeSet::from([WindowKey::LONE, other]);
+        let d = semantic(&a, &b, &windows);
+        assert_eq!(d.windows, 2);
+        assert_eq!(
+            d.counts,
+            BTreeMap::from([((Label::E, Label::E), 1), ((Label::E, Label::N), 1)])
+        );
+        assert_eq!(d.differing, [(other, Label::E, Label::N)]);
+        assert!(!d.is_same());
+        assert!(semantic(&a, &a, &windows).is_same());
     }
 }

@@ -357,12 +357,12 @@ impl Table {
                 )));
             }
             if !names.insert(rule.name.as_str()) {
-                return Err(Error::usage(format!(
-                    "two rules are named `{}`",
-                    rule.name
-                )));
+                return Err(Error::usage(format!("two rules are named `{}`", rule.name)));
             }
-            check_comment(&rule.comment, &format!("the comment of rule `{}`", rule.name))?;
+            check_comment(
+                &rule.comment,
+                &format!("the comment of rule `{}`", rule.name),
+            )?;
         }
         Ok(Table {
             header,

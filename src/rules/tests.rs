@@ -85,7 +85,11 @@ fn table_new_refuses_what_would_not_round_trip() {
     assert!(Table::new(Header::new("t"), vec![r("a"), r("a")]).is_err());
     assert!(Table::new(Header::new("t"), vec![r("1a")]).is_err());
     assert!(Table::new(Header::new("t"), vec![r("a b")]).is_err());
-    assert!(Table::new(Header::new("t").with_meta("k", "v").with_meta("k", "w"), vec![]).is_err());
+    assert!(Table::new(
+        Header::new("t").with_meta("k", "v").with_meta("k", "w"),
+        vec![]
+    )
+    .is_err());
     assert!(Table::new(Header::new("t").with_meta("9", "v"), vec![]).is_err());
     assert!(Table::new(Header::new("t").with_meta("k", "a\nb"), vec![]).is_err());
     assert!(Table::new(Header::new("t\n"), vec![]).is_err());

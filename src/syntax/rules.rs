@@ -52,7 +52,9 @@ pub fn parse(source: &Source) -> Result<Table> {
             let (line, _) = source.line_col(first.0);
             diags.push(
                 Diagnostic::at(source, r.0, format!("a second rule named `{}`", r.1.name))
-                    .with_note(format!("the first is on line {line}; rule names are unique")),
+                    .with_note(format!(
+                        "the first is on line {line}; rule names are unique"
+                    )),
             );
         } else {
             seen.push(r);
@@ -104,7 +106,11 @@ fn parse_header(source: &Source, pair: Pair<Rule>) -> std::result::Result<Header
             }
             Rule::name_line => {
                 if name.is_some() {
-                    diags.push(Diagnostic::at(source, at, "the header names the table twice"));
+                    diags.push(Diagnostic::at(
+                        source,
+                        at,
+                        "the header names the table twice",
+                    ));
                 }
                 match unquote(source, parts.next().expect("a name")) {
                     Ok(s) => name = Some(s),
@@ -114,7 +120,11 @@ fn parse_header(source: &Source, pair: Pair<Rule>) -> std::result::Result<Header
             Rule::window_line => {
                 let w = parts.next().expect("a size");
                 if window_seen {
-                    diags.push(Diagnostic::at(source, at, "the header gives the window twice"));
+                    diags.push(Diagnostic::at(
+                        source,
+                        at,
+                        "the header gives the window twice",
+                    ));
                 }
                 window_seen = true;
                 if w.as_str() != WindowSize::FiveByFive.text() {
@@ -160,7 +170,9 @@ fn parse_header(source: &Source, pair: Pair<Rule>) -> std::result::Result<Header
                             key.as_span().start(),
                             format!("meta key `{k}` is not a word"),
                         )
-                        .with_note("a key is letters, digits, `_`, `-`, `.`, starting with a letter"),
+                        .with_note(
+                            "a key is letters, digits, `_`, `-`, `.`, starting with a letter",
+                        ),
                     );
                 } else if meta.iter().any(|(m, _)| *m == k) {
                     diags.push(Diagnostic::at(
@@ -202,6 +214,8 @@ fn parse_header(source: &Source, pair: Pair<Rule>) -> std::result::Result<Header
     Ok(header)
 }
 
+// Errors are rare and built once per bad file; boxing them buys nothing.
+#[allow(clippy::result_large_err)]
 fn unquote(source: &Source, pair: Pair<Rule>) -> std::result::Result<String, Diagnostic> {
     let inner = pair.into_inner().next().expect("a string has an inside");
     let base = inner.as_span().start();
@@ -230,6 +244,7 @@ fn unquote(source: &Source, pair: Pair<Rule>) -> std::result::Result<String, Dia
     Ok(out)
 }
 
+#[allow(clippy::result_large_err)]
 fn parse_rule(
     source: &Source,
     pair: Pair<Rule>,
@@ -261,8 +276,9 @@ fn parse_rule(
     let action = match words.next() {
         None => {
             return Err(
-                Diagnostic::at(source, head_end, format!("rule `{name}` has no action"))
-                    .with_note("write `rule NAME -> DIR`, DIR one of STAY, N, NE, E, SE, S, SW, W, NW"),
+                Diagnostic::at(source, head_end, format!("rule `{name}` has no action")).with_note(
+                    "write `rule NAME -> DIR`, DIR one of STAY, N, NE, E, SE, S, SW, W, NW",
+                ),
             )
         }
         Some(a) => match a.as_str().parse::<Label>() {
@@ -278,7 +294,9 @@ fn parse_rule(
         },
     };
     if rows.len() != SIDE {
-        let at = rows.get(SIDE).map_or(head_span.start(), |r| r.as_span().start());
+        let at = rows
+            .get(SIDE)
+            .map_or(head_span.start(), |r| r.as_span().start());
         return Err(Diagnostic::at(
             source,
             at,
@@ -366,7 +384,9 @@ fn syntax_error(source: &Source, e: &pest::error::Error<Rule>) -> Diagnostic {
         pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
     };
     let before = &source.text[..offset.min(source.text.len())];
-    let header_started = before.lines().any(|l| l.trim_start().starts_with("lrc-rules"));
+    let header_started = before
+        .lines()
+        .any(|l| l.trim_start().starts_with("lrc-rules"));
     let mut offset = offset;
     if offset >= source.text.len() && header_started {
         // Failing at the end: point at the last line that says something.
