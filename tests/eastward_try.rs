@@ -180,7 +180,7 @@ fn search() {
         return;
     }
     use lrc::rules::{CellPattern, Pattern, Table};
-    let src = lrc::io::read_source(std::path::Path::new("rules/eastward.lr")).unwrap();
+    let src = lrc::io::read_source(std::path::Path::new(&std::env::var("START").unwrap_or("rules/eastward.lr".into()))).unwrap();
     let mut table = lrc::rules::parse(&src).unwrap();
     let mut best = score(&table, 5, 6, usize::MAX);
     println!("start {best}");
@@ -222,6 +222,7 @@ fn search() {
                 let s = score(&t, 5, 6, best.saturating_sub(1));
                 if s < best {
                     best = s;
+                    std::fs::write("/tmp/search_best.lr", lrc::rules::print(&t)).unwrap();
                     improved = Some(t);
                     println!("better {best} via rule {}", r.name);
                 }
