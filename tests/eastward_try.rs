@@ -17,6 +17,7 @@ fn episode(
     random: Option<u64>,
     budget: usize,
 ) -> (Out, World) {
+    let budget = std::env::var("BUDGET").ok().and_then(|s| s.parse().ok()).unwrap_or(budget);
     let x0 = w.centre_of_mass_x();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(random.unwrap_or(0));
     let mut moves = 0;
