@@ -29,10 +29,13 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod dataset;
+pub mod demo;
 pub mod diag;
 pub mod io;
 pub mod lattice;
 pub mod progress;
 pub mod svg;
+pub mod syntax;
 
 pub use diag::{Diagnostic, Error, Result, Source};

@@ -17,7 +17,7 @@ mod picture;
 mod world;
 
 pub use moves::{check_local, check_move, Illegal};
-pub use picture::render_around;
+pub use picture::{render_around, render_box};
 pub use world::{Pos, World, WorldError};
 
 pub use crate::runtime::{Cell, Label, WindowKey};

@@ -9,6 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod demos;
+mod samples;
+
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
 #[derive(Parser)]
@@ -19,11 +22,19 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// Work with demonstration files.
+    Demos(demos::Args),
+    /// Write the training set of demonstrations (LIBSVM or JSON).
+    Samples(samples::Args),
+}
 
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
-    match command {}
+    match command {
+        Command::Demos(args) => demos::run(args),
+        Command::Samples(args) => samples::run(args),
+    }
 }
 
 fn main() -> ExitCode {

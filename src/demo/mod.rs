@@ -1,0 +1,490 @@
+//! The demonstration checker: `.demo` files replayed under the lattice
+//! model.
+//!
+//! Each demonstration's start picture becomes a [`World`] (checked: modules
+//! above the floor, off obstacles, one 4-connected group, each letter drawn
+//! once), then every move is replayed with [`check_move`] and every
+//! checkpoint compared with the world at that point. A key design decision
+//! is that the result keeps the world before and after each move, so the
+//! training set (`crate::dataset`) and anything else downstream read
+//! replayed facts and never re-run the model. The checker reports every
+//! broken file and demonstration it finds (one diagnostic per
+//! demonstration, at its first fault), not only the first.
+
+mod picture;
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use sha2::{Digest, Sha256};
+
+use crate::diag::{Diagnostic, Error, Location, Result, Source};
+use crate::lattice::{check_move, render_around, Label, Pos, World};
+use crate::syntax::demo::{self as ast, DemoAst, Step, WorldFileAst};
+
+pub use picture::draw;
+
+/// A demonstration file, for provenance.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DemoFile {
+    /// The path as shown (as given, or as found in a given folder).
+    pub path: String,
+    /// The SHA-256 of the file's bytes, lowercase hex.
+    pub sha256: String,
+}
+
+/// One replayed, legal move.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Move {
+    /// The letter that names the mover.
+    pub module: char,
+    pub dir: Label,
+    pub from: Pos,
+    pub to: Pos,
+    pub before: World,
+    pub after: World,
+    /// Where the move is written.
+    pub location: Location,
+}
+
+/// One checked demonstration.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Demonstration {
+    pub name: String,
+    /// Index into [`DemoSet::files`].
+    pub file: usize,
+    pub start: World,
+    /// The letters drawn in the start picture and where.
+    pub names: BTreeMap<char, Pos>,
+    pub moves: Vec<Move>,
+    /// How many checkpoints matched.
+    pub checkpoints: usize,
+}
+
+/// Every demonstration of the files given, replayed and legal.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct DemoSet {
+    /// The files read, in the order read (folders sorted by path).
+    pub files: Vec<DemoFile>,
+    /// The demonstrations, file by file, in file order.
+    pub demos: Vec<Demonstration>,
+}
+
+impl DemoSet {
+    /// The file a demonstration came from.
+    pub fn file_of(&self, demo: &Demonstration) -> &DemoFile {
+        &self.files[demo.file]
+    }
+}
+
+/// Reads and checks the `.demo` files named by `paths` (folders are walked
+/// for `*.demo` in sorted order). Every diagnostic found is returned.
+pub fn load(paths: &[PathBuf]) -> Result<DemoSet> {
+    let found = crate::io::collect_files(paths, "demo")?;
+    if found.is_empty() {
+        let shown: Vec<_> = paths.iter().map(|p| p.display().to_string()).collect();
+        return Err(Error::usage(format!(
+            "no .demo files in {}",
+            shown.join(", ")
+        )));
+    }
+    let mut set = DemoSet::default();
+    let mut diagnostics = Vec::new();
+    for path in &found {
+        let source = match crate::io::read_source(path) {
+            Ok(s) => s,
+            Err(Error::Input(ds)) => {
+                diagnostics.extend(ds);
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let file = set.files.len();
+        set.files.push(DemoFile {
+            path: source.path.clone(),
+            sha256: sha256_hex(source.text.as_bytes()),
+        });
+        match check_source(&source, file) {
+            Ok(demos) => set.demos.extend(demos),
+            Err(Error::Input(ds)) => diagnostics.extend(ds),
+            Err(e) => return Err(e),
+        }
+    }
+    if diagnostics.is_empty() {
+        Ok(set)
+    } else {
+        Err(Error::Input(diagnostics))
+    }
+}
+
+/// Checks the demonstrations of one source; `file` is the index they record.
+pub fn check_source(source: &Source, file: usize) -> Result<Vec<Demonstration>> {
+    let asts = ast::parse_demo_file(source)?;
+    if asts.is_empty() {
+        return Err(Diagnostic::at(
+            source,
+            0,
+            "the file holds no demonstration: expected `demo NAME`, a `start` picture, moves and `end`",
+        )
+        .into());
+    }
+    let mut diagnostics = Vec::new();
+    let mut demos = Vec::new();
+    let mut seen: BTreeMap<&str, usize> = BTreeMap::new();
+    for d in &asts {
+        if let Some(&first) = seen.get(d.name.text.as_str()) {
+            let (line, _) = source.line_col(first);
+            diagnostics.push(
+                Diagnostic::at(
+                    source,
+                    d.name.offset,
+                    format!("duplicate demonstration name `{}`", d.name.text),
+                )
+                .with_note(format!("the first `{}` is at line {line}", d.name.text)),
+            );
+            continue;
+        }
+        seen.insert(&d.name.text, d.name.offset);
+        match replay(source, d, file) {
+            Ok(demo) => demos.push(demo),
+            Err(diag) => diagnostics.push(*diag),
+        }
+    }
+    if diagnostics.is_empty() {
+        Ok(demos)
+    } else {
+        Err(Error::Input(diagnostics))
+    }
+}
+
+/// The start world of a world file: a file holding one picture (comments
+/// allowed), or a demonstration file, whose first demonstration's start
+/// world is used (the whole file is checked first).
+pub fn load_world(source: &Source) -> Result<World> {
+    match ast::parse_world_file(source)? {
+        WorldFileAst::Picture(p) => Ok(start_world(source, &p).map_err(|d| *d)?.world),
+        WorldFileAst::Demos(_) => {
+            let demos = check_source(source, 0)?;
+            Ok(demos
+                .into_iter()
+                .next()
+                .expect("a checked demo file has a demonstration")
+                .start)
+        }
+    }
+}
+
+/// The SHA-256 of `bytes` in lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// A start picture read and checked as a start world.
+fn start_world(source: &Source, p: &ast::Picture) -> Result<picture::Drawn, Box<Diagnostic>> {
+    let drawn = picture::read(source, p)?;
+    if drawn.world.modules().is_empty() {
+        return Err(Box::new(Diagnostic::at(
+            source,
+            p.offset,
+            "the start world has no modules",
+        )));
+    }
+    if !drawn.world.is_connected() {
+        return Err(Box::new(
+            Diagnostic::at(
+                source,
+                p.offset,
+                "the start world is disconnected: the modules must form one 4-connected group",
+            )
+            .with_note(format!(
+                "the start world:\n{}",
+                draw(&drawn.world, &drawn.names)
+            )),
+        ));
+    }
+    Ok(drawn)
+}
+
+fn replay(source: &Source, d: &DemoAst, file: usize) -> Result<Demonstration, Box<Diagnostic>> {
+    let drawn = start_world(source, &d.start)?;
+    let mut world = drawn.world.clone();
+    let mut names = drawn.names.clone();
+    let mut moves = Vec::new();
+    let mut checkpoints = 0;
+    for step in &d.steps {
+        match step {
+            Step::Move(m) => {
+                let mv = one_move(source, m, &world, &names, moves.len() + 1)?;
+                world = mv.after.clone();
+                names.insert(mv.module, mv.to);
+                moves.push(mv);
+            }
+            Step::Check { offset, picture } => {
+                checkpoint(source, *offset, picture, &world, &names, moves.len())?;
+                checkpoints += 1;
+            }
+        }
+    }
+    Ok(Demonstration {
+        name: d.name.text.clone(),
+        file,
+        start: drawn.world,
+        names: drawn.names,
+        moves,
+        checkpoints,
+    })
+}
+
+fn one_move(
+    source: &Source,
+    m: &ast::MoveLine,
+    world: &World,
+    names: &BTreeMap<char, Pos>,
+    number: usize,
+) -> Result<Move, Box<Diagnostic>> {
+    let letter = match m.module.text.chars().collect::<Vec<_>>().as_slice() {
+        [c] if names.contains_key(c) => *c,
+        _ => {
+            let known: Vec<String> = names.keys().map(char::to_string).collect();
+            let note = if known.is_empty() {
+                "the start picture names no module: draw a letter `A`-`Z` instead of `o`"
+                    .to_string()
+            } else {
+                format!("the start picture names {}", known.join(", "))
+            };
+            return Err(Box::new(
+                Diagnostic::at(
+                    source,
+                    m.module.offset,
+                    format!("unknown module `{}`", m.module.text),
+                )
+                .with_note(note),
+            ));
+        }
+    };
+    let Some(dir) = Label::DIRECTIONS
+        .into_iter()
+        .find(|l| l.name() == m.direction.text)
+    else {
+        return Err(Box::new(
+            Diagnostic::at(
+                source,
+                m.direction.offset,
+                format!("unknown direction `{}`", m.direction.text),
+            )
+            .with_note("expected one of N, NE, E, SE, S, SW, W, NW"),
+        ));
+    };
+    let from = names[&letter];
+    let (line, col) = source.line_col(m.module.offset);
+    if let Err(why) = check_move(world, from, dir) {
+        let marks = [(from, letter)];
+        return Err(Box::new(
+            Diagnostic::at(
+                source,
+                m.module.offset,
+                format!("move {number} `{letter} {dir}` is illegal: {why}"),
+            )
+            .with_note(format!(
+                "the world around {letter} before the move:\n{}",
+                render_around(world, from, 3, &marks)
+            )),
+        ));
+    }
+    let mut after = world.clone();
+    let to = after
+        .make_move(from, dir)
+        .expect("check_move passed, so the move is made");
+    Ok(Move {
+        module: letter,
+        dir,
+        from,
+        to,
+        before: world.clone(),
+        after,
+        location: Location {
+            path: source.path.clone(),
+            line,
+            col,
+        },
+    })
+}
+
+fn checkpoint(
+    source: &Source,
+    offset: usize,
+    pic: &ast::Picture,
+    world: &World,
+    names: &BTreeMap<char, Pos>,
+    after_moves: usize,
+) -> Result<(), Box<Diagnostic>> {
+    let drawn = picture::read(source, pic)?;
+    let mut wrong_name = None;
+    for (&c, &p) in &drawn.names {
+        match names.get(&c) {
+            None => return Err(Box::new(Diagnostic::at(
+                source,
+                drawn.name_offsets[&c],
+                format!(
+                    "unknown module `{c}` in the checkpoint: the start picture does not name it"
+                ),
+            ))),
+            Some(&q) if q != p => {
+                wrong_name.get_or_insert((c, p, q));
+            }
+            Some(_) => {}
+        }
+    }
+    let what = if drawn.world.has_floor() != world.has_floor() {
+        Some("the floor differs".to_string())
+    } else if drawn.world.modules() != world.modules()
+        || drawn.world.obstacles() != world.obstacles()
+    {
+        let cells = drawn
+            .world
+            .modules()
+            .symmetric_difference(world.modules())
+            .chain(
+                drawn
+                    .world
+                    .obstacles()
+                    .symmetric_difference(world.obstacles()),
+            )
+            .count();
+        Some(format!(
+            "{cells} cell{} differ{}",
+            if cells == 1 { "" } else { "s" },
+            if cells == 1 { "s" } else { "" }
+        ))
+    } else {
+        wrong_name.map(|(c, p, q)| format!("`{c}` is drawn at {p} but is at {q}"))
+    };
+    match what {
+        None => Ok(()),
+        Some(what) => Err(Box::new(
+            Diagnostic::at(
+                source,
+                offset,
+                format!("checkpoint mismatch after move {after_moves}: {what}"),
+            )
+            .with_note(format!("drawn:\n{}", draw(&drawn.world, &drawn.names)))
+            .with_note(format!("the world is:\n{}", draw(world, names))),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(text: &str) -> Result<Vec<Demonstration>> {
+        check_source(&Source::new("t.demo", text), 0)
+    }
+
+    const SQUARE: &str = "demo sq\nstart\n  AC\n  BD\n  ==\nA NE\nA SE\nA S\ncheck\n  .C.\n  BDA\n  ===\nB N\nB NE\nB SE\ncheck\n  .CB\n  .DA\n  ===\nend\n";
+
+    #[test]
+    fn the_seed_square_replays() {
+        let demos = check(SQUARE).unwrap();
+        let d = &demos[0];
+        assert_eq!(d.moves.len(), 6);
+        assert_eq!(d.checkpoints, 2);
+        let last = d.moves.last().unwrap();
+        assert_eq!(
+            (last.module, last.from, last.to),
+            ('B', Pos::new(1, 2), Pos::new(2, 1))
+        );
+        assert_eq!(last.after, World::rectangle(2, 2).clone_shifted());
+        assert_eq!(d.moves[0].location.line, 6);
+    }
+
+    impl World {
+        fn clone_shifted(&self) -> World {
+            World::new(true, self.modules().iter().map(|p| p.offset(1, 0)), []).unwrap()
+        }
+    }
+
+    #[test]
+    fn illegal_moves_name_the_reason_and_draw_the_world() {
+        let err = check("demo a\nstart\n AB\n ==\nA E\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("t.demo:5:1: error: move 1 `A E` is illegal: target occupied"),
+            "{err}"
+        );
+        assert!(err.contains("= .......\n  = ...AB..\n  = ======="), "{err}");
+        let err = check("demo a\nstart\n AB\n ==\nA NNE\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("t.demo:5:3: error: unknown direction `NNE`"),
+            "{err}"
+        );
+        let err = check("demo a\nstart\n AB\n ==\nC N\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("t.demo:5:1: error: unknown module `C`"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn checkpoints_must_match() {
+        let err = check("demo a\nstart\n AB\n ==\ncheck\n BA\n ==\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("t.demo:5:1: error: checkpoint mismatch after move 0: `A` is drawn at (1, 0) but is at (0, 0)"),
+            "{err}"
+        );
+        let err = check("demo a\nstart\n AB\n ==\ncheck\n oo.o\n ====\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("1 cell differs"), "{err}");
+    }
+
+    #[test]
+    fn start_worlds_are_checked() {
+        let err = check("demo a\nstart\n o.o\n ===\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("t.demo:3:2: error: the start world is disconnected"),
+            "{err}"
+        );
+        let err = check("\n// nothing\n").unwrap_err().to_string();
+        assert!(
+            err.starts_with("t.demo:1:1: error: the file holds no demonstration"),
+            "{err}"
+        );
+        let err = check("demo a\nstart\n o\nend\ndemo a\nstart\n o\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("t.demo:5:6: error: duplicate demonstration name `a`"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_world_file_is_a_picture_or_the_first_start_world() {
+        let w = load_world(&Source::new("w.world", "// two\n.o\noo\n==\n")).unwrap();
+        assert_eq!(w.modules().len(), 3);
+        let w = load_world(&Source::new("w.demo", SQUARE)).unwrap();
+        assert_eq!(w, World::rectangle(2, 2));
+        assert!(load_world(&Source::new("w.world", "o.o\n")).is_err());
+    }
+
+    #[test]
+    fn sha256_is_lowercase_hex() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+}

@@ -1,0 +1,216 @@
+//! The demonstration language (`grammar/demo.pest`) parsed into a plain AST.
+//!
+//! This layer checks only the shape of the text: keywords, picture rows,
+//! moves as two words. Everything with a meaning (which letters name
+//! modules, which words are directions, what a picture draws, whether a move
+//! is legal) is the checker's job in `crate::demo`, so that its messages can
+//! say exactly what is wrong and where. Every AST item keeps the byte offset
+//! where it starts.
+
+use pest::iterators::Pair;
+use pest::Parser;
+
+use crate::diag::{Result, Source};
+
+#[derive(pest_derive::Parser)]
+#[grammar = "../grammar/demo.pest"]
+struct DemoParser;
+
+/// A word of the source and the byte offset where it starts.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Word {
+    pub text: String,
+    pub offset: usize,
+}
+
+/// A drawn picture: its rows, north first, with leading spaces removed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Picture {
+    pub offset: usize,
+    pub rows: Vec<Word>,
+}
+
+/// One move line: `A NE`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MoveLine {
+    pub module: Word,
+    pub direction: Word,
+}
+
+/// What follows the start picture, in order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Step {
+    Move(MoveLine),
+    /// A checkpoint: the world as the demonstrator expects it here; the
+    /// offset is that of the `check` keyword.
+    Check {
+        offset: usize,
+        picture: Picture,
+    },
+}
+
+/// One `demo NAME … end` block.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DemoAst {
+    pub name: Word,
+    pub start: Picture,
+    pub steps: Vec<Step>,
+}
+
+/// A world file: a lone picture, or demonstrations.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum WorldFileAst {
+    Picture(Picture),
+    Demos(Vec<DemoAst>),
+}
+
+/// Parses a `.demo` file.
+pub fn parse_demo_file(source: &Source) -> Result<Vec<DemoAst>> {
+    let mut pairs = DemoParser::parse(Rule::demo_file, &source.text)
+        .map_err(|e| super::pest_diagnostic(source, e, describe))?;
+    let file = pairs.next().expect("the grammar yields one demo_file");
+    Ok(file
+        .into_inner()
+        .filter(|p| p.as_rule() == Rule::demo)
+        .map(demo)
+        .collect())
+}
+
+/// Parses a world file: one picture, or a demonstration file.
+pub fn parse_world_file(source: &Source) -> Result<WorldFileAst> {
+    let mut pairs = DemoParser::parse(Rule::world_file, &source.text)
+        .map_err(|e| super::pest_diagnostic(source, e, describe))?;
+    let file = pairs.next().expect("the grammar yields one world_file");
+    let mut demos = Vec::new();
+    for p in file.into_inner() {
+        match p.as_rule() {
+            Rule::picture => return Ok(WorldFileAst::Picture(picture(p))),
+            Rule::demo => demos.push(demo(p)),
+            _ => {}
+        }
+    }
+    Ok(WorldFileAst::Demos(demos))
+}
+
+fn describe(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::demo => "`demo NAME`",
+        Rule::demo_name => "a demonstration name",
+        Rule::end_kw => "`end`",
+        Rule::start => "`start` and a picture",
+        Rule::check => "`check` and a picture",
+        Rule::picture | Rule::row => "a picture row (`o`, `A`-`Z`, `#`, `.`, `=`)",
+        Rule::move_line | Rule::module => "a move (`A NE`)",
+        Rule::direction => "a direction (N, NE, E, SE, S, SW, W, NW)",
+        Rule::EOI => "the end of the file",
+        _ => return None,
+    })
+}
+
+fn word(p: Pair<'_, Rule>) -> Word {
+    Word {
+        text: p.as_str().to_string(),
+        offset: p.as_span().start(),
+    }
+}
+
+fn picture(p: Pair<'_, Rule>) -> Picture {
+    let offset = p.as_span().start();
+    let rows = p.into_inner().map(word).collect();
+    let mut pic = Picture { offset, rows };
+    // The span starts at the row's indentation; point at the first row.
+    if let Some(first) = pic.rows.first() {
+        pic.offset = first.offset;
+    }
+    pic
+}
+
+fn demo(p: Pair<'_, Rule>) -> DemoAst {
+    let mut inner = p.into_inner();
+    let name = word(inner.next().expect("demo has a name"));
+    let start_pair = inner.next().expect("demo has a start");
+    let start = picture(start_pair.into_inner().next().expect("start has a picture"));
+    let mut steps = Vec::new();
+    for q in inner {
+        match q.as_rule() {
+            Rule::move_line => {
+                let mut w = q.into_inner();
+                let module = word(w.next().expect("move has a module"));
+                let direction = word(w.next().expect("move has a direction"));
+                steps.push(Step::Move(MoveLine { module, direction }));
+            }
+            Rule::check => {
+                let offset =
+                    q.as_span().start() + (q.as_str().len() - q.as_str().trim_start().len());
+                let pic = picture(q.into_inner().next().expect("check has a picture"));
+                steps.push(Step::Check {
+                    offset,
+                    picture: pic,
+                });
+            }
+            _ => {}
+        }
+    }
+    DemoAst { name, start, steps }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Vec<DemoAst>> {
+        parse_demo_file(&Source::new("t.demo", text))
+    }
+
+    #[test]
+    fn a_demonstration_parses_into_pictures_and_moves() {
+        let demos = parse(
+            "// a comment\ndemo two\n  start\n    AB // trailing\n    ==\n  A NE\n  check\n    .A\n    .B\n    ==\nend\n",
+        )
+        .unwrap();
+        assert_eq!(demos.len(), 1);
+        let d = &demos[0];
+        assert_eq!(d.name.text, "two");
+        let rows: Vec<_> = d.start.rows.iter().map(|r| r.text.as_str()).collect();
+        assert_eq!(rows, ["AB", "=="]);
+        assert_eq!(d.steps.len(), 2);
+        let Step::Move(m) = &d.steps[0] else {
+            panic!("a move first")
+        };
+        assert_eq!(
+            (m.module.text.as_str(), m.direction.text.as_str()),
+            ("A", "NE")
+        );
+        assert_eq!(m.module.offset, 51);
+        let Step::Check { offset, picture } = &d.steps[1] else {
+            panic!("then a check")
+        };
+        assert_eq!(&"  A NE\n  check\n"[9..], "check\n");
+        assert_eq!(*offset, 58);
+        assert_eq!(picture.rows.len(), 3);
+    }
+
+    #[test]
+    fn several_demonstrations_and_no_final_newline() {
+        let demos = parse("demo a\nstart\no\nend\n\ndemo b\nstart\no\nend").unwrap();
+        let names: Vec<_> = demos.iter().map(|d| d.name.text.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        assert_eq!(parse("  // nothing\n\n").unwrap(), vec![]);
+    }
+
+    #[test]
+    fn syntax_errors_are_located() {
+        let err = parse("demo a\nstart\no\nA\nend\n").unwrap_err().to_string();
+        assert!(err.starts_with("t.demo:4:2: error: syntax error"), "{err}");
+        let err = parse("demo a\n  o\nend\n").unwrap_err().to_string();
+        assert!(err.starts_with("t.demo:2:3: error: syntax error"), "{err}");
+    }
+
+    #[test]
+    fn a_world_file_is_a_picture_or_demonstrations() {
+        let w = parse_world_file(&Source::new("w", "// world\n.o\noo\n==\n")).unwrap();
+        assert!(matches!(w, WorldFileAst::Picture(p) if p.rows.len() == 3));
+        let w = parse_world_file(&Source::new("w", "demo a\nstart\no\nend\n")).unwrap();
+        assert!(matches!(w, WorldFileAst::Demos(d) if d.len() == 1));
+    }
+}

@@ -1,0 +1,46 @@
+//! The syntax layer: lrc's text languages parsed into plain values.
+//!
+//! A key design decision is that the pest parse tree never leaves this
+//! module: each language returns its own small AST of owned strings with
+//! byte offsets into the source, and a syntax error is already a located
+//! [`Diagnostic`](crate::diag::Diagnostic). The passes after it (the
+//! demonstration checker, later the rule checker) know nothing of pest, so
+//! a grammar can change without touching them.
+
+pub mod demo;
+
+use crate::diag::{Diagnostic, Source};
+
+/// A pest error as a diagnostic at its position, the expected items named
+/// by `describe` (rules it gives no name are left out).
+pub(crate) fn pest_diagnostic<R: pest::RuleType>(
+    source: &Source,
+    error: pest::error::Error<R>,
+    describe: impl Fn(R) -> Option<&'static str>,
+) -> Diagnostic {
+    let offset = match error.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((s, _)) => s,
+    };
+    let message = match &error.variant {
+        pest::error::ErrorVariant::ParsingError { positives, .. } => {
+            let mut names: Vec<&str> = positives.iter().filter_map(|r| describe(*r)).collect();
+            names.sort_unstable();
+            names.dedup();
+            match names.as_slice() {
+                [] => "syntax error".to_string(),
+                [one] => format!("syntax error: expected {one}"),
+                [init @ .., last] => {
+                    format!("syntax error: expected {} or {last}", init.join(", "))
+                }
+            }
+        }
+        pest::error::ErrorVariant::CustomError { message } => format!("syntax error: {message}"),
+    };
+    let found = match source.text[offset.min(source.text.len())..].chars().next() {
+        None => "the end of the file".to_string(),
+        Some('\n') | Some('\r') => "the end of the line".to_string(),
+        Some(c) => format!("`{c}`"),
+    };
+    Diagnostic::at(source, offset, format!("{message}, found {found}"))
+}
