@@ -314,11 +314,11 @@ mod tests {
             c[0].labels.keys().copied().collect::<Vec<_>>(),
             [Label::Stay, Label::E]
         );
-        assert_eq!(ts.samples.len(), 13, "kept");
+        assert_eq!(ts.samples.len(), 11, "kept");
         let drawn = ts.render_conflict(&c[0]);
         assert!(
-            drawn.starts_with("STAY: sq move 1 +2   E: sq move 1\n"),
-            "{drawn}"
+            drawn.starts_with("STAY: sq move 1 +1   E: sq move 1\n...o.                ...o.\n"),
+            "{drawn:?}"
         );
         assert_eq!(drawn.lines().count(), 6);
     }

@@ -325,13 +325,15 @@ fn checkpoint(
     let mut wrong_name = None;
     for (&c, &p) in &drawn.names {
         match names.get(&c) {
-            None => return Err(Box::new(Diagnostic::at(
-                source,
-                drawn.name_offsets[&c],
-                format!(
+            None => {
+                return Err(Box::new(Diagnostic::at(
+                    source,
+                    drawn.name_offsets[&c],
+                    format!(
                     "unknown module `{c}` in the checkpoint: the start picture does not name it"
                 ),
-            ))),
+                )))
+            }
             Some(&q) if q != p => {
                 wrong_name.get_or_insert((c, p, q));
             }
@@ -416,7 +418,10 @@ mod tests {
             err.starts_with("t.demo:5:1: error: move 1 `A E` is illegal: target occupied"),
             "{err}"
         );
-        assert!(err.contains("= .......\n  = ...AB..\n  = ======="), "{err}");
+        assert!(
+            err.ends_with("= .......\n  = ...Ao..\n  = ======="),
+            "{err}"
+        );
         let err = check("demo a\nstart\n AB\n ==\nA NNE\nend\n")
             .unwrap_err()
             .to_string();

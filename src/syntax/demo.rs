@@ -102,6 +102,7 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::picture | Rule::row => "a picture row (`o`, `A`-`Z`, `#`, `.`, `=`)",
         Rule::move_line | Rule::module => "a move (`A NE`)",
         Rule::direction => "a direction (N, NE, E, SE, S, SW, W, NW)",
+        Rule::line_end => "the end of the line",
         Rule::EOI => "the end of the file",
         _ => return None,
     })
@@ -116,7 +117,11 @@ fn word(p: Pair<'_, Rule>) -> Word {
 
 fn picture(p: Pair<'_, Rule>) -> Picture {
     let offset = p.as_span().start();
-    let rows = p.into_inner().map(word).collect();
+    let rows = p
+        .into_inner()
+        .filter(|q| q.as_rule() == Rule::row)
+        .map(word)
+        .collect();
     let mut pic = Picture { offset, rows };
     // The span starts at the row's indentation; point at the first row.
     if let Some(first) = pic.rows.first() {
@@ -125,24 +130,30 @@ fn picture(p: Pair<'_, Rule>) -> Picture {
     pic
 }
 
+/// The one inner pair of `rule` (the grammar guarantees it).
+fn only(p: Pair<'_, Rule>, rule: Rule) -> Pair<'_, Rule> {
+    p.into_inner()
+        .find(|q| q.as_rule() == rule)
+        .expect("the grammar guarantees the inner pair")
+}
+
 fn demo(p: Pair<'_, Rule>) -> DemoAst {
-    let mut inner = p.into_inner();
+    let mut inner = p.into_inner().filter(|q| q.as_rule() != Rule::line_end);
     let name = word(inner.next().expect("demo has a name"));
     let start_pair = inner.next().expect("demo has a start");
-    let start = picture(start_pair.into_inner().next().expect("start has a picture"));
+    let start = picture(only(start_pair, Rule::picture));
     let mut steps = Vec::new();
     for q in inner {
         match q.as_rule() {
             Rule::move_line => {
-                let mut w = q.into_inner();
+                let mut w = q.into_inner().filter(|q| q.as_rule() != Rule::line_end);
                 let module = word(w.next().expect("move has a module"));
                 let direction = word(w.next().expect("move has a direction"));
                 steps.push(Step::Move(MoveLine { module, direction }));
             }
             Rule::check => {
-                let offset =
-                    q.as_span().start() + (q.as_str().len() - q.as_str().trim_start().len());
-                let pic = picture(q.into_inner().next().expect("check has a picture"));
+                let offset = q.as_span().start();
+                let pic = picture(only(q, Rule::picture));
                 steps.push(Step::Check {
                     offset,
                     picture: pic,
@@ -164,10 +175,8 @@ mod tests {
 
     #[test]
     fn a_demonstration_parses_into_pictures_and_moves() {
-        let demos = parse(
-            "// a comment\ndemo two\n  start\n    AB // trailing\n    ==\n  A NE\n  check\n    .A\n    .B\n    ==\nend\n",
-        )
-        .unwrap();
+        let text = "// a comment\ndemo two\n  start\n    AB // trailing\n    ==\n  A NE\n  check\n    .A\n    .B\n    ==\nend\n";
+        let demos = parse(text).unwrap();
         assert_eq!(demos.len(), 1);
         let d = &demos[0];
         assert_eq!(d.name.text, "two");
@@ -181,12 +190,11 @@ mod tests {
             (m.module.text.as_str(), m.direction.text.as_str()),
             ("A", "NE")
         );
-        assert_eq!(m.module.offset, 51);
+        assert_eq!(m.module.offset, text.find("A NE").unwrap());
         let Step::Check { offset, picture } = &d.steps[1] else {
             panic!("then a check")
         };
-        assert_eq!(&"  A NE\n  check\n"[9..], "check\n");
-        assert_eq!(*offset, 58);
+        assert_eq!(*offset, text.find("check").unwrap());
         assert_eq!(picture.rows.len(), 3);
     }
 
@@ -200,8 +208,15 @@ mod tests {
 
     #[test]
     fn syntax_errors_are_located() {
-        let err = parse("demo a\nstart\no\nA\nend\n").unwrap_err().to_string();
-        assert!(err.starts_with("t.demo:4:2: error: syntax error"), "{err}");
+        let err = parse("demo a\nstart\no\nA B C\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with(
+                "t.demo:4:5: error: syntax error: expected the end of the line, found `C`"
+            ),
+            "{err}"
+        );
         let err = parse("demo a\n  o\nend\n").unwrap_err().to_string();
         assert!(err.starts_with("t.demo:2:3: error: syntax error"), "{err}");
     }
