@@ -1,0 +1,158 @@
+//! The committed demonstrations (`demos/`): they check, their replay and
+//! their training set are pinned by snapshots, and the LIBSVM form reads
+//! back to the same pairs.
+
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::process::Command;
+
+use lrc::dataset::{read_libsvm, write_json, write_libsvm, TrainingSet};
+use lrc::demo::{draw, DemoSet};
+use lrc::lattice::{Pos, World};
+use lrc::Source;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The demonstrations of `demos/`, with paths shown relative to the crate.
+fn demos() -> DemoSet {
+    let mut set = lrc::demo::load(&[root().join("demos")]).expect("demos/ checks");
+    for f in &mut set.files {
+        let rel = PathBuf::from(&f.path);
+        f.path = rel.strip_prefix(root()).unwrap().display().to_string();
+    }
+    set
+}
+
+fn lrc(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args(args)
+        .current_dir(root())
+        .env("LRC_NO_PROGRESS", "1")
+        .output()
+        .expect("lrc runs");
+    (
+        out.status.code(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// The replay as text: each demonstration's start, its moves and its end.
+fn replay_text(set: &DemoSet) -> String {
+    let mut out = String::new();
+    for f in &set.files {
+        writeln!(out, "file {} sha256 {}", f.path, f.sha256).unwrap();
+    }
+    for d in &set.demos {
+        writeln!(out, "\ndemo {} (file {}, {} checkpoints)", d.name, d.file, d.checkpoints).unwrap();
+        out.push_str(&draw(&d.start, &d.names));
+        for (i, m) in d.moves.iter().enumerate() {
+            writeln!(
+                out,
+                "{:>2}. {} {:<2} {} -> {}  (line {})",
+                i + 1,
+                m.module,
+                m.dir,
+                m.from,
+                m.to,
+                m.location.line
+            )
+            .unwrap();
+        }
+        let last = d.moves.last().map_or(&d.start, |m| &m.after);
+        out.push_str(&draw(last, &std::collections::BTreeMap::new()));
+    }
+    out
+}
+
+#[test]
+fn each_rectangle_ends_one_whole_column_east_as_the_same_rectangle() {
+    let set = demos();
+    let mut sides = Vec::new();
+    for d in &set.demos {
+        let end = &d.moves.last().expect("the demonstration moves").after;
+        let (lo, hi) = d.start.bounds().unwrap();
+        let (rows, cols) = ((hi.y - lo.y + 1) as u32, (hi.x - lo.x + 1) as u32);
+        assert_eq!(d.start, World::rectangle(rows, cols), "{}", d.name);
+        let shifted =
+            World::new(true, d.start.modules().iter().map(|p: &Pos| p.offset(1, 0)), []).unwrap();
+        assert_eq!(end, &shifted, "{} ends one column east", d.name);
+        sides.push((rows, cols));
+    }
+    sides.sort();
+    assert_eq!(sides, [(2, 2), (3, 3), (4, 4)]);
+}
+
+#[test]
+fn only_outer_modules_move_and_the_inner_ones_stay() {
+    for d in &demos().demos {
+        let (lo, hi) = d.start.bounds().unwrap();
+        let inner = |p: Pos| lo.x < p.x && p.x < hi.x && lo.y < p.y && p.y < hi.y;
+        for m in &d.moves {
+            assert!(!inner(m.from), "{}: {} moves from inside", d.name, m.module);
+            assert!(!inner(m.to), "{}: {} moves inside", d.name, m.module);
+        }
+        // The movers are named; everything drawn `o` stays where it is.
+        let end = &d.moves.last().unwrap().after;
+        let movers: Vec<Pos> = d.names.values().copied().collect();
+        for p in d.start.modules().iter().filter(|p| !movers.contains(p)) {
+            assert!(end.modules().contains(p), "{}: {p} moved", d.name);
+        }
+    }
+}
+
+#[test]
+fn the_replay_is_pinned() {
+    insta::assert_snapshot!(replay_text(&demos()));
+}
+
+#[test]
+fn the_training_set_is_pinned() {
+    let set = demos();
+    let ts = TrainingSet::from_demos(&set);
+    insta::assert_snapshot!("report", lrc::dataset::check_report(&set, &ts));
+    insta::assert_snapshot!("libsvm", write_libsvm(&ts));
+    // JSON of the smallest demonstration only: the schema, readable.
+    let small = DemoSet {
+        files: set.files.clone(),
+        demos: set.demos.iter().filter(|d| d.name == "east-2x2").cloned().collect(),
+    };
+    insta::assert_snapshot!("json_2x2", write_json(&TrainingSet::from_demos(&small)));
+}
+
+#[test]
+fn libsvm_reads_back_to_the_same_pairs() {
+    let ts = TrainingSet::from_demos(&demos());
+    let text = write_libsvm(&ts);
+    let back = read_libsvm(&Source::new("samples.libsvm", text)).unwrap();
+    let pairs: Vec<_> = ts.samples.iter().map(|s| (s.label, s.key)).collect();
+    assert_eq!(back, pairs);
+}
+
+#[test]
+fn demos_check_exits_0_and_prints_the_report() {
+    let (code, out, err) = lrc(&["demos", "check", "demos/"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("east-2x2 (demos/east-small.demo): moves 6"), "{out}");
+    assert!(out.contains("total: demonstrations 3"), "{out}");
+}
+
+#[test]
+fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
+    let (code, stdout, err) = lrc(&["samples", "demos/"]);
+    assert_eq!(code, Some(0), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.json");
+    let file_arg = file.display().to_string();
+    let (code, _, err) = lrc(&["samples", "demos", "--format", "json", "-o", &file_arg]);
+    assert_eq!(code, Some(0), "{err}");
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
+    assert_eq!(
+        json["samples"].as_array().unwrap().len(),
+        stdout.lines().count()
+    );
+    let (_, again, _) = lrc(&["samples", "demos/east-4x4.demo", "demos/east-small.demo"]);
+    assert_eq!(again, stdout, "files given one by one in the same order");
+}
