@@ -46,12 +46,17 @@ fn replay_text(set: &DemoSet) -> String {
         writeln!(out, "file {} sha256 {}", f.path, f.sha256).unwrap();
     }
     for d in &set.demos {
-        writeln!(out, "\ndemo {} (file {}, {} checkpoints)", d.name, d.file, d.checkpoints).unwrap();
+        writeln!(
+            out,
+            "\ndemo {} (file {}, {} checkpoints)",
+            d.name, d.file, d.checkpoints
+        )
+        .unwrap();
         out.push_str(&draw(&d.start, &d.names));
         for (i, m) in d.moves.iter().enumerate() {
             writeln!(
                 out,
-                "{:>2}. {} {:<2} {} -> {}  (line {})",
+                "{:>2}. {} {} {} -> {}  (line {})",
                 i + 1,
                 m.module,
                 m.dir,
@@ -76,8 +81,12 @@ fn each_rectangle_ends_one_whole_column_east_as_the_same_rectangle() {
         let (lo, hi) = d.start.bounds().unwrap();
         let (rows, cols) = ((hi.y - lo.y + 1) as u32, (hi.x - lo.x + 1) as u32);
         assert_eq!(d.start, World::rectangle(rows, cols), "{}", d.name);
-        let shifted =
-            World::new(true, d.start.modules().iter().map(|p: &Pos| p.offset(1, 0)), []).unwrap();
+        let shifted = World::new(
+            true,
+            d.start.modules().iter().map(|p: &Pos| p.offset(1, 0)),
+            [],
+        )
+        .unwrap();
         assert_eq!(end, &shifted, "{} ends one column east", d.name);
         sides.push((rows, cols));
     }
@@ -117,7 +126,12 @@ fn the_training_set_is_pinned() {
     // JSON of the smallest demonstration only: the schema, readable.
     let small = DemoSet {
         files: set.files.clone(),
-        demos: set.demos.iter().filter(|d| d.name == "east-2x2").cloned().collect(),
+        demos: set
+            .demos
+            .iter()
+            .filter(|d| d.name == "east-2x2")
+            .cloned()
+            .collect(),
     };
     insta::assert_snapshot!("json_2x2", write_json(&TrainingSet::from_demos(&small)));
 }
@@ -135,7 +149,10 @@ fn libsvm_reads_back_to_the_same_pairs() {
 fn demos_check_exits_0_and_prints_the_report() {
     let (code, out, err) = lrc(&["demos", "check", "demos/"]);
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains("east-2x2 (demos/east-small.demo): moves 6"), "{out}");
+    assert!(
+        out.contains("east-2x2 (demos/east-small.demo): moves 6"),
+        "{out}"
+    );
     assert!(out.contains("total: demonstrations 3"), "{out}");
 }
 

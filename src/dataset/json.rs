@@ -1,8 +1,9 @@
 //! The JSON form of a training set, for people and for tools that want the
 //! provenance LIBSVM cannot carry.
 //!
-//! Schema (version 1); object keys come out sorted (serde_json's map), so
-//! the text is byte-stable:
+//! Schema (version 1): the top-level keys in this order, each file, demo and
+//! sample object on one line with its keys sorted (serde_json's map), so the
+//! text is byte-stable and diffs line by line:
 //! ```text
 //! { "lrc_samples": 1,
 //!   "files":   [ { "path": "demos/x.demo", "sha256": "…hex…" } ],
@@ -21,7 +22,7 @@ use crate::lattice::Label;
 
 use super::TrainingSet;
 
-/// The set as pretty-printed JSON (ends with a newline).
+/// The set as JSON (ends with a newline).
 pub fn write_json(set: &TrainingSet) -> String {
     let counts = set.counts();
     let mut count_map = Map::new();
@@ -44,14 +45,29 @@ pub fn write_json(set: &TrainingSet) -> String {
             })
         })
         .collect();
-    let doc = json!({
-        "lrc_samples": 1,
-        "files": set.files.iter().map(|f| json!({"path": f.path, "sha256": f.sha256})).collect::<Vec<_>>(),
-        "demos": set.demos.iter().map(|d| json!({"name": d.name, "file": d.file, "moves": d.moves})).collect::<Vec<_>>(),
-        "counts": Value::Object(count_map),
-        "samples": samples,
-    });
-    let mut text = serde_json::to_string_pretty(&doc).expect("JSON values serialise");
-    text.push('\n');
-    text
+    let files: Vec<Value> = set
+        .files
+        .iter()
+        .map(|f| json!({"path": f.path, "sha256": f.sha256}))
+        .collect();
+    let demos: Vec<Value> = set
+        .demos
+        .iter()
+        .map(|d| json!({"name": d.name, "file": d.file, "moves": d.moves}))
+        .collect();
+    // One item per line: diffable, and still one JSON document.
+    let list = |items: &[Value]| -> String {
+        if items.is_empty() {
+            return "[]".to_string();
+        }
+        let lines: Vec<String> = items.iter().map(|v| format!("    {v}")).collect();
+        format!("[\n{}\n  ]", lines.join(",\n"))
+    };
+    format!(
+        "{{\n  \"lrc_samples\": 1,\n  \"files\": {},\n  \"demos\": {},\n  \"counts\": {},\n  \"samples\": {}\n}}\n",
+        list(&files),
+        list(&demos),
+        Value::Object(count_map),
+        list(&samples)
+    )
 }

@@ -22,12 +22,12 @@ pub struct Drawn {
 }
 
 /// Reads a picture; a misdrawn one is a diagnostic at the offending cell.
-pub fn read(source: &Source, picture: &Picture) -> Result<Drawn, Diagnostic> {
+pub fn read(source: &Source, picture: &Picture) -> Result<Drawn, Box<Diagnostic>> {
     let floor_rows: Vec<usize> = (0..picture.rows.len())
         .filter(|&i| picture.rows[i].text.contains('='))
         .collect();
     if let Some(&second) = floor_rows.get(1) {
-        return Err(Diagnostic::at(
+        return Err(boxed(
             source,
             picture.rows[second].offset,
             "a picture has at most one floor line",
@@ -53,14 +53,14 @@ pub fn read(source: &Source, picture: &Picture) -> Result<Drawn, Diagnostic> {
                 match ch {
                     '=' | '#' => {}
                     '.' => {
-                        return Err(Diagnostic::at(
+                        return Err(boxed(
                             source,
                             offset,
                             "a hole in the floor: the floor line is drawn with `=` only",
                         ))
                     }
                     _ => {
-                        return Err(Diagnostic::at(
+                        return Err(boxed(
                             source,
                             offset,
                             format!("module `{ch}` stands on an obstacle: the floor line is solid"),
@@ -70,7 +70,7 @@ pub fn read(source: &Source, picture: &Picture) -> Result<Drawn, Diagnostic> {
                 continue;
             }
             if is_module && floor_at.is_some_and(|f| i > f) {
-                return Err(Diagnostic::at(
+                return Err(boxed(
                     source,
                     offset,
                     format!("module `{ch}` is under the floor (at y = {y})"),
@@ -84,14 +84,14 @@ pub fn read(source: &Source, picture: &Picture) -> Result<Drawn, Diagnostic> {
                     if ch != 'o' {
                         if let Some(&first) = name_offsets.get(&ch) {
                             let (line, col) = source.line_col(first);
-                            return Err(Diagnostic::at(
+                            let d = Diagnostic::at(
                                 source,
                                 offset,
                                 format!("duplicate name `{ch}`: a letter names one module"),
-                            )
-                            .with_note(format!(
-                                "`{ch}` is first drawn at line {line}, column {col}"
-                            )));
+                            );
+                            let note =
+                                format!("`{ch}` is first drawn at line {line}, column {col}");
+                            return Err(Box::new(d.with_note(note)));
                         }
                         names.insert(ch, p);
                         name_offsets.insert(ch, offset);
@@ -112,6 +112,11 @@ pub fn read(source: &Source, picture: &Picture) -> Result<Drawn, Diagnostic> {
         names,
         name_offsets,
     })
+}
+
+/// A diagnostic at `offset`, boxed so that `Err` values stay small.
+fn boxed(source: &Source, offset: usize, message: impl Into<String>) -> Box<Diagnostic> {
+    Box::new(Diagnostic::at(source, offset, message))
 }
 
 /// The world drawn over its whole extent (x from 0 or less, the floor
