@@ -4,13 +4,14 @@
 //!
 //! # Steps
 //! The data flows one way; the modules follow it in order.
-//! - **syntax**: demonstration files (`grammar/demo.pest`) and rule files
-//!   (`grammar/rules.pest`) are parsed into plain values; pest types never
-//!   leave that layer.
-//! - **demo**: each demonstration is replayed under the [`lattice`] model;
-//!   an illegal move is a located diagnostic.
+//! - **syntax**: demonstration files (`grammar/demo.pest`,
+//!   [`syntax::demo::parse_demo_file`]) and rule files (`grammar/rules.pest`)
+//!   are parsed into plain values; pest types never leave that layer.
+//! - **demo**: each demonstration is replayed under the [`lattice`] model
+//!   ([`demo::load`]); an illegal move is a located diagnostic.
 //! - **dataset**: the replayed moves become the training set of labelled
-//!   5×5 windows.
+//!   5×5 windows ([`dataset::TrainingSet::from_demos`], written by
+//!   [`dataset::write_libsvm`] and read by [`dataset::read_libsvm`]).
 //! - **learn**: an RBF SVM (dual solved by clarabel) or kernel RLS, with
 //!   parameters chosen by leave-one-out cross-validation.
 //! - **enumerate**: the windows a controller reaches in episodes from a
