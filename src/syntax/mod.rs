@@ -3,7 +3,7 @@
 //! A key design decision is that the pest parse tree never leaves this
 //! module: each language returns its own small AST of owned strings with
 //! byte offsets into the source, and a syntax error is already a located
-//! [`Diagnostic`](crate::diag::Diagnostic). The passes after it (the
+//! [`Diagnostic`]. The passes after it (the
 //! demonstration checker, later the rule checker) know nothing of pest, so
 //! a grammar can change without touching them.
 
