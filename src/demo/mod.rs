@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use sha2::{Digest, Sha256};
 
 use crate::diag::{Diagnostic, Error, Location, Result, Source};
-use crate::lattice::{check_move, render_around, Label, Pos, World};
+use crate::lattice::{check_move, render_around, Cell, Label, Pos, World};
 use crate::syntax::demo::{self as ast, DemoAst, Step, WorldFileAst};
 
 pub use picture::draw;
@@ -345,7 +345,8 @@ fn checkpoint(
     } else if drawn.world.modules() != world.modules()
         || drawn.world.obstacles() != world.obstacles()
     {
-        let cells = drawn
+        // Every cell where the two differ, in position order.
+        let mut cells: Vec<Pos> = drawn
             .world
             .modules()
             .symmetric_difference(world.modules())
@@ -355,12 +356,28 @@ fn checkpoint(
                     .obstacles()
                     .symmetric_difference(world.obstacles()),
             )
-            .count();
-        Some(format!(
-            "{cells} cell{} differ{}",
-            if cells == 1 { "" } else { "s" },
-            if cells == 1 { "s" } else { "" }
-        ))
+            .copied()
+            .collect();
+        cells.sort();
+        cells.dedup();
+        let name = |c: Cell| match c {
+            Cell::Empty => "empty",
+            Cell::Module => "a module",
+            Cell::Obstacle => "an obstacle",
+        };
+        let listed: Vec<String> = cells
+            .iter()
+            .take(4)
+            .map(|&p| {
+                format!(
+                    "{p} is drawn {} but is {}",
+                    name(drawn.world.cell(p)),
+                    name(world.cell(p))
+                )
+            })
+            .collect();
+        let more = if cells.len() > 4 { ", …" } else { "" };
+        Some(format!("{}{more}", listed.join("; ")))
     } else {
         wrong_name.map(|(c, p, q)| format!("`{c}` is drawn at {p} but is at {q}"))
     };
@@ -450,7 +467,10 @@ mod tests {
         let err = check("demo a\nstart\n AB\n ==\ncheck\n oo.o\n ====\nend\n")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("1 cell differs"), "{err}");
+        assert!(
+            err.contains("after move 0: (3, 0) is drawn a module but is empty"),
+            "{err}"
+        );
     }
 
     #[test]
