@@ -173,3 +173,17 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
     let (_, again, _) = lrc(&["samples", "demos/east-4x4.demo", "demos/east-small.demo"]);
     assert_eq!(again, stdout, "files given one by one in the same order");
 }
+
+#[test]
+fn the_parsed_demonstrations_are_pinned() {
+    // The syntax layer's view of the 2×2 demonstration: words with offsets.
+    let path = root().join("demos/east-small.demo");
+    let source = Source::new(
+        "demos/east-small.demo",
+        std::fs::read_to_string(path).unwrap(),
+    );
+    let asts = lrc::syntax::demo::parse_demo_file(&source).unwrap();
+    let names: Vec<_> = asts.iter().map(|d| d.name.text.as_str()).collect();
+    assert_eq!(names, ["east-2x2", "east-3x3"]);
+    insta::assert_debug_snapshot!(asts[0]);
+}
