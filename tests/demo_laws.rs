@@ -1,5 +1,5 @@
 //! Laws of the demonstration layer, checked on random input: the checker
-//! never panics, a drawn world reads back as itself, and the LIBSVM form of
+//! and the readers never panic, a drawn world reads back as itself, and the LIBSVM form of
 //! any window reads back as that window.
 
 use lrc::dataset::{read_libsvm, write_libsvm, Origin, Sample, TrainingSet};
@@ -56,6 +56,16 @@ proptest! {
         // Ok or a located error; a panic fails the test.
         if let Err(e) = check_source(&Source::new("r.demo", text), 0) {
             prop_assert!(e.to_string().starts_with("r.demo:"), "{e}");
+        }
+    }
+
+    #[test]
+    fn world_files_and_libsvm_never_panic(text in demo_text(), libsvm in "[0-9 :#\n.-]{0,60}") {
+        if let Err(e) = lrc::demo::load_world(&Source::new("r.world", text)) {
+            prop_assert!(e.to_string().starts_with("r.world:"), "{e}");
+        }
+        if let Err(e) = read_libsvm(&Source::new("r.libsvm", libsvm)) {
+            prop_assert!(e.to_string().starts_with("r.libsvm:"), "{e}");
         }
     }
 
