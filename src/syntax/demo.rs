@@ -94,7 +94,9 @@ pub fn parse_world_file(source: &Source) -> Result<WorldFileAst> {
 
 fn describe(rule: Rule) -> Option<&'static str> {
     Some(match rule {
-        Rule::demo => "`demo NAME`",
+        // A whole file that fails at its first byte is named by its rule.
+        Rule::demo_file | Rule::demo => "`demo NAME`",
+        Rule::world_file => "a picture or `demo NAME`",
         Rule::demo_name => "a demonstration name",
         Rule::end_kw => "`end`",
         Rule::start => "`start` and a picture",
