@@ -196,15 +196,17 @@ fn search() {
             cands.push(without);
             for dx in -2..=2 {
                 for dy in -2..=2 {
-                    if r.pattern.at(dx, dy) != Some(CellPattern::Any) {
+                    if r.pattern.at(dx, dy).is_none() {
                         continue;
                     }
                     for sym in [
+                        CellPattern::Any,
                         CellPattern::NotModule,
                         CellPattern::Module,
                         CellPattern::Empty,
                         CellPattern::NotObstacle,
                     ] {
+                        if r.pattern.at(dx, dy) == Some(sym) { continue; }
                         let p = Pattern::from_fn(|x, y| {
                             if (x, y) == (dx, dy) {
                                 sym

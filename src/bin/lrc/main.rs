@@ -9,7 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod demos;
 mod fmt;
+mod samples;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -22,12 +24,19 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Work with demonstration files.
+    Demos(demos::Args),
+    /// Write the training set of demonstrations (LIBSVM or JSON).
+    Samples(samples::Args),
+    /// Print a rule file (.lr) in canonical form, or check that it is.
     Fmt(fmt::Args),
 }
 
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
     match command {
+        Command::Demos(args) => demos::run(args),
+        Command::Samples(args) => samples::run(args),
         Command::Fmt(args) => fmt::run(args),
     }
 }
