@@ -156,8 +156,9 @@ impl Report {
         );
         let _ = writeln!(out, "\ncount  A     B");
         for ((la, lb), n) in &s.counts {
-            let mark = if la == lb { "" } else { "  differ" };
-            let _ = writeln!(out, "{n:>5}  {:<5} {lb}{mark}", la.name());
+            let line = format!("{n:>5}  {:<5} {:<5}", la.name(), lb.name());
+            let mark = if la == lb { "" } else { " differ" };
+            let _ = writeln!(out, "{}{mark}", line.trim_end());
         }
         if !s.differing.is_empty() {
             let shown = s.differing.len().min(max_drawn);
