@@ -36,3 +36,4 @@ pub mod progress;
 pub mod svg;
 
 pub use diag::{Diagnostic, Error, Result, Source};
+pub mod sim;

@@ -1,0 +1,297 @@
+//! Evaluation: every start world × scheduler × seed, in parallel, as the
+//! seed paper tests a controller on every rectangle (section IV).
+//!
+//! A key design decision is that the job list is built first, in a fixed
+//! order (worlds as given, then schedulers, then seeds), and rayon only maps
+//! it: `collect` keeps the order, and each episode depends on its own seed
+//! alone, so the report is the same whatever the thread count.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::lattice::World;
+use crate::runtime::Controller;
+
+use super::{run_episode, Outcome, Scheduler, SimConfig};
+
+/// A start world of an evaluation, with the name results are reported by.
+#[derive(Clone, Debug)]
+pub struct StartWorld {
+    /// `ROWSxCOLS` for a rectangle, else the file it came from.
+    pub name: String,
+    /// The rectangle's size, if it is one.
+    pub rect: Option<(u32, u32)>,
+    pub world: World,
+}
+
+impl StartWorld {
+    /// The `rows × cols` rectangle on a floor, named `ROWSxCOLS`.
+    pub fn rectangle(rows: u32, cols: u32) -> StartWorld {
+        StartWorld {
+            name: format!("{rows}x{cols}"),
+            rect: Some((rows, cols)),
+            world: World::rectangle(rows, cols),
+        }
+    }
+
+    /// A named world (from a file).
+    pub fn named(name: impl Into<String>, world: World) -> StartWorld {
+        StartWorld {
+            name: name.into(),
+            rect: None,
+            world,
+        }
+    }
+}
+
+/// The settings of an evaluation. Build with [`EvalConfig::builder`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EvalConfig {
+    schedulers: Vec<Scheduler>,
+    seeds: u64,
+    max_moves: Option<u64>,
+}
+
+impl EvalConfig {
+    pub fn builder() -> EvalConfigBuilder {
+        EvalConfigBuilder(EvalConfig {
+            schedulers: vec![Scheduler::Sequential],
+            seeds: 1,
+            max_moves: None,
+        })
+    }
+
+    pub fn schedulers(&self) -> &[Scheduler] {
+        &self.schedulers
+    }
+
+    /// The seeds one scheduler runs with: `0..seeds` for the random one,
+    /// `0` alone for the sequential one (it does not use the seed).
+    fn seeds_for(&self, scheduler: Scheduler) -> std::ops::Range<u64> {
+        match scheduler {
+            Scheduler::Sequential => 0..1,
+            Scheduler::Random => 0..self.seeds,
+        }
+    }
+}
+
+/// Builds an [`EvalConfig`]; each setting documents its default.
+#[derive(Clone, Debug)]
+pub struct EvalConfigBuilder(EvalConfig);
+
+impl EvalConfigBuilder {
+    /// The schedulers to run, in this order (duplicates are dropped).
+    /// Default: sequential alone.
+    pub fn schedulers(mut self, schedulers: &[Scheduler]) -> Self {
+        let mut list = Vec::new();
+        for &s in schedulers {
+            if !list.contains(&s) {
+                list.push(s);
+            }
+        }
+        self.0.schedulers = list;
+        self
+    }
+
+    /// How many seeds (0..N) the random scheduler runs. Default: 1.
+    pub fn seeds(mut self, seeds: u64) -> Self {
+        self.0.seeds = seeds;
+        self
+    }
+
+    /// The move budget of every episode. Default: that of
+    /// [`SimConfig::move_budget`].
+    pub fn max_moves(mut self, max_moves: u64) -> Self {
+        self.0.max_moves = Some(max_moves);
+        self
+    }
+
+    /// Validates: at least one scheduler, one seed and one move.
+    pub fn build(self) -> crate::Result<EvalConfig> {
+        if self.0.schedulers.is_empty() {
+            return Err(crate::Error::usage("give at least one scheduler"));
+        }
+        if self.0.seeds == 0 {
+            return Err(crate::Error::usage("--seeds must be at least 1"));
+        }
+        if self.0.max_moves == Some(0) {
+            return Err(crate::Error::usage("the move budget must be at least 1"));
+        }
+        Ok(self.0)
+    }
+}
+
+/// One episode of an evaluation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EvalResult {
+    pub rows: Option<u32>,
+    pub cols: Option<u32>,
+    pub world: String,
+    #[serde(serialize_with = "scheduler_name")]
+    pub scheduler: Scheduler,
+    pub seed: u64,
+    #[serde(serialize_with = "outcome_name")]
+    pub outcome: Outcome,
+    pub moves: u64,
+    pub rounds: u64,
+    pub blocked: u64,
+    pub com_dx: f64,
+}
+
+fn scheduler_name<S: serde::Serializer>(s: &Scheduler, ser: S) -> Result<S::Ok, S::Error> {
+    ser.serialize_str(s.name())
+}
+
+fn outcome_name<S: serde::Serializer>(o: &Outcome, ser: S) -> Result<S::Ok, S::Error> {
+    ser.serialize_str(o.name())
+}
+
+/// Every result, in job order, and the totals.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EvalReport {
+    pub results: Vec<EvalResult>,
+    pub success: usize,
+    pub total: usize,
+}
+
+/// Runs every start world under every configured scheduler and seed.
+pub fn eval(worlds: &[StartWorld], controller: &dyn Controller, cfg: &EvalConfig) -> EvalReport {
+    let mut jobs = Vec::new();
+    for w in worlds {
+        for &s in &cfg.schedulers {
+            for seed in cfg.seeds_for(s) {
+                jobs.push((w, s, seed));
+            }
+        }
+    }
+    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
+    let results: Vec<EvalResult> = jobs
+        .par_iter()
+        .map(|&(w, scheduler, seed)| {
+            let mut b = SimConfig::builder().scheduler(scheduler).seed(seed);
+            if let Some(m) = cfg.max_moves {
+                b = b.max_moves(m);
+            }
+            let sim = b.build().expect("validated by EvalConfigBuilder::build");
+            let r = run_episode(&w.world, controller, &sim);
+            bar.inc(1);
+            EvalResult {
+                rows: w.rect.map(|r| r.0),
+                cols: w.rect.map(|r| r.1),
+                world: w.name.clone(),
+                scheduler,
+                seed,
+                outcome: r.outcome,
+                moves: r.moves,
+                rounds: r.rounds,
+                blocked: r.blocked,
+                com_dx: r.com_dx,
+            }
+        })
+        .collect();
+    bar.finish_and_clear();
+    let success = results.iter().filter(|r| r.outcome.is_success()).count();
+    EvalReport {
+        total: results.len(),
+        success,
+        results,
+    }
+}
+
+/// A short cell text for one or more outcomes: the outcome's name for one
+/// run, `k/N` successes for several.
+pub(crate) fn cell_text(outcomes: &[Outcome]) -> String {
+    match outcomes {
+        [one] => match one {
+            Outcome::Success => "ok".into(),
+            Outcome::Disconnected { .. } => "cut".into(),
+            Outcome::Stuck => "stuck".into(),
+            Outcome::Timeout => "time".into(),
+        },
+        many => format!(
+            "{}/{}",
+            many.iter().filter(|o| o.is_success()).count(),
+            many.len()
+        ),
+    }
+}
+
+impl EvalReport {
+    /// `{"results":[…],"success":N,"total":M}` on one line.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("reports always serialize")
+    }
+
+    /// The outcomes grouped by scheduler, then by world name, in job order.
+    pub(crate) fn by_scheduler(&self) -> Vec<(Scheduler, Vec<(&EvalResult, Vec<Outcome>)>)> {
+        let mut out: Vec<(Scheduler, Vec<(&EvalResult, Vec<Outcome>)>)> = Vec::new();
+        for r in &self.results {
+            let i = match out.iter().position(|(s, _)| *s == r.scheduler) {
+                Some(i) => i,
+                None => {
+                    out.push((r.scheduler, Vec::new()));
+                    out.len() - 1
+                }
+            };
+            let worlds = &mut out[i].1;
+            match worlds.iter_mut().find(|(w, _)| w.world == r.world) {
+                Some((_, o)) => o.push(r.outcome),
+                None => worlds.push((r, vec![r.outcome])),
+            }
+        }
+        out
+    }
+
+    /// The human table: for each scheduler, rows × cols of outcomes
+    /// (`ok`, `cut`, `stuck`, `time`, or `k/N` over seeds), then named
+    /// worlds one a line, then the totals.
+    pub fn table(&self) -> String {
+        let mut out = String::new();
+        for (scheduler, worlds) in self.by_scheduler() {
+            let _ = writeln!(out, "{scheduler}:");
+            let mut grid: BTreeMap<(u32, u32), String> = BTreeMap::new();
+            for (r, outcomes) in &worlds {
+                if let (Some(rows), Some(cols)) = (r.rows, r.cols) {
+                    grid.insert((rows, cols), cell_text(outcomes));
+                }
+            }
+            let rows: Vec<u32> = grid
+                .keys()
+                .map(|k| k.0)
+                .collect::<std::collections::BTreeSet<_>>()
+                .into_iter()
+                .collect();
+            let cols: Vec<u32> = grid
+                .keys()
+                .map(|k| k.1)
+                .collect::<std::collections::BTreeSet<_>>()
+                .into_iter()
+                .collect();
+            if !grid.is_empty() {
+                let _ = write!(out, "{:>10}", "rows\\cols");
+                for c in &cols {
+                    let _ = write!(out, "{c:>6}");
+                }
+                out.push('\n');
+                for r in &rows {
+                    let _ = write!(out, "{r:>10}");
+                    for c in &cols {
+                        let t = grid.get(&(*r, *c)).map_or("-", String::as_str);
+                        let _ = write!(out, "{t:>6}");
+                    }
+                    out.push('\n');
+                }
+            }
+            for (r, outcomes) in &worlds {
+                if r.rows.is_none() {
+                    let _ = writeln!(out, "  {}: {}", r.world, cell_text(outcomes));
+                }
+            }
+        }
+        let _ = writeln!(out, "success: {}/{}", self.success, self.total);
+        out
+    }
+}

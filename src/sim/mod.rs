@@ -1,0 +1,121 @@
+//! The simulator: episodes of a controller on a world, exactly as
+//! `MODEL.md` ("Episodes", "Trace") defines them, and the evaluation of a
+//! controller over a matrix of start worlds.
+//!
+//! - [`run_episode`] / [`run_episode_observed`]: one episode, returning an
+//!   [`EpisodeReport`] whose [`Outcome`] is a value (a failed gait is not
+//!   an error).
+//! - [`eval`]: many episodes in parallel (rayon), results in a fixed order
+//!   whatever the thread count.
+//! - [`Trace`]: the JSON Lines record outside tools replay.
+//! - [`gait_svg`], [`matrix_svg`]: the pictures.
+//!
+//! A key design decision is that the episode loop runs on [`Grid`], a dense
+//! grid with incrementally maintained window keys and a local connectivity
+//! test, so a move costs O(1) whatever the robot's size; the plain
+//! [`crate::lattice`] model is the reference it is tested against.
+
+mod episode;
+mod eval;
+mod grid;
+mod picture;
+mod scheduler;
+mod trace;
+
+pub use episode::{run_episode, run_episode_observed, EpisodeReport, Outcome};
+pub use eval::{eval, EvalConfig, EvalConfigBuilder, EvalReport, EvalResult, StartWorld};
+pub use grid::{Grid, ModuleId};
+pub use picture::{gait_svg, matrix_svg, GaitPicture};
+pub use scheduler::Scheduler;
+pub use trace::{Trace, TraceMove};
+
+/// How far (in cells) the centre of mass must advance in x for `success`.
+pub const SUCCESS_DX: i64 = 5;
+
+/// The settings of one episode. Build with [`SimConfig::builder`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SimConfig {
+    scheduler: Scheduler,
+    seed: u64,
+    max_moves: Option<u64>,
+    record_trace: bool,
+}
+
+impl Default for SimConfig {
+    fn default() -> SimConfig {
+        SimConfig {
+            scheduler: Scheduler::Sequential,
+            seed: 0,
+            max_moves: None,
+            record_trace: false,
+        }
+    }
+}
+
+impl SimConfig {
+    /// A builder with every setting at its default.
+    pub fn builder() -> SimConfigBuilder {
+        SimConfigBuilder(SimConfig::default())
+    }
+
+    pub fn scheduler(&self) -> Scheduler {
+        self.scheduler
+    }
+
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    pub fn record_trace(&self) -> bool {
+        self.record_trace
+    }
+
+    /// The move budget for a world of `modules` modules: the configured
+    /// one, or by default `max(1000, 100 × modules)` (a gait that advances
+    /// 5 cells moves every module at least 5 times, and real gaits take
+    /// several moves per cell of advance).
+    pub fn move_budget(&self, modules: usize) -> u64 {
+        self.max_moves
+            .unwrap_or_else(|| (100 * modules as u64).max(1000))
+    }
+}
+
+/// Builds a [`SimConfig`]; each setting documents its default.
+#[derive(Clone, Debug)]
+pub struct SimConfigBuilder(SimConfig);
+
+impl SimConfigBuilder {
+    /// The turn order. Default: [`Scheduler::Sequential`].
+    pub fn scheduler(mut self, scheduler: Scheduler) -> Self {
+        self.0.scheduler = scheduler;
+        self
+    }
+
+    /// The seed of the random scheduler (unused by the sequential one).
+    /// Default: 0.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.0.seed = seed;
+        self
+    }
+
+    /// The move budget; the episode ends with `timeout` after this many
+    /// executed moves. Default: `max(1000, 100 × modules)`.
+    pub fn max_moves(mut self, max_moves: u64) -> Self {
+        self.0.max_moves = Some(max_moves);
+        self
+    }
+
+    /// Whether the report carries the episode's [`Trace`]. Default: false.
+    pub fn record_trace(mut self, record: bool) -> Self {
+        self.0.record_trace = record;
+        self
+    }
+
+    /// Validates the settings: a move budget must be at least 1.
+    pub fn build(self) -> crate::Result<SimConfig> {
+        if self.0.max_moves == Some(0) {
+            return Err(crate::Error::usage("the move budget must be at least 1"));
+        }
+        Ok(self.0)
+    }
+}
