@@ -29,11 +29,12 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod controllers;
 pub mod diag;
 pub mod io;
 pub mod lattice;
 pub mod progress;
+pub mod sim;
 pub mod svg;
 
 pub use diag::{Diagnostic, Error, Result, Source};
-pub mod sim;

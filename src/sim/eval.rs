@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::lattice::World;
 use crate::runtime::Controller;
 
-use super::{run_episode, Outcome, Scheduler, SimConfig};
+use super::{run_episode, EpisodeReport, Outcome, Scheduler, SimConfig};
 
 /// A start world of an evaluation, with the name results are reported by.
 #[derive(Clone, Debug)]
@@ -141,6 +141,59 @@ pub struct EvalResult {
     pub com_dx: f64,
 }
 
+impl EvalResult {
+    /// The result line of one episode of `world` under `cfg`.
+    pub fn new(world: &StartWorld, cfg: &SimConfig, report: &EpisodeReport) -> EvalResult {
+        EvalResult {
+            rows: world.rect.map(|r| r.0),
+            cols: world.rect.map(|r| r.1),
+            world: world.name.clone(),
+            scheduler: cfg.scheduler(),
+            seed: cfg.seed(),
+            outcome: report.outcome,
+            moves: report.moves,
+            rounds: report.rounds,
+            blocked: report.blocked,
+            com_dx: report.com_dx,
+        }
+    }
+
+    /// The result as one JSON object.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("results always serialize")
+    }
+
+    /// The result as `key: value` lines for people.
+    pub fn to_text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(out, "world: {}", self.world);
+        match self.scheduler {
+            Scheduler::Sequential => {
+                let _ = writeln!(out, "scheduler: sequential");
+            }
+            Scheduler::Random => {
+                let _ = writeln!(out, "scheduler: random (seed {})", self.seed);
+            }
+        }
+        match self.outcome {
+            Outcome::Disconnected { from, dir } => {
+                let _ = writeln!(
+                    out,
+                    "outcome: disconnected (the module at {from} deciding {dir} would cut the robot)"
+                );
+            }
+            o => {
+                let _ = writeln!(out, "outcome: {}", o.name());
+            }
+        }
+        let _ = writeln!(out, "moves: {}", self.moves);
+        let _ = writeln!(out, "rounds: {}", self.rounds);
+        let _ = writeln!(out, "blocked: {}", self.blocked);
+        let _ = writeln!(out, "com_dx: {:.2}", self.com_dx);
+        out
+    }
+}
+
 fn scheduler_name<S: serde::Serializer>(s: &Scheduler, ser: S) -> Result<S::Ok, S::Error> {
     ser.serialize_str(s.name())
 }
@@ -178,18 +231,7 @@ pub fn eval(worlds: &[StartWorld], controller: &dyn Controller, cfg: &EvalConfig
             let sim = b.build().expect("validated by EvalConfigBuilder::build");
             let r = run_episode(&w.world, controller, &sim);
             bar.inc(1);
-            EvalResult {
-                rows: w.rect.map(|r| r.0),
-                cols: w.rect.map(|r| r.1),
-                world: w.name.clone(),
-                scheduler,
-                seed,
-                outcome: r.outcome,
-                moves: r.moves,
-                rounds: r.rounds,
-                blocked: r.blocked,
-                com_dx: r.com_dx,
-            }
+            EvalResult::new(w, &sim, &r)
         })
         .collect();
     bar.finish_and_clear();
@@ -293,5 +335,85 @@ impl EvalReport {
         }
         let _ = writeln!(out, "success: {}/{}", self.success, self.total);
         out
+    }
+}
+
+/// The largest robot a `--rect` may ask for (a million modules).
+pub const MAX_MODULES: u64 = 1_000_000;
+
+/// Parses `ROWSxCOLS` (both at least 1, at most [`MAX_MODULES`] modules).
+pub fn parse_rect(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("`{s}` is not a size: expected ROWSxCOLS such as 8x8");
+    let (r, c) = s.split_once('x').ok_or_else(bad)?;
+    let rows: u32 = r.trim().parse().map_err(|_| bad())?;
+    let cols: u32 = c.trim().parse().map_err(|_| bad())?;
+    if rows == 0 || cols == 0 {
+        return Err(format!("`{s}`: rows and columns must be at least 1"));
+    }
+    if rows as u64 * cols as u64 > MAX_MODULES {
+        return Err(format!("`{s}`: at most {MAX_MODULES} modules"));
+    }
+    Ok((rows, cols))
+}
+
+/// Parses an inclusive range `A..B` (or a single number `A`), 1 ≤ A ≤ B ≤ 1000.
+pub fn parse_range(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("`{s}` is not a range: expected A..B such as 2..8, or one number");
+    let (a, b) = match s.split_once("..") {
+        Some((a, b)) => (a, b),
+        None => (s, s),
+    };
+    let a: u32 = a.trim().parse().map_err(|_| bad())?;
+    let b: u32 = b.trim().parse().map_err(|_| bad())?;
+    if a == 0 || a > b || b > 1000 {
+        return Err(format!("`{s}`: expected 1 ≤ A ≤ B ≤ 1000"));
+    }
+    Ok((a, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::{FnController, Label};
+
+    #[test]
+    fn sizes_and_ranges_are_checked() {
+        assert_eq!(parse_rect("8x8"), Ok((8, 8)));
+        assert_eq!(parse_rect("2x30"), Ok((2, 30)));
+        assert!(parse_rect("0x3").unwrap_err().contains("at least 1"));
+        assert!(parse_rect("8by8").unwrap_err().contains("ROWSxCOLS"));
+        assert!(parse_rect("2000x2000").unwrap_err().contains("at most"));
+        assert_eq!(parse_range("2..8"), Ok((2, 8)));
+        assert_eq!(parse_range("4"), Ok((4, 4)));
+        assert!(parse_range("8..2").is_err());
+        assert!(parse_range("a..b").is_err());
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        let worlds: Vec<_> = (1..4)
+            .flat_map(|r| (1..4).map(move |c| StartWorld::rectangle(r, c)))
+            .collect();
+        let busy = FnController(|k: crate::runtime::WindowKey| {
+            let h = k.bits().wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 59;
+            Label::from_index((h % 9) as u8).unwrap()
+        });
+        let cfg = EvalConfig::builder()
+            .schedulers(&Scheduler::ALL)
+            .seeds(3)
+            .max_moves(300)
+            .build()
+            .unwrap();
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| eval(&worlds, &busy, &cfg))
+        };
+        let one = run(1);
+        assert_eq!(one.total, 9 * 4);
+        assert_eq!(one, run(2));
+        assert_eq!(one.to_json(), run(3).to_json());
     }
 }

@@ -23,7 +23,10 @@ mod scheduler;
 mod trace;
 
 pub use episode::{run_episode, run_episode_observed, EpisodeReport, Outcome};
-pub use eval::{eval, EvalConfig, EvalConfigBuilder, EvalReport, EvalResult, StartWorld};
+pub use eval::{
+    eval, parse_range, parse_rect, EvalConfig, EvalConfigBuilder, EvalReport, EvalResult,
+    StartWorld, MAX_MODULES,
+};
 pub use grid::{Grid, ModuleId};
 pub use picture::{gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;

@@ -9,6 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod eval;
+mod sim;
+
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
 #[derive(Parser)]
@@ -19,11 +22,31 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// Run one episode of a controller.
+    Sim(sim::Args),
+    /// Run a controller on a matrix of rectangles (and world files).
+    Eval(eval::Args),
+}
 
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
-    match command {}
+    match command {
+        Command::Sim(args) => sim::run(args),
+        Command::Eval(args) => eval::run(args),
+    }
+}
+
+/// Reads a start world file. Worlds are written in the demonstration
+/// language's picture notation, which `lrc::demo::load_world` reads; until
+/// that part is merged, a world file is refused with a clear message.
+fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
+    let _source = lrc::io::read_source(path)?;
+    Err(lrc::Diagnostic::file(
+        path.display().to_string(),
+        "world files are read by lrc::demo::load_world (the demonstration language), which this build does not have yet",
+    )
+    .into())
 }
 
 fn main() -> ExitCode {

@@ -1,0 +1,77 @@
+//! `lrc sim`: one episode of a controller on a rectangle or a world file.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use lrc::sim::{self, Scheduler, SimConfig};
+
+/// Run one episode and report its outcome, moves, rounds and blocked
+/// decisions (exit 0 on success, 1 on any other outcome).
+#[derive(clap::Args)]
+pub struct Args {
+    /// The controller: a trained model (.json), a rule table (.lr) or
+    /// builtin:NAME (stay, east, roll, caterpillar).
+    pub controller: String,
+    /// A ROWSxCOLS rectangle on a floor, its south-west corner at (0, 0).
+    #[arg(long, value_parser = sim::parse_rect, required_unless_present = "world", conflicts_with = "world")]
+    pub rect: Option<(u32, u32)>,
+    /// A start world in the demonstration language's picture notation.
+    #[arg(long)]
+    pub world: Option<PathBuf>,
+    /// The turn order: sequential or random.
+    #[arg(long, default_value = "sequential")]
+    pub scheduler: Scheduler,
+    /// The random scheduler's seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The move budget [default: max(1000, 100 × modules)].
+    #[arg(long)]
+    pub max_moves: Option<u64>,
+    /// Write the trace (JSON Lines, MODEL.md's format) here.
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
+    /// Write the gait (snapshots side by side) as SVG here.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print the report as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    let controller = lrc::controllers::load(&args.controller)?;
+    let start = match (&args.world, args.rect) {
+        (Some(path), _) => crate::world_file(path)?,
+        (None, Some((rows, cols))) => sim::StartWorld::rectangle(rows, cols),
+        (None, None) => return Err(lrc::Error::usage("give --rect ROWSxCOLS or --world FILE")),
+    };
+    let mut b = SimConfig::builder()
+        .scheduler(args.scheduler)
+        .seed(args.seed)
+        .record_trace(args.trace.is_some() || args.svg.is_some());
+    if let Some(m) = args.max_moves {
+        b = b.max_moves(m);
+    }
+    let cfg = b.build()?;
+    let report = sim::run_episode(&start.world, &controller, &cfg);
+    if let Some(trace) = &report.trace {
+        if let Some(path) = &args.trace {
+            lrc::io::write_atomic(path, trace.to_jsonl().as_bytes())?;
+        }
+        if let Some(path) = &args.svg {
+            let svg = sim::gait_svg(trace, &sim::GaitPicture::default());
+            lrc::io::write_atomic(path, svg.as_bytes())?;
+        }
+    }
+    let result = sim::EvalResult::new(&start, &cfg, &report);
+    if args.json {
+        println!("{}", result.to_json());
+    } else {
+        print!("{}", result.to_text());
+    }
+    Ok(if report.outcome.is_success() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
