@@ -8,12 +8,13 @@ use lrc::sim::{self, Scheduler, SimConfig};
 /// Run one episode and report its outcome, moves, rounds and blocked
 /// decisions (exit 0 on success, 1 on any other outcome).
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("start").required(true).args(["rect", "world"])))]
 pub struct Args {
     /// The controller: a trained model (.json), a rule table (.lr) or
     /// builtin:NAME (stay, east, roll, caterpillar).
     pub controller: String,
     /// A ROWSxCOLS rectangle on a floor, its south-west corner at (0, 0).
-    #[arg(long, value_parser = sim::parse_rect, required_unless_present = "world", conflicts_with = "world")]
+    #[arg(long, value_parser = sim::parse_rect)]
     pub rect: Option<(u32, u32)>,
     /// A start world in the demonstration language's picture notation.
     #[arg(long)]

@@ -1,0 +1,215 @@
+//! `lrc sim` and `lrc eval` through the binary: outputs, exit codes, files
+//! written, and bad input.
+
+mod plain;
+
+use std::process::Command;
+
+/// Runs `lrc` with `args` in `dir`; returns (exit code, stdout, stderr).
+fn lrc_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args(args)
+        .current_dir(dir)
+        .env("LRC_NO_PROGRESS", "1")
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn lrc(args: &[&str]) -> (i32, String, String) {
+    lrc_in(std::path::Path::new("."), args)
+}
+
+/// A bad command line: exit 2 and the message, pinned.
+fn refused(name: &str, args: &[&str]) {
+    let (code, stdout, stderr) = lrc(args);
+    assert_eq!(code, 2, "{args:?}: {stderr}");
+    assert!(stdout.is_empty());
+    insta::assert_snapshot!(name, stderr);
+}
+
+#[test]
+fn a_successful_episode_exits_0() {
+    let (code, stdout, _) = lrc(&["sim", "builtin:roll", "--rect", "1x2"]);
+    assert_eq!(code, 0);
+    insta::assert_snapshot!(stdout);
+    let (code, stdout, _) = lrc(&["sim", "builtin:roll", "--rect", "1x2", "--json"]);
+    assert_eq!(code, 0);
+    insta::assert_snapshot!(stdout);
+}
+
+#[test]
+fn a_failed_episode_exits_1() {
+    let (code, stdout, _) = lrc(&["sim", "builtin:east", "--rect", "3x3"]);
+    assert_eq!(code, 1);
+    assert!(stdout.contains("outcome: stuck\n"), "{stdout}");
+    assert!(stdout.contains("blocked: 9\n"), "{stdout}");
+    let (code, stdout, _) = lrc(&[
+        "sim",
+        "builtin:caterpillar",
+        "--rect",
+        "4x4",
+        "--scheduler",
+        "random",
+        "--seed",
+        "5",
+        "--max-moves",
+        "10",
+    ]);
+    assert_eq!(code, 1);
+    insta::assert_snapshot!(stdout);
+}
+
+#[test]
+fn the_trace_replays_under_the_plain_reference_and_the_gait_is_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, stdout, stderr) = lrc_in(
+        dir.path(),
+        &[
+            "sim",
+            "builtin:caterpillar",
+            "--rect",
+            "5x6",
+            "--trace",
+            "gait.jsonl",
+            "--svg",
+            "gait.svg",
+        ],
+    );
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let trace = std::fs::read_to_string(dir.path().join("gait.jsonl")).unwrap();
+    assert_eq!(plain::replay(&trace), Ok("success".to_string()));
+    assert!(trace.lines().count() > 10);
+    let svg = std::fs::read_to_string(dir.path().join("gait.svg")).unwrap();
+    assert!(svg.starts_with("<svg"), "{svg}");
+    assert_eq!(svg.matches("move ").count(), 6, "six snapshots");
+    // The same run again writes the same bytes.
+    lrc_in(
+        dir.path(),
+        &[
+            "sim",
+            "builtin:caterpillar",
+            "--rect",
+            "5x6",
+            "--trace",
+            "again.jsonl",
+        ],
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("again.jsonl")).unwrap(),
+        trace
+    );
+}
+
+#[test]
+fn the_gait_picture_of_a_small_episode_is_pinned() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _, _) = lrc_in(
+        dir.path(),
+        &["sim", "builtin:roll", "--rect", "1x2", "--svg", "g.svg"],
+    );
+    assert_eq!(code, 0);
+    insta::assert_snapshot!(std::fs::read_to_string(dir.path().join("g.svg")).unwrap());
+}
+
+#[test]
+fn eval_prints_the_matrix_and_totals() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "eval",
+        "builtin:caterpillar",
+        "--rows",
+        "2..4",
+        "--cols",
+        "5..7",
+        "--scheduler",
+        "sequential,random",
+        "--seeds",
+        "2",
+        "--svg",
+        "matrix.svg",
+    ];
+    let (code, stdout, stderr) = lrc_in(dir.path(), &args);
+    assert_eq!(code, 1, "some fail: {stderr}");
+    insta::assert_snapshot!(stdout);
+    let svg = std::fs::read_to_string(dir.path().join("matrix.svg")).unwrap();
+    assert!(
+        svg.contains(">sequential<") && svg.contains(">random<"),
+        "{svg}"
+    );
+    let (_, json, _) = lrc_in(dir.path(), &[&args[..10], &["--json"]].concat());
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["total"], 9 * 3);
+    let first = &v["results"][0];
+    let keys: Vec<_> = first.as_object().unwrap().keys().cloned().collect();
+    for k in [
+        "rows",
+        "cols",
+        "world",
+        "scheduler",
+        "seed",
+        "outcome",
+        "moves",
+        "rounds",
+        "blocked",
+        "com_dx",
+    ] {
+        assert!(keys.iter().any(|x| x == k), "{k} missing from {first}");
+    }
+    // All successes: exit 0.
+    let (code, stdout, _) = lrc(&["eval", "builtin:roll", "--rows", "1", "--cols", "2"]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(stdout.ends_with("success: 1/1\n"), "{stdout}");
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_2() {
+    refused("rect_zero", &["sim", "builtin:roll", "--rect", "0x3"]);
+    refused("rect_malformed", &["sim", "builtin:roll", "--rect", "8by8"]);
+    refused("no_world", &["sim", "builtin:roll"]);
+    refused(
+        "missing_controller",
+        &["sim", "missing.json", "--rect", "2x2"],
+    );
+    refused("unknown_extension", &["sim", "gait.txt", "--rect", "2x2"]);
+    refused("unknown_builtin", &["sim", "builtin:fly", "--rect", "2x2"]);
+    refused(
+        "bad_scheduler",
+        &[
+            "sim",
+            "builtin:roll",
+            "--rect",
+            "2x2",
+            "--scheduler",
+            "fifo",
+        ],
+    );
+    refused(
+        "zero_budget",
+        &["sim", "builtin:roll", "--rect", "2x2", "--max-moves", "0"],
+    );
+    refused("bad_range", &["eval", "builtin:roll", "--rows", "8..2"]);
+    refused("zero_seeds", &["eval", "builtin:roll", "--seeds", "0"]);
+    refused(
+        "missing_worlds",
+        &["eval", "builtin:roll", "--worlds", "no/such/dir"],
+    );
+}
+
+#[test]
+fn an_unwritable_output_is_refused() {
+    let (code, _, stderr) = lrc(&[
+        "sim",
+        "builtin:roll",
+        "--rect",
+        "1x2",
+        "--trace",
+        "no/such/dir/t.jsonl",
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("does not exist"), "{stderr}");
+}
