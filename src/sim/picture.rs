@@ -67,7 +67,7 @@ pub fn gait_svg(trace: &Trace, settings: &GaitPicture) -> String {
     let mut svg = Svg::new(panel_w * snaps.len() as f64, height);
     let title = match trace.end {
         Some((outcome, moves, rounds, com_dx)) => format!(
-            "{}: {moves} moves, {rounds} rounds, centre of mass +{com_dx:.2}",
+            "{}: {moves} moves, {rounds} rounds, centre of mass +{com_dx:.2} (orange: moved since the previous snapshot)",
             outcome.name()
         ),
         None => "episode".to_string(),
@@ -161,7 +161,7 @@ pub fn matrix_svg(report: &EvalReport) -> String {
         let rows: BTreeSet<u32> = worlds.iter().filter_map(|(r, _)| r.rows).collect();
         let cols: BTreeSet<u32> = worlds.iter().filter_map(|(r, _)| r.cols).collect();
         let named = worlds.iter().filter(|(r, _)| r.rows.is_none()).count();
-        let w = 40.0 + cols.len().max(3) as f64 * cell + 20.0;
+        let w = 40.0 + cols.len().max(6) as f64 * cell + 20.0;
         let h = 60.0 + rows.len() as f64 * cell + named as f64 * 16.0 + 10.0;
         max_h = max_h.max(h);
         panels.push((*scheduler, worlds, rows, cols, w));
@@ -177,7 +177,21 @@ pub fn matrix_svg(report: &EvalReport) -> String {
     );
     let mut ox = 0.0;
     for (scheduler, worlds, rows, cols, w) in &panels {
-        svg.text(ox + 40.0, 34.0, 12.0, "start", scheduler.name());
+        let runs: usize = worlds.iter().map(|(_, o)| o.len()).sum();
+        let ok: usize = worlds
+            .iter()
+            .map(|(_, o)| o.iter().filter(|x| x.is_success()).count())
+            .sum();
+        svg.text(
+            ox + 40.0,
+            34.0,
+            12.0,
+            "start",
+            &format!(
+                "{}: {ok}/{runs} succeed (rows down, columns across)",
+                scheduler.name()
+            ),
+        );
         let y0 = 60.0;
         for (j, c) in cols.iter().enumerate() {
             svg.text(
