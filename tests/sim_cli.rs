@@ -138,7 +138,7 @@ fn eval_prints_the_matrix_and_totals() {
     insta::assert_snapshot!(stdout);
     let svg = std::fs::read_to_string(dir.path().join("matrix.svg")).unwrap();
     assert!(
-        svg.contains(">sequential<") && svg.contains(">random<"),
+        svg.contains(">sequential: 1/9 succeed") && svg.contains(">random: 0/18 succeed"),
         "{svg}"
     );
     let (_, json, _) = lrc_in(dir.path(), &[&args[..10], &["--json"]].concat());
