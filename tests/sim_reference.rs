@@ -25,9 +25,9 @@ fn splitmix(state: &mut u64) -> u64 {
 /// few obstacles, a floor or not.
 fn random_world(seed: u64) -> Plain {
     let mut s = seed;
-    let floor = splitmix(&mut s) % 4 != 0;
+    let floor = !splitmix(&mut s).is_multiple_of(4);
     let target = 1 + (splitmix(&mut s) % 9) as usize;
-    let scatter = splitmix(&mut s) % 8 == 0;
+    let scatter = splitmix(&mut s).is_multiple_of(8);
     let mut modules = BTreeSet::from([(0, 0)]);
     let in_box = |p: (i32, i32)| (0..5).contains(&p.0) && (0..4).contains(&p.1);
     let mut tries = 0;
@@ -73,9 +73,9 @@ fn table(salt: u64) -> impl Fn(u64) -> usize + Sync + Copy {
         let h = splitmix(&mut s);
         match salt % 3 {
             0 => (h % 9) as usize,
-            1 if h % 4 == 0 => 0,
+            1 if h.is_multiple_of(4) => 0,
             1 => EASTWARD[((h >> 8) % 8) as usize],
-            _ if h % 8 == 0 => ((h >> 8) % 9) as usize,
+            _ if h.is_multiple_of(8) => ((h >> 8) % 9) as usize,
             _ => ROLL.with(|r| {
                 r.decide(lrc::runtime::WindowKey::from_bits(key).unwrap())
                     .index() as usize

@@ -261,6 +261,10 @@ pub(crate) fn cell_text(outcomes: &[Outcome]) -> String {
     }
 }
 
+/// One world's first result (for its name and size) and its outcomes over
+/// the seeds of one scheduler.
+pub(crate) type WorldOutcomes<'a> = (&'a EvalResult, Vec<Outcome>);
+
 impl EvalReport {
     /// `{"results":[…],"success":N,"total":M}` on one line.
     pub fn to_json(&self) -> String {
@@ -268,8 +272,8 @@ impl EvalReport {
     }
 
     /// The outcomes grouped by scheduler, then by world name, in job order.
-    pub(crate) fn by_scheduler(&self) -> Vec<(Scheduler, Vec<(&EvalResult, Vec<Outcome>)>)> {
-        let mut out: Vec<(Scheduler, Vec<(&EvalResult, Vec<Outcome>)>)> = Vec::new();
+    pub(crate) fn by_scheduler(&self) -> Vec<(Scheduler, Vec<WorldOutcomes<'_>>)> {
+        let mut out: Vec<(Scheduler, Vec<WorldOutcomes<'_>>)> = Vec::new();
         for r in &self.results {
             let i = match out.iter().position(|(s, _)| *s == r.scheduler) {
                 Some(i) => i,

@@ -59,10 +59,10 @@ impl Plain {
     /// The 50-bit key: cell k = 5c + r, c west to east, r north to south.
     pub fn key(&self, p: P) -> u64 {
         let mut bits = 0u64;
-        for c in 0..5 {
-            for r in 0..5 {
+        for c in 0..5i32 {
+            for r in 0..5i32 {
                 let k = 5 * c + r;
-                let q = (p.0 + c as i32 - 2, p.1 + 2 - r as i32);
+                let q = (p.0 + c - 2, p.1 + 2 - r);
                 let v = if k == 12 {
                     1
                 } else {
