@@ -37,13 +37,29 @@ impl StartWorld {
         }
     }
 
-    /// A named world (from a file).
-    pub fn named(name: impl Into<String>, world: World) -> StartWorld {
-        StartWorld {
-            name: name.into(),
+    /// A named world (from a file). Refuses a world whose bounding box
+    /// holds more than [`MAX_BOX_CELLS`] cells: the simulator lays its grid
+    /// over that box.
+    pub fn named(name: impl Into<String>, world: World) -> crate::Result<StartWorld> {
+        let name = name.into();
+        if let Some((lo, hi)) = world.bounds() {
+            let cells = (hi.x as i64 - lo.x as i64 + 1) * (hi.y as i64 - lo.y as i64 + 1);
+            if cells > MAX_BOX_CELLS {
+                return Err(crate::Diagnostic::file(
+                    &name,
+                    format!(
+                        "the world spans {}..{} × {}..{}: more than {MAX_BOX_CELLS} cells",
+                        lo.x, hi.x, lo.y, hi.y
+                    ),
+                )
+                .into());
+            }
+        }
+        Ok(StartWorld {
+            name,
             rect: None,
             world,
-        }
+        })
     }
 }
 
@@ -342,6 +358,9 @@ impl EvalReport {
     }
 }
 
+/// The largest bounding box (in cells) of a start world from a file.
+pub const MAX_BOX_CELLS: i64 = 20_000_000;
+
 /// The largest robot a `--rect` may ask for (a million modules).
 pub const MAX_MODULES: u64 = 1_000_000;
 
@@ -378,6 +397,7 @@ pub fn parse_range(s: &str) -> Result<(u32, u32), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lattice::Pos;
     use crate::runtime::{FnController, Label};
 
     #[test]
@@ -391,6 +411,9 @@ mod tests {
         assert_eq!(parse_range("4"), Ok((4, 4)));
         assert!(parse_range("8..2").is_err());
         assert!(parse_range("a..b").is_err());
+        let far = World::new(true, [Pos::new(0, 0), Pos::new(1_000_000, 100)], []).unwrap();
+        let err = StartWorld::named("far.world", far).unwrap_err().to_string();
+        assert!(err.contains("far.world: error: the world spans"), "{err}");
     }
 
     #[test]

@@ -176,38 +176,30 @@ impl Grid {
         }
     }
 
-    /// Grows the box so that `p` lies inside it with a margin. Obstacles
-    /// are all inside the old box, so they are copied from it.
+    /// Re-lays the box around the robot so that `p` lies well inside it:
+    /// the new box is the bounding box of the modules, the obstacles and
+    /// `p`, with a margin of half the robot's size (at least `MARGIN`).
+    /// Fitting the box to the robot, rather than only growing it, keeps
+    /// memory proportional to the robot when a small robot walks far; the
+    /// margin keeps re-layouts rare (amortised O(1) per move).
     fn grow_to(&mut self, p: Pos) {
-        let grow = MARGIN.max(self.w.max(self.h) / 2);
-        let (x1, y1) = (self.x0 + self.w - 1, self.y0 + self.h - 1);
-        let lo = Pos::new(
-            if p.x < self.x0 + 2 {
-                self.x0.min(p.x) - grow
-            } else {
-                self.x0
-            },
-            if p.y < self.y0 + 2 {
-                self.y0.min(p.y) - grow
-            } else {
-                self.y0
-            },
-        );
-        let hi = Pos::new(
-            if p.x > x1 - 2 { x1.max(p.x) + grow } else { x1 },
-            if p.y > y1 - 2 { y1.max(p.y) + grow } else { y1 },
-        );
         let mut obstacles = Vec::new();
         for y in self.y0..self.y0 + self.h {
             for x in self.x0..self.x0 + self.w {
                 let q = Pos::new(x, y);
                 let below_floor = self.floor && y < 0;
-                if !below_floor && self.cells[self.index(q).expect("inside")] == Cell::Obstacle {
+                if !below_floor && self.cell(q) == Cell::Obstacle {
                     obstacles.push(q);
                 }
             }
         }
-        self.allocate(lo, hi, &obstacles);
+        let (mut lo, mut hi) = (p, p);
+        for q in self.pos.iter().chain(&obstacles) {
+            lo = Pos::new(lo.x.min(q.x), lo.y.min(q.y));
+            hi = Pos::new(hi.x.max(q.x), hi.y.max(q.y));
+        }
+        let grow = MARGIN.max((hi.x - lo.x).max(hi.y - lo.y) / 2);
+        self.allocate(lo.offset(-grow, -grow), hi.offset(grow, grow), &obstacles);
     }
 
     fn index(&self, p: Pos) -> Option<usize> {
@@ -500,6 +492,15 @@ mod tests {
         assert_keys_match(&grid);
         assert_eq!(grid.sum_x(), 4, "0 + 1 + 0 + 3");
         assert_eq!(grid.to_world().obstacles().len(), 1);
+        // A small robot walking far east: the box follows it instead of
+        // growing without bound.
+        let mut grid = Grid::new(&World::rectangle(1, 2));
+        for x in 2..400 {
+            let back = grid.module_at(Pos::new(x - 2, 0)).unwrap();
+            grid.relocate(back, Pos::new(x, 0));
+        }
+        assert_keys_match(&grid);
+        assert!(grid.w < 60, "the box is {} wide", grid.w);
     }
 
     #[test]
