@@ -21,7 +21,10 @@
 //!
 //! Beside the pipeline: [`runtime`] (keys, labels, the `Controller` trait,
 //! rule execution; its own dependency-free crate), [`lattice`] (the model of
-//! `MODEL.md`), `sim` (episodes and traces), [`diag`] (diagnostics as data),
+//! `MODEL.md`), [`sim`] (episodes, schedulers, traces, evaluation over a
+//! matrix of start worlds; [`sim::run_episode`], [`sim::eval`]),
+//! [`controllers`] (controllers named on the command line), [`diag`]
+//! (diagnostics as data),
 //! [`io`] (all file access), [`svg`] and [`progress`] (what a person looks
 //! at).
 
