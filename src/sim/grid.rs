@@ -544,4 +544,59 @@ mod tests {
             world.connected_without(Some(Pos::new(0, 0)))
         );
     }
+
+    /// A hollow square of side `side`, less the modules in `gaps`.
+    fn hollow(side: i32, gaps: &[Pos]) -> World {
+        let modules = (0..side)
+            .flat_map(|x| (0..side).map(move |y| Pos::new(x, y)))
+            .filter(|p| p.x == 0 || p.y == 0 || p.x == side - 1 || p.y == side - 1)
+            .filter(|p| !gaps.contains(p));
+        World::new(true, modules, []).unwrap()
+    }
+
+    #[test]
+    fn big_loops_fall_back_to_the_global_search() {
+        // Removing a side module of a 12 × 12 ring: neither the 8-cell ring
+        // nor the 9 × 9 box joins its two neighbours, but the loop does.
+        for world in [hollow(12, &[]), hollow(12, &[Pos::new(5, 0)])] {
+            let mut grid = Grid::new(&world);
+            for &p in world.modules() {
+                assert_eq!(
+                    grid.connected_without(p),
+                    world.connected_without(Some(p)),
+                    "without {p}"
+                );
+            }
+        }
+        let mut grid = Grid::new(&hollow(12, &[]));
+        assert!(grid.connected_without(Pos::new(6, 11)));
+        let mut cut = Grid::new(&hollow(12, &[Pos::new(5, 0)]));
+        assert!(!cut.connected_without(Pos::new(6, 11)));
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn connectivity_agrees_on_random_polyominoes(
+            steps in proptest::collection::vec((0usize..1000, 0u8..4), 1..120),
+        ) {
+            // Grow a polyomino by random edge steps inside a 16 × 16 box.
+            let mut cells = vec![Pos::new(0, 0)];
+            for (pick, d) in steps {
+                let base = cells[pick % cells.len()];
+                let next = base.edge_neighbours()[d as usize];
+                if (0..16).contains(&next.x) && (0..16).contains(&next.y) && !cells.contains(&next) {
+                    cells.push(next);
+                }
+            }
+            let world = World::new(true, cells.iter().copied(), []).unwrap();
+            let mut grid = Grid::new(&world);
+            for &p in world.modules() {
+                proptest::prop_assert_eq!(
+                    grid.connected_without(p),
+                    world.connected_without(Some(p)),
+                    "without {}", p
+                );
+            }
+        }
+    }
 }
