@@ -265,6 +265,31 @@ mod tests {
     }
 
     #[test]
+    fn a_random_episode_is_pinned_by_its_seed() {
+        // The portable permutation in action: this trace must not change
+        // from one platform or version to the next.
+        let world = World::rectangle(2, 3);
+        let cfg = SimConfig::builder()
+            .scheduler(Scheduler::Random)
+            .seed(2)
+            .max_moves(12)
+            .record_trace(true)
+            .build()
+            .unwrap();
+        let busy = FnController(|k: WindowKey| {
+            let h = k.bits().wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 60;
+            Label::from_index((h % 9) as u8).unwrap()
+        });
+        let r = run_episode(&world, &busy, &cfg);
+        assert_eq!(
+            run_episode(&world, &busy, &cfg),
+            r,
+            "same seed, same episode"
+        );
+        insta::assert_snapshot!(r.trace.unwrap().to_jsonl());
+    }
+
+    #[test]
     fn the_default_budget_scales_with_the_robot() {
         let cfg = SimConfig::default();
         assert_eq!(cfg.move_budget(4), 1000);
