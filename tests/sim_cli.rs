@@ -86,7 +86,7 @@ fn the_trace_replays_under_the_plain_reference_and_the_gait_is_drawn() {
     assert!(trace.lines().count() > 10);
     let svg = std::fs::read_to_string(dir.path().join("gait.svg")).unwrap();
     assert!(svg.starts_with("<svg"), "{svg}");
-    assert_eq!(svg.matches("move ").count(), 6, "six snapshots");
+    assert_eq!(svg.matches(">move ").count(), 6, "six snapshots");
     // The same run again writes the same bytes.
     lrc_in(
         dir.path(),
@@ -193,6 +193,10 @@ fn bad_input_is_refused_with_exit_2() {
         &["sim", "builtin:roll", "--rect", "2x2", "--max-moves", "0"],
     );
     refused("bad_range", &["eval", "builtin:roll", "--rows", "8..2"]);
+    refused(
+        "one_frame",
+        &["sim", "builtin:roll", "--rect", "2x2", "--frames", "1"],
+    );
     refused("zero_seeds", &["eval", "builtin:roll", "--seeds", "0"]);
     refused(
         "missing_worlds",

@@ -34,6 +34,10 @@ pub struct Args {
     /// Write the gait (snapshots side by side) as SVG here.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Snapshots in the gait picture, the start and the end included
+    /// (every K = ⌈moves / (frames − 1)⌉ moves).
+    #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u32).range(2..=100))]
+    pub frames: u32,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -60,7 +64,10 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             lrc::io::write_atomic(path, trace.to_jsonl().as_bytes())?;
         }
         if let Some(path) = &args.svg {
-            let svg = sim::gait_svg(trace, &sim::GaitPicture::default());
+            let picture = sim::GaitPicture {
+                frames: args.frames as usize,
+            };
+            let svg = sim::gait_svg(trace, &picture);
             lrc::io::write_atomic(path, svg.as_bytes())?;
         }
     }
