@@ -397,7 +397,7 @@ impl Grid {
         }
         let from = self.pos(m);
         // Modules around `from` no longer see a robot there.
-        self.touch_around(from, m, false);
+        let _ = self.touch_around(from, m, false);
         let fi = self.index(from).expect("a module's cell is inside the box");
         self.cells[fi] = Cell::Empty;
         self.ids[fi] = NONE;
@@ -406,13 +406,13 @@ impl Grid {
         self.ids[ti] = m;
         self.pos[m as usize] = to;
         self.sum_x += (to.x - from.x) as i64;
-        // Modules around `to` now see one.
-        self.touch_around(to, m, true);
-        self.keys[m as usize] = self.compute_key(to).bits();
+        // Modules around `to` now see one, and the mover sees them.
+        self.keys[m as usize] = self.touch_around(to, m, true);
     }
 
-    /// Whether `p` is at least two cells inside the box, so searches and
-    /// key updates around it stay mostly in the dense part.
+    /// Whether `p` is at least two cells inside the box, so that its whole
+    /// window lies in the box. Every module's cell is: the box starts with
+    /// a margin of `MARGIN` and is re-laid whenever a target is not.
     fn well_inside(&self, p: Pos) -> bool {
         p.x >= self.x0 + 2
             && p.y >= self.y0 + 2
@@ -421,31 +421,62 @@ impl Grid {
     }
 
     /// Sets (`robot`) or clears the robot bit for cell `c` in the key of
-    /// every module other than `mover` within distance 2 of `c`.
-    fn touch_around(&mut self, c: Pos, mover: ModuleId, robot: bool) {
-        for dy in -2..=2 {
-            for dx in -2..=2 {
-                if dx == 0 && dy == 0 {
-                    continue;
-                }
-                let Some(j) = self.module_at(c.offset(dx, dy)) else {
-                    continue;
-                };
-                if j == mover {
-                    continue;
-                }
-                // Seen from the module at c + (dx, dy), c is at (-dx, -dy).
-                let k = WindowKey::offset_index(-dx, -dy).expect("within the window");
-                let bit = 1u64 << (2 * k);
-                let key = &mut self.keys[j as usize];
-                if robot {
-                    *key |= bit;
-                } else {
-                    *key &= !bit;
-                }
+    /// every module other than `mover` within distance 2 of `c`, and
+    /// returns the key a module at `c` would have (the cells around `c` as
+    /// they are now). `c` is well inside the box, so its whole window is.
+    fn touch_around(&mut self, c: Pos, mover: ModuleId, robot: bool) -> u64 {
+        let base = self
+            .index(c)
+            .expect("a module's cell is well inside the box") as isize;
+        let w = self.w as isize;
+        let mut own = 1u64 << (2 * crate::runtime::CENTRE);
+        for &(dx, dy, seen_at, seen_from) in &WINDOW {
+            let i = (base + dy as isize * w + dx as isize) as usize;
+            own |= match self.cells[i] {
+                Cell::Empty => 0,
+                Cell::Module => 1,
+                Cell::Obstacle => 2,
+            } << (2 * seen_at);
+            let j = self.ids[i];
+            if j == NONE || j == mover {
+                continue;
+            }
+            // Seen from the module at c + (dx, dy), c is at (-dx, -dy).
+            let bit = 1u64 << (2 * seen_from);
+            let key = &mut self.keys[j as usize];
+            if robot {
+                *key |= bit;
+            } else {
+                *key &= !bit;
             }
         }
+        own
     }
+}
+
+/// The 24 cells of a window around its centre: `(dx, dy, k, k')`, where k
+/// is the cell's index seen from the centre and k' the centre's index seen
+/// from the cell.
+const WINDOW: [(i32, i32, usize, usize); 24] = window_table();
+
+const fn window_table() -> [(i32, i32, usize, usize); 24] {
+    let mut out = [(0, 0, 0, 0); 24];
+    let mut n = 0;
+    let mut dy = -2;
+    while dy <= 2 {
+        let mut dx = -2;
+        while dx <= 2 {
+            if dx != 0 || dy != 0 {
+                let at = WindowKey::cell_index((dx + 2) as usize, (2 - dy) as usize);
+                let from = WindowKey::cell_index((2 - dx) as usize, (2 + dy) as usize);
+                out[n] = (dx, dy, at, from);
+                n += 1;
+            }
+            dx += 1;
+        }
+        dy += 1;
+    }
+    out
 }
 
 #[cfg(test)]
