@@ -101,6 +101,8 @@ pub struct Grid {
     pos: Vec<Pos>,
     keys: Vec<u64>,
     sum_x: i64,
+    /// Moves made so far.
+    moves: u64,
     /// Whether the robot is one 4-connected group (true after any executed
     /// move if it was at the start); when false, connectivity is always
     /// decided by a global search.
@@ -126,6 +128,7 @@ impl Grid {
             pos: world.modules().iter().copied().collect(),
             keys: Vec::new(),
             sum_x: world.modules().iter().map(|p| p.x as i64).sum(),
+            moves: 0,
             connected: true,
             stamp: Vec::new(),
             epoch: 0,
@@ -253,6 +256,11 @@ impl Grid {
     /// number of modules, kept exact).
     pub fn sum_x(&self) -> i64 {
         self.sum_x
+    }
+
+    /// The moves made on this grid so far.
+    pub fn moves(&self) -> u64 {
+        self.moves
     }
 
     /// The current state as a plain [`World`].
@@ -406,6 +414,7 @@ impl Grid {
         self.ids[ti] = m;
         self.pos[m as usize] = to;
         self.sum_x += (to.x - from.x) as i64;
+        self.moves += 1;
         // Modules around `to` now see one, and the mover sees them.
         self.keys[m as usize] = self.touch_around(to, m, true);
     }

@@ -58,7 +58,16 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         b = b.max_moves(m);
     }
     let cfg = b.build()?;
-    let report = sim::run_episode(&start.world, &controller, &cfg);
+    // A bar over the move budget, updated every few thousand decisions.
+    let bar = lrc::progress::bar(cfg.move_budget(start.world.modules().len()), "moves");
+    let mut decisions = 0u64;
+    let report = sim::run_episode_observed(&start.world, &controller, &cfg, |grid, _, _, _| {
+        decisions += 1;
+        if decisions.is_multiple_of(4096) {
+            bar.set_position(grid.moves());
+        }
+    });
+    bar.finish_and_clear();
     if let Some(trace) = &report.trace {
         if let Some(path) = &args.trace {
             lrc::io::write_atomic(path, trace.to_jsonl().as_bytes())?;
