@@ -205,6 +205,65 @@ fn bad_input_is_refused_with_exit_2() {
 }
 
 #[test]
+fn world_files_are_start_worlds() {
+    let (code, stdout, stderr) =
+        lrc(&["sim", "builtin:roll", "--world", "tests/worlds/pair.world"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.starts_with("world: tests/worlds/pair.world\n"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("outcome: success\n"), "{stdout}");
+    let (code, stdout, _) = lrc(&[
+        "eval",
+        "builtin:roll",
+        "--rows",
+        "1",
+        "--cols",
+        "2",
+        "--worlds",
+        "tests/worlds",
+    ]);
+    assert_eq!(code, 1, "the staircase does not roll");
+    insta::assert_snapshot!(stdout);
+    refused(
+        "world_unknown_symbol",
+        &[
+            "sim",
+            "builtin:roll",
+            "--world",
+            "tests/bad_worlds/unknown-symbol.world",
+        ],
+    );
+    refused(
+        "world_disconnected",
+        &[
+            "sim",
+            "builtin:roll",
+            "--world",
+            "tests/bad_worlds/disconnected.world",
+        ],
+    );
+    refused(
+        "world_missing",
+        &["sim", "builtin:roll", "--world", "no-such.world"],
+    );
+    refused(
+        "worlds_with_a_bad_one",
+        &[
+            "eval",
+            "builtin:roll",
+            "--rows",
+            "1",
+            "--cols",
+            "2",
+            "--worlds",
+            "tests/bad_worlds",
+        ],
+    );
+}
+
+#[test]
 fn an_unwritable_output_is_refused() {
     let (code, _, stderr) = lrc(&[
         "sim",

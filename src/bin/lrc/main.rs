@@ -9,7 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod demos;
 mod eval;
+mod samples;
 mod sim;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
@@ -23,6 +25,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Work with demonstration files.
+    Demos(demos::Args),
+    /// Write the training set of demonstrations (LIBSVM or JSON).
+    Samples(samples::Args),
     /// Run one episode of a controller.
     Sim(sim::Args),
     /// Run a controller on a matrix of rectangles (and world files).
@@ -32,21 +38,19 @@ enum Command {
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
     match command {
+        Command::Demos(args) => demos::run(args),
+        Command::Samples(args) => samples::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Eval(args) => eval::run(args),
     }
 }
 
-/// Reads a start world file. Worlds are written in the demonstration
-/// language's picture notation, which `lrc::demo::load_world` reads; until
-/// that part is merged, a world file is refused with a clear message.
+/// Reads a start world file: the demonstration language's picture
+/// notation (or a demonstration file, whose first start world is used).
 fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
-    let _source = lrc::io::read_source(path)?;
-    Err(lrc::Diagnostic::file(
-        path.display().to_string(),
-        "world files are read by lrc::demo::load_world (the demonstration language), which this build does not have yet",
-    )
-    .into())
+    let source = lrc::io::read_source(path)?;
+    let world = lrc::demo::load_world(&source)?;
+    lrc::sim::StartWorld::named(path.display().to_string(), world)
 }
 
 fn main() -> ExitCode {
