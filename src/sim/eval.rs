@@ -313,7 +313,12 @@ impl EvalReport {
     pub fn table(&self) -> String {
         let mut out = String::new();
         for (scheduler, worlds) in self.by_scheduler() {
-            let _ = writeln!(out, "{scheduler}:");
+            let runs: usize = worlds.iter().map(|(_, o)| o.len()).sum();
+            let ok: usize = worlds
+                .iter()
+                .map(|(_, o)| o.iter().filter(|x| x.is_success()).count())
+                .sum();
+            let _ = writeln!(out, "{scheduler}: {ok}/{runs} succeed");
             let mut grid: BTreeMap<(u32, u32), String> = BTreeMap::new();
             for (r, outcomes) in &worlds {
                 if let (Some(rows), Some(cols)) = (r.rows, r.cols) {
