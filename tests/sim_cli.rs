@@ -199,6 +199,17 @@ fn bad_input_is_refused_with_exit_2() {
     );
     refused("zero_seeds", &["eval", "builtin:roll", "--seeds", "0"]);
     refused(
+        "too_many_rectangles",
+        &[
+            "eval",
+            "builtin:roll",
+            "--rows",
+            "1..1000",
+            "--cols",
+            "1..1000",
+        ],
+    );
+    refused(
         "missing_worlds",
         &["eval", "builtin:roll", "--worlds", "no/such/dir"],
     );

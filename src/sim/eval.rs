@@ -112,7 +112,8 @@ impl EvalConfigBuilder {
         self
     }
 
-    /// How many seeds (0..N) the random scheduler runs. Default: 1.
+    /// How many seeds (0..N, at most [`MAX_SEEDS`]) the random scheduler
+    /// runs. Default: 1.
     pub fn seeds(mut self, seeds: u64) -> Self {
         self.0.seeds = seeds;
         self
@@ -130,8 +131,10 @@ impl EvalConfigBuilder {
         if self.0.schedulers.is_empty() {
             return Err(crate::Error::usage("give at least one scheduler"));
         }
-        if self.0.seeds == 0 {
-            return Err(crate::Error::usage("--seeds must be at least 1"));
+        if self.0.seeds == 0 || self.0.seeds > MAX_SEEDS {
+            return Err(crate::Error::usage(format!(
+                "--seeds must be between 1 and {MAX_SEEDS}"
+            )));
         }
         if self.0.max_moves == Some(0) {
             return Err(crate::Error::usage("the move budget must be at least 1"));
@@ -362,6 +365,9 @@ impl EvalReport {
         out
     }
 }
+
+/// The most seeds an evaluation runs per world.
+pub const MAX_SEEDS: u64 = 100_000;
 
 /// The largest bounding box (in cells) of a start world from a file.
 pub const MAX_BOX_CELLS: i64 = 20_000_000;

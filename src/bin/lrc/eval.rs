@@ -41,6 +41,23 @@ pub struct Args {
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let controller = lrc::controllers::load(&args.controller)?;
+    let total: u64 = (args.rows.0..=args.rows.1)
+        .map(|r| {
+            (args.cols.0..=args.cols.1)
+                .map(|c| r as u64 * c as u64)
+                .sum::<u64>()
+        })
+        .sum();
+    if total > sim::MAX_MODULES * 10 {
+        return Err(lrc::Error::usage(format!(
+            "the rectangles of --rows {}..{} --cols {}..{} hold {total} modules in all; at most {}",
+            args.rows.0,
+            args.rows.1,
+            args.cols.0,
+            args.cols.1,
+            sim::MAX_MODULES * 10
+        )));
+    }
     let mut worlds: Vec<StartWorld> = Vec::new();
     for rows in args.rows.0..=args.rows.1 {
         for cols in args.cols.0..=args.cols.1 {
