@@ -114,6 +114,26 @@ fn the_gait_picture_of_a_small_episode_is_pinned() {
     );
     assert_eq!(code, 0);
     insta::assert_snapshot!(std::fs::read_to_string(dir.path().join("g.svg")).unwrap());
+    let (code, _, _) = lrc_in(
+        dir.path(),
+        &[
+            "sim",
+            "builtin:roll",
+            "--rect",
+            "1x2",
+            "--svg",
+            "a.svg",
+            "--animate",
+        ],
+    );
+    assert_eq!(code, 0);
+    let animation = std::fs::read_to_string(dir.path().join("a.svg")).unwrap();
+    assert_eq!(
+        animation.matches("<animate ").count(),
+        4,
+        "x and y of two modules"
+    );
+    insta::assert_snapshot!("animation", animation);
 }
 
 #[test]

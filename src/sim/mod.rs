@@ -28,7 +28,7 @@ pub use eval::{
     StartWorld, MAX_MODULES,
 };
 pub use grid::{Grid, ModuleId};
-pub use picture::{gait_svg, matrix_svg, GaitPicture};
+pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;
 pub use trace::{Trace, TraceMove};
 

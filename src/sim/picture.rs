@@ -114,6 +114,110 @@ pub fn gait_svg(trace: &Trace, settings: &GaitPicture) -> String {
     svg.finish()
 }
 
+/// The gait of `trace` as an animation (SVG/SMIL, plays in browsers): one
+/// square per module, jumping cell to cell at one move per `1 / moves_per_second`
+/// seconds (the whole at least five seconds), over and over; the start is
+/// drawn faintly behind.
+pub fn gait_animation_svg(trace: &Trace, moves_per_second: f64) -> String {
+    use std::collections::BTreeMap;
+    let executed: Vec<_> = trace.executed().copied().collect();
+    // Follow each module by identity: the module at `from` is the mover.
+    let mut at: BTreeMap<Pos, usize> = BTreeMap::new();
+    let mut paths: Vec<Vec<(usize, Pos)>> = Vec::new();
+    for (i, &p) in trace.modules.iter().enumerate() {
+        at.insert(p, i);
+        paths.push(vec![(0, p)]);
+    }
+    let (mut lo, mut hi) = bounds(trace.modules.iter().chain(&trace.obstacles));
+    for (k, m) in executed.iter().enumerate() {
+        let Some(id) = at.remove(&m.from) else {
+            continue;
+        };
+        at.insert(m.to, id);
+        paths[id].push((k + 1, m.to));
+        lo = Pos::new(lo.x.min(m.to.x), lo.y.min(m.to.y));
+        hi = Pos::new(hi.x.max(m.to.x), hi.y.max(m.to.y));
+    }
+    if trace.floor {
+        lo.y = lo.y.max(0);
+    }
+    let bw = (hi.x - lo.x + 1) as f64;
+    let bh = (hi.y - lo.y + 1) as f64;
+    let cell = (1200.0 / (bw + 2.0)).clamp(4.0, 24.0);
+    let top = 24.0;
+    let mut svg = Svg::new((bw + 2.0) * cell, top + (bh + 1.0) * cell + 8.0);
+    let title = match trace.end {
+        Some((outcome, moves, rounds, com_dx)) => format!(
+            "{}: {moves} moves, {rounds} rounds, centre of mass +{com_dx:.2} (animated)",
+            outcome.name()
+        ),
+        None => "episode (animated)".to_string(),
+    };
+    svg.text(4.0, 14.0, 12.0, "start", &title);
+    let to_xy = |p: Pos| {
+        (
+            cell + (p.x - lo.x) as f64 * cell,
+            top + (hi.y - p.y) as f64 * cell,
+        )
+    };
+    for &p in &trace.obstacles {
+        if p.y >= lo.y {
+            let (x, y) = to_xy(p);
+            svg.rect(x, y, cell, cell, OBSTACLE, "");
+        }
+    }
+    for &p in &trace.modules {
+        let (x, y) = to_xy(p);
+        svg.rect(x, y, cell, cell, "#dde6f2", "");
+    }
+    let floor_y = top + bh * cell;
+    if trace.floor {
+        svg.line(cell * 0.5, floor_y, cell * (bw + 1.5), floor_y, "#333", 1.5);
+    }
+    let total = executed.len().max(1) as f64;
+    // At least five seconds, so that short episodes can be followed.
+    let dur = (total / moves_per_second.max(0.01)).max(5.0);
+    let mut body = String::new();
+    for path in &paths {
+        let (x0, y0) = to_xy(path[0].1);
+        body.push_str(&format!(
+            "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{MODULE}\" stroke=\"white\" stroke-width=\"0.5\">",
+            fmt2(x0), fmt2(y0), fmt2(cell), fmt2(cell)
+        ));
+        if path.len() > 1 {
+            let times: Vec<String> = path.iter().map(|&(k, _)| fmt4(k as f64 / total)).collect();
+            let xs: Vec<String> = path.iter().map(|&(_, p)| fmt2(to_xy(p).0)).collect();
+            let ys: Vec<String> = path.iter().map(|&(_, p)| fmt2(to_xy(p).1)).collect();
+            for (attr, values) in [("x", xs), ("y", ys)] {
+                body.push_str(&format!(
+                    "<animate attributeName=\"{attr}\" calcMode=\"discrete\" dur=\"{}s\" repeatCount=\"indefinite\" keyTimes=\"{}\" values=\"{}\"/>",
+                    fmt2(dur),
+                    times.join(";"),
+                    values.join(";")
+                ));
+            }
+        }
+        body.push_str("</rect>\n");
+    }
+    svg.raw(&body);
+    svg.finish()
+}
+
+fn fmt2(v: f64) -> String {
+    let s = format!("{v:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+fn fmt4(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let t = s.trim_end_matches('0').trim_end_matches('.');
+    if t.is_empty() {
+        "0".into()
+    } else {
+        t.to_string()
+    }
+}
+
 fn bounds<'a>(cells: impl Iterator<Item = &'a Pos>) -> (Pos, Pos) {
     let mut lo = Pos::new(i32::MAX, i32::MAX);
     let mut hi = Pos::new(i32::MIN, i32::MIN);

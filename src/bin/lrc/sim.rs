@@ -38,6 +38,10 @@ pub struct Args {
     /// (every K = ⌈moves / (frames − 1)⌉ moves).
     #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u32).range(2..=100))]
     pub frames: u32,
+    /// Make the --svg picture an animation (one square per module, 20 moves
+    /// a second) instead of snapshots side by side.
+    #[arg(long, requires = "svg")]
+    pub animate: bool,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -76,7 +80,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             let picture = sim::GaitPicture {
                 frames: args.frames as usize,
             };
-            let svg = sim::gait_svg(trace, &picture);
+            let svg = if args.animate {
+                sim::gait_animation_svg(trace, 20.0)
+            } else {
+                sim::gait_svg(trace, &picture)
+            };
             lrc::io::write_atomic(path, svg.as_bytes())?;
         }
     }
