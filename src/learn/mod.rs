@@ -1,0 +1,122 @@
+//! Learning a controller from labelled windows: an RBF SVM (one-versus-one,
+//! duals solved by clarabel) or kernel RLS (one-versus-all, faer), with
+//! parameters chosen by leave-one-out cross-validation over a grid.
+//!
+//! Learning functions take the training set as `&[(WindowKey, Label)]`;
+//! the features are the 50 key bits, so the kernel is exact and cheap
+//! ([`kernel`]). A key design decision is that a trained [`Model`] is itself
+//! a [`Controller`]: the simulator, the distiller and `lrc predict` use it
+//! directly, and deciding allocates nothing. The model file ([`model`]) is a
+//! versioned serde JSON format, the one stable interface of this module.
+//!
+//! **Architecture Invariant:** nothing here touches files; callers pass
+//! text in and take text out.
+
+pub mod kernel;
+pub mod loocv;
+pub mod model;
+pub mod rls;
+pub mod svm;
+pub mod svs;
+
+pub use loocv::{
+    loocv_grid, rls_loocv_errors, rls_loocv_errors_by_refit, svm_loocv_errors,
+    svm_loocv_errors_by_refit, train, Grid, GridPoint, GridReport, GridSettings,
+    GridSettingsBuilder, Spacing,
+};
+pub use model::{load_model, Provenance, FORMAT_VERSION};
+pub use rls::{fit_rls, RlsModel, RlsParams, RlsParamsBuilder};
+pub use svm::{fit_svm, SupportVector, SvmModel, SvmPair, SvmParams, SvmParamsBuilder};
+
+use crate::diag::{Error, Result};
+use crate::runtime::{Controller, Label, WindowKey};
+
+/// Which classifier.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ModelKind {
+    Svm,
+    Rls,
+}
+
+impl ModelKind {
+    /// `svm` or `rls`, as in model files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Svm => "svm",
+            ModelKind::Rls => "rls",
+        }
+    }
+}
+
+/// A trained classifier and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub classifier: Classifier,
+    pub provenance: Provenance,
+}
+
+/// The fitted classifier of a [`Model`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Classifier {
+    Svm(SvmModel),
+    Rls(RlsModel),
+}
+
+impl Model {
+    /// A model with the provenance of this lrc and no recorded inputs.
+    pub fn new(classifier: Classifier) -> Model {
+        Model {
+            classifier,
+            provenance: Provenance::default(),
+        }
+    }
+
+    pub fn kind(&self) -> ModelKind {
+        match self.classifier {
+            Classifier::Svm(_) => ModelKind::Svm,
+            Classifier::Rls(_) => ModelKind::Rls,
+        }
+    }
+
+    /// The classes the model can answer, ascending.
+    pub fn classes(&self) -> &[Label] {
+        match &self.classifier {
+            Classifier::Svm(m) => m.classes(),
+            Classifier::Rls(m) => m.classes(),
+        }
+    }
+
+    /// The same model with its provenance replaced.
+    pub fn with_provenance(mut self, provenance: Provenance) -> Model {
+        self.provenance = provenance;
+        self
+    }
+
+    /// The model file text (see [`model`]).
+    pub fn to_json(&self) -> String {
+        model::to_json(self)
+    }
+}
+
+impl Controller for Model {
+    #[inline]
+    fn decide(&self, key: WindowKey) -> Label {
+        match &self.classifier {
+            Classifier::Svm(m) => m.decide(key),
+            Classifier::Rls(m) => m.decide(key),
+        }
+    }
+}
+
+/// Fits the model of one grid point (SVM when it has C, RLS when λ).
+pub fn fit_model(data: &[(WindowKey, Label)], point: &GridPoint) -> Result<Model> {
+    if let Some(p) = point.svm_params() {
+        return Ok(Model::new(Classifier::Svm(fit_svm(data, &p)?)));
+    }
+    if let Some(p) = point.rls_params() {
+        return Ok(Model::new(Classifier::Rls(fit_rls(data, &p)?)));
+    }
+    Err(Error::usage(
+        "a grid point needs C or lambda, and a positive gamma",
+    ))
+}
