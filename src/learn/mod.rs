@@ -12,6 +12,7 @@
 //! **Architecture Invariant:** nothing here touches files; callers pass
 //! text in and take text out.
 
+pub mod heatmap;
 pub mod kernel;
 pub mod loocv;
 pub mod model;
@@ -19,14 +20,16 @@ pub mod rls;
 pub mod svm;
 pub mod svs;
 
+pub use heatmap::heatmap_svg;
 pub use loocv::{
     loocv_grid, rls_loocv_errors, rls_loocv_errors_by_refit, svm_loocv_errors,
     svm_loocv_errors_by_refit, train, Grid, GridPoint, GridReport, GridSettings,
     GridSettingsBuilder, Spacing,
 };
-pub use model::{load_model, Provenance, FORMAT_VERSION};
+pub use model::{load_model, InputHash, Provenance, FORMAT_VERSION};
 pub use rls::{fit_rls, RlsModel, RlsParams, RlsParamsBuilder};
 pub use svm::{fit_svm, SupportVector, SvmModel, SvmPair, SvmParams, SvmParamsBuilder};
+pub use svs::{superpose, svs_svg, ClassCells};
 
 use crate::diag::{Error, Result};
 use crate::runtime::{Controller, Label, WindowKey};
@@ -90,6 +93,36 @@ impl Model {
     pub fn with_provenance(mut self, provenance: Provenance) -> Model {
         self.provenance = provenance;
         self
+    }
+
+    /// A few lines for people: the kind, the parameters, and the support
+    /// vectors per class (SVM) or the stored points (RLS).
+    pub fn summary(&self) -> String {
+        match &self.classifier {
+            Classifier::Svm(m) => {
+                let per_class: Vec<String> = svs::superpose(m)
+                    .iter()
+                    .map(|c| format!("{} {}", c.label, c.support_vectors))
+                    .collect();
+                format!(
+                    "svm, C = {}, gamma = {}: {} support vectors ({})\n",
+                    m.params().c(),
+                    m.params().gamma(),
+                    m.support_vectors().len(),
+                    per_class.join(", ")
+                )
+            }
+            Classifier::Rls(m) => {
+                let classes: Vec<&str> = m.classes().iter().map(|l| l.name()).collect();
+                format!(
+                    "rls, lambda = {}, gamma = {}: {} distinct windows, classes {}\n",
+                    m.params().lambda(),
+                    m.params().gamma(),
+                    m.points().len(),
+                    classes.join(", ")
+                )
+            }
+        }
     }
 
     /// The model file text (see [`model`]).

@@ -87,8 +87,8 @@ impl SvmParamsBuilder {
     }
 }
 
-/// `Err` unless `v` is positive and finite.
-pub(crate) fn positive(name: &str, v: f64) -> Result<()> {
+/// `Err` (a usage error naming `name`) unless `v` is positive and finite.
+pub fn positive(name: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {

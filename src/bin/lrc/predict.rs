@@ -1,0 +1,29 @@
+//! `lrc predict <model> <samples.libsvm>`: the label a controller file
+//! decides for each window of a LIBSVM file, one per line, in file order.
+//!
+//! The labels in the LIBSVM file are ignored: only the windows are read.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use lrc::runtime::Controller;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A model file written by `lrc train`.
+    model: PathBuf,
+    /// Windows in LIBSVM form (`lrc samples --format libsvm`).
+    samples: PathBuf,
+}
+
+pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    let model = lrc::learn::load_model(&lrc::io::read_source(&args.model)?)?;
+    let samples = super::learn_input::read_libsvm(&args.samples)?;
+    let mut out = String::new();
+    for (_, key) in samples {
+        out.push_str(model.decide(key).name());
+        out.push('\n');
+    }
+    print!("{out}");
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,118 @@
+//! `lrc train <inputs…> --model svm|rls [--c X --gamma Y --lambda Z]
+//! [--c-grid LO..HI:N --gamma-grid LO..HI:N --lambda-grid LO..HI:N]
+//! [--heatmap loocv.svg] [--json] -o model.json`: choose parameters by
+//! LOOCV over a grid, fit the chosen point, write the model file.
+//!
+//! A fixed parameter (`--c 1000`) is a grid of one value, so the LOOCV
+//! table is printed whatever is given.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Kind {
+    Svm,
+    Rls,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// `.demo` files or folders holding them; `.libsvm` files are read as
+    /// training sets (as `lrc samples --format libsvm` writes them).
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// The classifier.
+    #[arg(long, value_enum)]
+    model: Kind,
+    /// A fixed C (SVM), instead of --c-grid.
+    #[arg(long, conflicts_with = "c_grid")]
+    c: Option<f64>,
+    /// A fixed gamma, instead of --gamma-grid.
+    #[arg(long, conflicts_with = "gamma_grid")]
+    gamma: Option<f64>,
+    /// A fixed lambda (RLS), instead of --lambda-grid.
+    #[arg(long, conflicts_with = "lambda_grid")]
+    lambda: Option<f64>,
+    /// The C grid, geometric [default: 1000..60000:10].
+    #[arg(long, value_name = "LO..HI:N")]
+    c_grid: Option<String>,
+    /// The gamma grid, linear [default: 0.01..0.2:10].
+    #[arg(long, value_name = "LO..HI:N")]
+    gamma_grid: Option<String>,
+    /// The lambda grid, geometric [default: 1e-5..0.1:10].
+    #[arg(long, value_name = "LO..HI:N")]
+    lambda_grid: Option<String>,
+    /// Draw the LOOCV heatmap here (SVG).
+    #[arg(long)]
+    heatmap: Option<PathBuf>,
+    /// Print the grid as JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// The model file to write.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+fn grid(
+    fixed: Option<f64>,
+    text: &Option<String>,
+    spacing: Spacing,
+    flag: &str,
+) -> lrc::Result<Option<Grid>> {
+    match (fixed, text) {
+        (Some(v), _) => {
+            lrc::learn::svm::positive(&flag[2..], v)?;
+            Grid::single(v, spacing).map(Some)
+        }
+        (None, Some(t)) => Grid::parse(t, spacing, &format!("{flag}-grid")).map(Some),
+        (None, None) => Ok(None),
+    }
+}
+
+pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    let kind = match args.model {
+        Kind::Svm => ModelKind::Svm,
+        Kind::Rls => ModelKind::Rls,
+    };
+    let misplaced = match kind {
+        ModelKind::Svm if args.lambda.is_some() || args.lambda_grid.is_some() => {
+            Some("--lambda and --lambda-grid are for --model rls")
+        }
+        ModelKind::Rls if args.c.is_some() || args.c_grid.is_some() => {
+            Some("--c and --c-grid are for --model svm")
+        }
+        _ => None,
+    };
+    if let Some(m) = misplaced {
+        return Err(lrc::Error::usage(m));
+    }
+    let mut settings = GridSettings::builder(kind);
+    if let Some(g) = grid(args.c, &args.c_grid, Spacing::Geometric, "--c")? {
+        settings = settings.c(g);
+    }
+    if let Some(g) = grid(args.gamma, &args.gamma_grid, Spacing::Linear, "--gamma")? {
+        settings = settings.gamma(g);
+    }
+    if let Some(g) = grid(args.lambda, &args.lambda_grid, Spacing::Geometric, "--lambda")? {
+        settings = settings.lambda(g);
+    }
+    let settings = settings.build();
+    let (data, provenance) = super::learn_input::training_data(&args.inputs)?;
+    let (report, model) = lrc::learn::train(&data, &settings)?;
+    let model = model.with_provenance(provenance);
+    if let Some(path) = &args.heatmap {
+        lrc::io::write_atomic(path, lrc::learn::heatmap_svg(&report).as_bytes())?;
+    }
+    lrc::io::write_atomic(&args.output, model.to_json().as_bytes())?;
+    if args.json {
+        print!("{}", report.to_json());
+    } else {
+        print!("{}", report.table());
+        print!("{}", model.summary());
+        println!("wrote {}", args.output.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
