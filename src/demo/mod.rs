@@ -325,13 +325,15 @@ fn checkpoint(
     let mut wrong_name = None;
     for (&c, &p) in &drawn.names {
         match names.get(&c) {
-            None => return Err(Box::new(Diagnostic::at(
-                source,
-                drawn.name_offsets[&c],
-                format!(
+            None => {
+                return Err(Box::new(Diagnostic::at(
+                    source,
+                    drawn.name_offsets[&c],
+                    format!(
                     "unknown module `{c}` in the checkpoint: the start picture does not name it"
                 ),
-            ))),
+                )))
+            }
             Some(&q) if q != p => {
                 wrong_name.get_or_insert((c, p, q));
             }

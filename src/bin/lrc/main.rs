@@ -10,7 +10,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod demos;
+mod learn_input;
+mod predict;
 mod samples;
+mod svs;
+mod train;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -27,6 +31,12 @@ enum Command {
     Demos(demos::Args),
     /// Write the training set of demonstrations (LIBSVM or JSON).
     Samples(samples::Args),
+    /// Train an SVM or RLS classifier, parameters chosen by LOOCV.
+    Train(train::Args),
+    /// The label a model decides for each window of a LIBSVM file.
+    Predict(predict::Args),
+    /// The support vectors of an SVM model per class (and their picture).
+    Svs(svs::Args),
 }
 
 /// Runs one subcommand.
@@ -34,6 +44,9 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
     match command {
         Command::Demos(args) => demos::run(args),
         Command::Samples(args) => samples::run(args),
+        Command::Train(args) => train::run(args),
+        Command::Predict(args) => predict::run(args),
+        Command::Svs(args) => svs::run(args),
     }
 }
 

@@ -27,7 +27,10 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     };
     print!("{}", model.summary());
     for class in lrc::learn::superpose(svm) {
-        println!("{:>4}: {} support vectors", class.label, class.support_vectors);
+        println!(
+            "{:>4}: {} support vectors",
+            class.label, class.support_vectors
+        );
     }
     if let Some(path) = &args.svg {
         lrc::io::write_atomic(path, lrc::learn::svs_svg(svm).as_bytes())?;

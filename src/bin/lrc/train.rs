@@ -95,7 +95,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = grid(args.gamma, &args.gamma_grid, Spacing::Linear, "--gamma")? {
         settings = settings.gamma(g);
     }
-    if let Some(g) = grid(args.lambda, &args.lambda_grid, Spacing::Geometric, "--lambda")? {
+    if let Some(g) = grid(
+        args.lambda,
+        &args.lambda_grid,
+        Spacing::Geometric,
+        "--lambda",
+    )? {
         settings = settings.lambda(g);
     }
     let settings = settings.build();
@@ -115,4 +120,3 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
-
