@@ -63,7 +63,11 @@ fn grid(
 ) -> lrc::Result<Option<Grid>> {
     match (fixed, text) {
         (Some(v), _) => {
-            lrc::learn::svm::positive(&flag[2..], v)?;
+            let name = match flag {
+                "--c" => "C",
+                other => &other[2..],
+            };
+            lrc::learn::svm::positive(name, v)?;
             Grid::single(v, spacing).map(Some)
         }
         (None, Some(t)) => Grid::parse(t, spacing, &format!("{flag}-grid")).map(Some),

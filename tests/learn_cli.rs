@@ -1,0 +1,200 @@
+//! `lrc train`, `lrc predict` and `lrc svs` run as a user runs them, and
+//! their refusals of bad input (exit 2, a clear message).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn lrc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args(args)
+        .current_dir(ROOT)
+        .env("LRC_NO_PROGRESS", "1")
+        .output()
+        .unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn path(dir: &tempfile::TempDir, name: &str) -> String {
+    dir.path().join(name).display().to_string()
+}
+
+#[test]
+fn rls_trains_predicts_and_draws_its_heatmap() {
+    let dir = tempfile::tempdir().unwrap();
+    let (model, heat) = (path(&dir, "rls.json"), path(&dir, "loocv.svg"));
+    let o = lrc(&[
+        "train",
+        "demos/",
+        "--model",
+        "rls",
+        "--gamma-grid",
+        "0.01..0.2:4",
+        "--lambda-grid",
+        "1e-5..1e-1:5",
+        "--heatmap",
+        &heat,
+        "-o",
+        &model,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.starts_with("LOOCV errors of 166 samples, rls"), "{out}");
+    assert!(out.contains("chosen: lambda = "), "{out}");
+    let svg = std::fs::read_to_string(&heat).unwrap();
+    assert!(svg.contains("stroke=\"red\"") && svg.contains(">lambda<"));
+    let text = std::fs::read_to_string(&model).unwrap();
+    assert!(text.contains("\"kind\": \"rls\"") && text.contains("east-small.demo"));
+    let p = lrc(&["predict", &model, "tests/fixtures/learn/train.libsvm"]);
+    assert_eq!(p.status.code(), Some(0), "{}", stderr(&p));
+    let labels: Vec<String> = stdout(&p).lines().map(str::to_string).collect();
+    assert_eq!(labels.len(), 166);
+    // The LIBSVM file's own labels, by name: the model fits most of them.
+    let truth: Vec<String> =
+        std::fs::read_to_string(Path::new(ROOT).join("tests/fixtures/learn/train.libsvm"))
+            .unwrap()
+            .lines()
+            .map(|l| {
+                let n: u8 = l.split(' ').next().unwrap().parse().unwrap();
+                lrc::runtime::Label::from_index(n)
+                    .unwrap()
+                    .name()
+                    .to_string()
+            })
+            .collect();
+    let right = labels.iter().zip(&truth).filter(|(a, b)| a == b).count();
+    assert!(right > 150, "{right} of 166");
+    // An RLS model has no support vectors to draw.
+    let s = lrc(&["svs", &model]);
+    assert_eq!(s.status.code(), Some(2));
+    assert!(stderr(&s).contains("an rls model has no support vectors"));
+}
+
+#[test]
+fn svm_trains_at_a_fixed_point_and_shows_its_support_vectors() {
+    let dir = tempfile::tempdir().unwrap();
+    let (model, sv) = (path(&dir, "svm.json"), path(&dir, "sv.svg"));
+    let o = lrc(&[
+        "train",
+        "demos/east-small.demo",
+        "--model",
+        "svm",
+        "--c",
+        "1000",
+        "--gamma",
+        "0.05",
+        "--json",
+        "-o",
+        &model,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(json["model"], "svm");
+    assert_eq!(json["grid"].as_array().unwrap().len(), 1);
+    assert_eq!(json["chosen"]["c"], 1000.0);
+    assert!(json["chosen"]["lambda"].is_null());
+    let s = lrc(&["svs", &model, "--svg", &sv]);
+    assert_eq!(s.status.code(), Some(0), "{}", stderr(&s));
+    assert!(stdout(&s).contains("STAY: "), "{}", stdout(&s));
+    assert!(std::fs::read_to_string(&sv)
+        .unwrap()
+        .contains("Superposed support vectors"));
+}
+
+/// Runs lrc expecting exit 2 and a message containing `want`.
+fn refused(args: &[&str], want: &str) {
+    let o = lrc(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    assert!(
+        stderr(&o).contains(want),
+        "{args:?}: want {want:?} in\n{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn bad_parameters_and_grids_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = path(&dir, "m.json");
+    let train = |extra: &[&str]| {
+        let mut a = vec!["train", "tests/fixtures/learn/train.libsvm", "-o", &out];
+        a.extend_from_slice(extra);
+        a.into_iter().map(str::to_string).collect::<Vec<_>>()
+    };
+    let run = |extra: &[&str], want: &str| {
+        let a = train(extra);
+        refused(&a.iter().map(String::as_str).collect::<Vec<_>>(), want);
+    };
+    run(
+        &["--model", "svm", "--c", "0"],
+        "C must be a positive number, not 0",
+    );
+    run(
+        &["--model", "svm", "--gamma=-1"],
+        "gamma must be a positive number, not -1",
+    );
+    run(
+        &["--model", "rls", "--lambda", "0"],
+        "lambda must be a positive number, not 0",
+    );
+    run(
+        &["--model", "svm", "--c-grid", "1000..60000"],
+        "--c-grid: `1000..60000` is not a grid LO..HI:N (no `:N`)",
+    );
+    run(
+        &["--model", "svm", "--gamma-grid", "0.2..0.1:3"],
+        "--gamma-grid: a grid needs 0 < LO <= HI",
+    );
+    run(
+        &["--model", "rls", "--lambda-grid", "1e-5..1:0"],
+        "--lambda-grid: a grid needs 1 to 1000 points",
+    );
+    run(
+        &["--model", "svm", "--lambda", "1"],
+        "--lambda and --lambda-grid are for --model rls",
+    );
+    assert!(!Path::new(&out).exists());
+}
+
+#[test]
+fn bad_training_sets_and_model_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = path(&dir, "m.json");
+    let one = path(&dir, "one.libsvm");
+    std::fs::write(&one, "3 25:1\n3 25:1 27:1\n").unwrap();
+    refused(
+        &["train", &one, "--model", "svm", "-o", &out],
+        "a single class (E)",
+    );
+    let empty = path(&dir, "empty.libsvm");
+    std::fs::write(&empty, "# nothing\n").unwrap();
+    refused(
+        &["train", &empty, "--model", "rls", "-o", &out],
+        "the training set has no samples",
+    );
+    let samples = "tests/fixtures/learn/train.libsvm";
+    let damaged = path(&dir, "damaged.json");
+    std::fs::write(
+        &damaged,
+        "{\"lrc_model\": 1, \"kind\": \"svm\",\n  \"params\": [",
+    )
+    .unwrap();
+    refused(&["predict", &damaged, samples], "damaged.json:2:");
+    let other = path(&dir, "v2.json");
+    std::fs::write(&other, "{\"lrc_model\": 2}").unwrap();
+    refused(
+        &["predict", &other, samples],
+        "model file format version 2, but this lrc reads version 1",
+    );
+    let not_model = path(&dir, "x.json");
+    std::fs::write(&not_model, "{\"modules\": []}").unwrap();
+    refused(&["svs", &not_model], "not an lrc model file");
+}
