@@ -340,12 +340,12 @@ mod tests {
         let alpha = params.lambda * data.len() as f64;
         let basis = LooBasis::new(&data, &classes, params.gamma).unwrap();
         let fast = basis.predictions(alpha);
-        for i in 0..data.len() {
+        for (i, &predicted) in fast.iter().enumerate() {
             let mut rest = data.clone();
             let (key, _) = rest.remove(i);
             let refit = fit_with_alpha(&rest, &classes, params, alpha).unwrap();
             let scores = refit.scores(key);
-            assert_eq!(fast[i], argmax(&scores), "sample {i}: {scores:?}");
+            assert_eq!(predicted, argmax(&scores), "sample {i}: {scores:?}");
         }
     }
 

@@ -213,7 +213,7 @@ pub(crate) struct BinarySolution {
     pub negative: Label,
     /// (index into the merged points, αᵢyᵢ) of the support vectors.
     pub coef: Vec<(usize, f64)>,
-    /// α of every point of the problem, by merged index (0 elsewhere).
+    /// b, the multiplier of the equality row.
     pub bias: f64,
 }
 
