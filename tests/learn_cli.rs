@@ -48,6 +48,31 @@ fn rls_trains_predicts_and_draws_its_heatmap() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.starts_with("LOOCV errors of 166 samples, rls"), "{out}");
+    let shown = out.replace(&model, "rls.json");
+    insta::assert_snapshot!("train_rls_small_grid", shown);
+    insta::assert_snapshot!(
+        "heatmap_rls_small_grid",
+        std::fs::read_to_string(&heat).unwrap()
+    );
+    // The same input gives the same bytes.
+    let again = path(&dir, "again.json");
+    let o2 = lrc(&[
+        "train",
+        "demos/",
+        "--model",
+        "rls",
+        "--gamma-grid",
+        "0.01..0.2:4",
+        "--lambda-grid",
+        "1e-5..1e-1:5",
+        "-o",
+        &again,
+    ]);
+    assert_eq!(o2.status.code(), Some(0));
+    assert_eq!(
+        std::fs::read(&model).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
     assert!(out.contains("chosen: lambda = "), "{out}");
     let svg = std::fs::read_to_string(&heat).unwrap();
     assert!(svg.contains("stroke=\"red\"") && svg.contains(">lambda<"));
