@@ -102,13 +102,11 @@ pub fn heatmap_svg(report: &GridReport) -> String {
         let y = top + (rows - 1 - r) as f64 * cell + cell / 2.0 + 3.0;
         svg.text(left - 6.0, y, 9.0, "end", &tick(*v));
     }
-    svg.text(
-        16.0,
-        top + rows as f64 * cell / 2.0,
-        12.0,
-        "middle",
-        row_name,
-    );
+    // The row axis name reads bottom to top, so a long one (lambda) fits.
+    let mid = top + rows as f64 * cell / 2.0;
+    svg.raw(&format!(
+        "<text x=\"0\" y=\"0\" font-size=\"12\" font-family=\"sans-serif\" text-anchor=\"middle\" transform=\"translate(16 {mid}) rotate(-90)\">{row_name}</text>\n"
+    ));
     svg.finish()
 }
 
@@ -141,7 +139,7 @@ mod tests {
         };
         let svg = heatmap_svg(&report);
         assert!(svg.contains("stroke=\"red\""));
-        assert!(svg.contains(">gamma<") && svg.contains(">C<"));
+        assert!(svg.contains(">gamma<") && svg.contains("rotate(-90)\">C<"));
         assert!(svg.contains(">60000<") && svg.contains(">0.01<"));
         assert_eq!(tick(1e-5), "1.0e-5");
     }
