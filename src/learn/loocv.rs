@@ -22,7 +22,7 @@ use rayon::prelude::*;
 use super::kernel::{merge, RbfTable};
 use super::rls::{fit_with_alpha, LooBasis, RlsParams};
 use super::svm::{
-    check_training_set, fit_points, fit_svm, solve_pair, vote, BinarySolution, SvmParams,
+    check_training_set, fit_points, fit_svm, solve_pair_from, vote, BinarySolution, SvmParams,
 };
 use super::{fit_model, Model, ModelKind};
 use crate::diag::{Error, Result};
@@ -431,13 +431,15 @@ pub fn svm_loocv_errors(data: &[(WindowKey, Label)], params: &SvmParams) -> Resu
                 .map(|s| {
                     let involved = s.positive == p.label || s.negative == p.label;
                     if involved && s.is_support(pi) {
-                        solve_pair(
+                        let initial: Vec<usize> = s.coef.iter().map(|&(i, _)| i).collect();
+                        solve_pair_from(
                             &points,
                             &fold_weights,
                             s.positive,
                             s.negative,
                             *params,
                             &table,
+                            &initial,
                         )
                         .map(Cow::Owned)
                     } else {

@@ -244,9 +244,86 @@ pub(crate) fn solve_pair(
     params: SvmParams,
     table: &RbfTable,
 ) -> Result<BinarySolution> {
-    let members: Vec<usize> = (0..points.len())
+    let members = pair_members(points, weights, positive, negative);
+    solve_members(points, weights, &members, positive, negative, params, table)
+}
+
+/// The merged points of a pair's problem: its two classes, weight > 0.
+fn pair_members(points: &[Point], weights: &[u32], positive: Label, negative: Label) -> Vec<usize> {
+    (0..points.len())
         .filter(|&i| weights[i] > 0 && (points[i].label == positive || points[i].label == negative))
-        .collect();
+        .collect()
+}
+
+/// A point outside the working set is left at α = 0 when its margin
+/// yᵢf(xᵢ) is at least 1 − this.
+pub const KKT_TOLERANCE: f64 = 1e-6;
+
+/// Solves the same problem as [`solve_pair`] by a working set: first on
+/// `initial` (for a leave-one-out fold, the full problem's support
+/// vectors), then adding every point whose α = 0 breaks the optimality
+/// condition yᵢf(xᵢ) ≥ 1, until none does. The result is an optimum of the
+/// whole problem (every KKT condition holds), which the dual's uniqueness
+/// on merged points makes the same solution up to solver tolerance.
+pub(crate) fn solve_pair_from(
+    points: &[Point],
+    weights: &[u32],
+    positive: Label,
+    negative: Label,
+    params: SvmParams,
+    table: &RbfTable,
+    initial: &[usize],
+) -> Result<BinarySolution> {
+    let members = pair_members(points, weights, positive, negative);
+    let mut inside = vec![false; points.len()];
+    let mut work: Vec<usize> = Vec::new();
+    for &i in initial {
+        if members.binary_search(&i).is_ok() && !inside[i] {
+            inside[i] = true;
+            work.push(i);
+        }
+    }
+    loop {
+        work.sort_unstable();
+        let has_both = work.iter().any(|&i| points[i].label == positive)
+            && work.iter().any(|&i| points[i].label == negative);
+        if !has_both || work.len() == members.len() {
+            return solve_pair(points, weights, positive, negative, params, table);
+        }
+        let sol = solve_members(points, weights, &work, positive, negative, params, table)?;
+        let violators: Vec<usize> = members
+            .iter()
+            .copied()
+            .filter(|&i| !inside[i])
+            .filter(|&i| {
+                let y = if points[i].label == positive {
+                    1.0
+                } else {
+                    -1.0
+                };
+                y * sol.value(points, table, points[i].key) < 1.0 - KKT_TOLERANCE
+            })
+            .collect();
+        if violators.is_empty() {
+            return Ok(sol);
+        }
+        for i in violators {
+            inside[i] = true;
+            work.push(i);
+        }
+    }
+}
+
+/// Solves the dual over the given merged points (sorted indices).
+fn solve_members(
+    points: &[Point],
+    weights: &[u32],
+    members: &[usize],
+    positive: Label,
+    negative: Label,
+    params: SvmParams,
+    table: &RbfTable,
+) -> Result<BinarySolution> {
     let n = members.len();
     let y: Vec<f64> = members
         .iter()
