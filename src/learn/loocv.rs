@@ -4,9 +4,11 @@
 //! A key design decision is that every shortcut is exact, not approximate:
 //! - SVM: removing a sample that is not a support vector of any binary
 //!   problem of its class leaves every dual's optimum unchanged, so only
-//!   the problems where it is a support vector are re-solved (on exactly the
-//!   data a full refit would see); a sample whose class has one sample only
-//!   is an error without a solve, because the refit cannot know its class.
+//!   the problems where it is a support vector are re-solved, on exactly
+//!   the data a full refit would see, by a working set that starts from the
+//!   full problem's support vectors and grows until every point of the pair
+//!   meets its optimality condition. A sample whose class has one sample
+//!   only is an error without a solve: the refit cannot know its class.
 //!   Repeated (window, label) samples share one computation.
 //! - RLS: the closed form of [`super::rls`], one eigen-decomposition per γ.
 //!

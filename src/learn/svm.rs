@@ -10,6 +10,12 @@
 //! is positive, as LIBSVM does, and the most voted class wins, ties to the
 //! lower label.
 //!
+//! clarabel solves each dual by working sets: first the 40 points nearest
+//! the other class (or, in a leave-one-out fold, the full problem's support
+//! vectors), then every left-out point that breaks its optimality condition
+//! yᵢf(xᵢ) ≥ 1 − [`KKT_TOLERANCE`] is added, until none does. The answer is
+//! an optimum of the whole problem, found from much smaller QPs.
+//!
 //! A key design decision is that a support vector is a point whose α exceeds
 //! [`SV_THRESHOLD`] · C (an interior-point solver never returns an exact
 //! zero), and that the model keeps support vectors alone: the fitted model,
@@ -447,7 +453,43 @@ pub(crate) fn fit_points(
 ) -> Result<Vec<BinarySolution>> {
     class_pairs(classes)
         .into_iter()
-        .map(|(a, b)| solve_pair(points, weights, a, b, params, table))
+        .map(|(a, b)| {
+            let initial = nearest_to_the_other_class(points, weights, a, b);
+            solve_pair_from(points, weights, a, b, params, table, &initial)
+        })
+        .collect()
+}
+
+/// How many points a pair's first working set holds.
+const FIRST_WORKING_SET: usize = 40;
+
+/// The first working set of a pair: its points closest to the other class
+/// (the likely support vectors), ties by index. Only a starting guess:
+/// [`solve_pair_from`] adds whatever the optimum needs.
+fn nearest_to_the_other_class(
+    points: &[Point],
+    weights: &[u32],
+    positive: Label,
+    negative: Label,
+) -> Vec<usize> {
+    let members = pair_members(points, weights, positive, negative);
+    let mut by_distance: Vec<(u32, usize)> = members
+        .iter()
+        .map(|&i| {
+            let d = members
+                .iter()
+                .filter(|&&j| points[j].label != points[i].label)
+                .map(|&j| super::kernel::sq_distance(points[i].key, points[j].key))
+                .min()
+                .unwrap_or(0);
+            (d, i)
+        })
+        .collect();
+    by_distance.sort_unstable();
+    by_distance
+        .into_iter()
+        .take(FIRST_WORKING_SET)
+        .map(|(_, i)| i)
         .collect()
 }
 
