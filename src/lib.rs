@@ -39,6 +39,7 @@ pub mod demo;
 pub mod diag;
 pub mod io;
 pub mod lattice;
+pub mod learn;
 pub mod progress;
 pub mod sim;
 pub mod svg;

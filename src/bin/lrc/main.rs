@@ -11,8 +11,12 @@ use clap::{Parser, Subcommand};
 
 mod demos;
 mod eval;
+mod learn_input;
+mod predict;
 mod samples;
 mod sim;
+mod svs;
+mod train;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -33,6 +37,12 @@ enum Command {
     Sim(sim::Args),
     /// Run a controller on a matrix of rectangles (and world files).
     Eval(eval::Args),
+    /// Train an SVM or RLS classifier, parameters chosen by LOOCV.
+    Train(train::Args),
+    /// The label a model decides for each window of a LIBSVM file.
+    Predict(predict::Args),
+    /// The support vectors of an SVM model per class (and their picture).
+    Svs(svs::Args),
 }
 
 /// Runs one subcommand.
@@ -42,6 +52,9 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Samples(args) => samples::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Train(args) => train::run(args),
+        Command::Predict(args) => predict::run(args),
+        Command::Svs(args) => svs::run(args),
     }
 }
 
