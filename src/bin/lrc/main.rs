@@ -11,7 +11,13 @@ use clap::{Parser, Subcommand};
 
 mod demos;
 mod fmt;
+mod eval;
+mod learn_input;
+mod predict;
 mod samples;
+mod sim;
+mod svs;
+mod train;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -30,6 +36,16 @@ enum Command {
     Samples(samples::Args),
     /// Print a rule file (.lr) in canonical form, or check that it is.
     Fmt(fmt::Args),
+    /// Run one episode of a controller.
+    Sim(sim::Args),
+    /// Run a controller on a matrix of rectangles (and world files).
+    Eval(eval::Args),
+    /// Train an SVM or RLS classifier, parameters chosen by LOOCV.
+    Train(train::Args),
+    /// The label a model decides for each window of a LIBSVM file.
+    Predict(predict::Args),
+    /// The support vectors of an SVM model per class (and their picture).
+    Svs(svs::Args),
 }
 
 /// Runs one subcommand.
@@ -38,7 +54,20 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Demos(args) => demos::run(args),
         Command::Samples(args) => samples::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Sim(args) => sim::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Train(args) => train::run(args),
+        Command::Predict(args) => predict::run(args),
+        Command::Svs(args) => svs::run(args),
     }
+}
+
+/// Reads a start world file: the demonstration language's picture
+/// notation (or a demonstration file, whose first start world is used).
+fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
+    let source = lrc::io::read_source(path)?;
+    let world = lrc::demo::load_world(&source)?;
+    lrc::sim::StartWorld::named(path.display().to_string(), world)
 }
 
 fn main() -> ExitCode {
