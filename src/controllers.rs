@@ -63,11 +63,7 @@ pub fn load(arg: &str) -> Result<BoxedController> {
         let model = crate::learn::load_model(&source)?;
         return Ok(Box::new(Memoized::new(model)));
     }
-    Err(Diagnostic::file(
-        arg,
-        "rule tables (.lr) are read by lrc::rules::parse, which this build does not have yet",
-    )
-    .into())
+    Ok(Box::new(crate::rules::parse(&source)?.controller()))
 }
 
 /// A built-in controller by name.

@@ -273,6 +273,56 @@ impl Report {
     }
 }
 
+/// Where `lrc diff` collects its windows: the episodes of every compared
+/// controller on the rectangles `rows × cols` (inclusive ranges).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DiffConfig {
+    /// Default (CLI): 2..=8.
+    pub rows: (u32, u32),
+    /// Default (CLI): 2..=8.
+    pub cols: (u32, u32),
+    /// Random-scheduler seeds 0..seeds besides the sequential scheduler.
+    /// Default (CLI): 0, sequential only.
+    pub seeds: u64,
+}
+
+/// Every window a module reads in its turn, in the episodes of each
+/// controller on each rectangle of `cfg` (through the simulator's observer).
+pub fn episode_windows(
+    controllers: &[&dyn Controller],
+    cfg: &DiffConfig,
+) -> crate::Result<BTreeSet<WindowKey>> {
+    use crate::sim::{run_episode_observed, Scheduler, SimConfig};
+    let mut sims = vec![SimConfig::builder().build()?];
+    for seed in 0..cfg.seeds {
+        sims.push(
+            SimConfig::builder()
+                .scheduler(Scheduler::Random)
+                .seed(seed)
+                .build()?,
+        );
+    }
+    let rects: Vec<(u32, u32)> = (cfg.rows.0..=cfg.rows.1)
+        .flat_map(|r| (cfg.cols.0..=cfg.cols.1).map(move |c| (r, c)))
+        .collect();
+    let total = (rects.len() * sims.len() * controllers.len()) as u64;
+    let bar = crate::progress::bar(total, "episodes");
+    let mut windows = BTreeSet::new();
+    for &(rows, cols) in &rects {
+        let world = crate::lattice::World::rectangle(rows, cols);
+        for sim in &sims {
+            for c in controllers {
+                run_episode_observed(&world, *c, sim, |_, _, key, _| {
+                    windows.insert(key);
+                });
+                bar.inc(1);
+            }
+        }
+    }
+    bar.finish_and_clear();
+    Ok(windows)
+}
+
 /// Inclusive ranges of rows and of columns.
 pub type RectRange = ((u32, u32), (u32, u32));
 

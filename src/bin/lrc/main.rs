@@ -10,8 +10,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod demos;
-mod fmt;
+mod diff;
 mod eval;
+mod fmt;
 mod learn_input;
 mod predict;
 mod samples;
@@ -36,6 +37,8 @@ enum Command {
     Samples(samples::Args),
     /// Print a rule file (.lr) in canonical form, or check that it is.
     Fmt(fmt::Args),
+    /// How two controllers differ on the windows their episodes reach.
+    Diff(diff::Args),
     /// Run one episode of a controller.
     Sim(sim::Args),
     /// Run a controller on a matrix of rectangles (and world files).
@@ -54,6 +57,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Demos(args) => demos::run(args),
         Command::Samples(args) => samples::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Diff(args) => diff::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Train(args) => train::run(args),

@@ -1,0 +1,114 @@
+//! The hand-written rules in the simulator: `lrc eval` on a CI-sized matrix
+//! (the full 2..16 matrix is a README command) and `lrc diff`.
+
+use std::process::Command;
+
+/// Runs `lrc` in the crate's folder; returns (exit code, stdout, stderr).
+fn lrc(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("LRC_NO_PROGRESS", "1")
+        .output()
+        .expect("lrc runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn eastward_succeeds_on_every_small_rectangle_under_the_sequential_scheduler() {
+    let (code, stdout, stderr) = lrc(&[
+        "eval",
+        "rules/eastward.lr",
+        "--rows",
+        "2..6",
+        "--cols",
+        "2..6",
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    insta::assert_snapshot!("eval_eastward_sequential_2_6", stdout);
+}
+
+#[test]
+fn eastward_under_the_random_scheduler_is_pinned() {
+    // Not every random episode succeeds (README: rates and failing shapes);
+    // the table pins which do, so a change of rate is seen in review.
+    let (code, stdout, stderr) = lrc(&[
+        "eval",
+        "rules/eastward.lr",
+        "--rows",
+        "2..5",
+        "--cols",
+        "2..5",
+        "--scheduler",
+        "random",
+        "--seeds",
+        "3",
+    ]);
+    assert!(code == 0 || code == 1, "{stderr}");
+    insta::assert_snapshot!("eval_eastward_random_2_5", format!("exit {code}\n{stdout}"));
+}
+
+#[test]
+fn diff_of_a_file_with_itself_is_exit_0() {
+    let (code, stdout, stderr) = lrc(&[
+        "diff",
+        "rules/eastward.lr",
+        "rules/eastward.lr",
+        "--rect",
+        "2..4x2..4",
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains(" 0 decided differently"), "{stdout}");
+    assert!(
+        stdout.contains("the same rules in the same order"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn diff_of_two_files_differing_in_one_rule_is_exit_1() {
+    let (code, stdout, stderr) = lrc(&[
+        "diff",
+        "rules/eastward.lr",
+        "tests/rules/eastward_one_rule_changed.lr",
+        "--rect",
+        "2..4x2..4",
+    ]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    insta::assert_snapshot!("diff_one_rule_changed", stdout);
+    let (code, json, _) = lrc(&[
+        "diff",
+        "rules/eastward.lr",
+        "tests/rules/eastward_one_rule_changed.lr",
+        "--rect",
+        "2..3x2..3",
+        "--json",
+    ]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&json).expect("diff --json is JSON");
+    assert_eq!(v["same"], false);
+    assert_eq!(v["structural"]["other_action"][0][0], "travel_top");
+}
+
+#[test]
+fn diff_of_bad_input_is_exit_2() {
+    let (code, _, stderr) = lrc(&[
+        "diff",
+        "rules/eastward.lr",
+        "tests/bad_rules/unknown_symbol.lr",
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("unknown pattern symbol"), "{stderr}");
+    let (code, _, _) = lrc(&[
+        "diff",
+        "rules/eastward.lr",
+        "rules/eastward.lr",
+        "--rect",
+        "2..1x2",
+    ]);
+    assert_eq!(code, 2);
+}
