@@ -32,6 +32,7 @@ pub use lrc_runtime as runtime;
 pub mod diag;
 pub mod io;
 pub mod lattice;
+pub mod minimise;
 pub mod progress;
 pub mod svg;
 

@@ -1,0 +1,162 @@
+//! Cubes over the 48 free bits of a window key: a (mask, value) pair, the
+//! pattern of one rule.
+//!
+//! A key design decision is that a cube is kept in one canonical form: a cell
+//! whose robot bit is required set keeps only that bit (a module is never an
+//! obstacle), likewise for a required obstacle bit, and the centre's bits are
+//! never constrained. Every cube then reads as exactly one symbol per cell of
+//! the shared pattern alphabet (`o . # x + ?`), and two cubes that match the
+//! same windows have the same (mask, value).
+
+use crate::runtime::{CompiledRule, Label, CENTRE, KEY_BITS, SIDE};
+
+/// The key bits a rule may constrain: all but the centre's two.
+pub const FREE_BITS: u64 = ((1u64 << KEY_BITS) - 1) & !(3u64 << (2 * CENTRE));
+
+/// A set of windows given by the bits it fixes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Cube {
+    mask: u64,
+    value: u64,
+}
+
+impl Cube {
+    /// The cube of the windows that agree with `key` on the bits of `mask`,
+    /// in canonical form (see the module documentation).
+    pub fn new(mask: u64, key: u64) -> Cube {
+        let mut mask = mask & FREE_BITS;
+        let value = key & mask;
+        for k in 0..SIDE * SIDE {
+            let robot = 1u64 << (2 * k);
+            let obstacle = robot << 1;
+            if value & robot != 0 {
+                mask &= !obstacle;
+            } else if value & obstacle != 0 {
+                mask &= !robot;
+            }
+        }
+        Cube {
+            mask,
+            value: key & mask,
+        }
+    }
+
+    /// The constrained bits.
+    pub fn mask(self) -> u64 {
+        self.mask
+    }
+
+    /// The values the constrained bits must have.
+    pub fn value(self) -> u64 {
+        self.value
+    }
+
+    /// Whether the window with these key bits lies in the cube.
+    #[inline]
+    pub fn contains(self, key: u64) -> bool {
+        key & self.mask == self.value
+    }
+
+    /// The number of constrained bits (literals).
+    pub fn literals(self) -> u32 {
+        self.mask.count_ones()
+    }
+
+    /// The number of cells with at least one constrained bit.
+    pub fn cells(self) -> u32 {
+        cell_mask(self.mask).count_ones()
+    }
+
+    /// The pattern symbol of cell k: `o` module, `.` empty, `#` obstacle,
+    /// `x` not a module, `+` not an obstacle, `?` any, `@` the centre.
+    pub fn symbol(self, k: usize) -> char {
+        if k == CENTRE {
+            return '@';
+        }
+        let robot = 1u64 << (2 * k);
+        let obstacle = robot << 1;
+        match (
+            self.mask & robot != 0,
+            self.mask & obstacle != 0,
+            self.value & robot != 0,
+            self.value & obstacle != 0,
+        ) {
+            (false, false, _, _) => '?',
+            (true, _, true, _) => 'o',
+            (_, true, _, true) => '#',
+            (true, true, false, false) => '.',
+            (true, false, false, _) => 'x',
+            (false, true, _, false) => '+',
+        }
+    }
+
+    /// The pattern as five rows, north first, in the `.lr` alphabet.
+    pub fn rows(self) -> [String; SIDE] {
+        std::array::from_fn(|r| {
+            (0..SIDE)
+                .map(|c| self.symbol(crate::runtime::WindowKey::cell_index(c, r)))
+                .collect()
+        })
+    }
+
+    /// The rule that does `action` on this cube.
+    pub fn rule(self, action: Label) -> CompiledRule {
+        CompiledRule {
+            mask: self.mask,
+            value: self.value,
+            action,
+        }
+    }
+}
+
+/// One bit per cell (bit k for cell k) with any constrained bit in `mask`.
+pub fn cell_mask(mask: u64) -> u64 {
+    let mut cells = 0u64;
+    for k in 0..SIDE * SIDE {
+        if mask & (3u64 << (2 * k)) != 0 {
+            cells |= 1 << k;
+        }
+    }
+    cells
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::{Cell, WindowKey};
+
+    #[test]
+    fn canonical_form_reads_as_one_symbol_per_cell() {
+        let e = WindowKey::offset_index(1, 0).unwrap();
+        let n = WindowKey::offset_index(0, 1).unwrap();
+        let s = WindowKey::offset_index(0, -1).unwrap();
+        let w = WindowKey::offset_index(-1, 0).unwrap();
+        let key = WindowKey::LONE
+            .with_cell(n, Cell::Module)
+            .with_cell(s, Cell::Obstacle)
+            .bits();
+        // Constrain every bit of the four edge cells, and the centre.
+        let all = [e, n, s, w]
+            .iter()
+            .fold(3u64 << (2 * CENTRE), |m, &k| m | 3 << (2 * k));
+        let cube = Cube::new(all, key);
+        assert_eq!(cube.symbol(n), 'o');
+        assert_eq!(cube.symbol(s), '#');
+        assert_eq!(cube.symbol(e), '.');
+        assert_eq!(cube.symbol(CENTRE), '@');
+        assert_eq!(cube.literals(), 1 + 1 + 2 + 2, "o and # need one bit each");
+        assert_eq!(cube.cells(), 4);
+        assert!(cube.contains(key));
+        assert!(!cube.contains(WindowKey::LONE.bits()));
+        // Only the robot bit of an empty cell: not a module.
+        let x = Cube::new(1 << (2 * e), key);
+        assert_eq!(x.symbol(e), 'x');
+        assert!(x.contains(WindowKey::LONE.with_cell(e, Cell::Obstacle).bits()));
+        let plus = Cube::new(2 << (2 * e), key);
+        assert_eq!(plus.symbol(e), '+');
+        assert_eq!(
+            plus.rows(),
+            [".....", ".....", "..@+.", ".....", "....."].map(|r| r.replace('.', "?"))
+        );
+    }
+}

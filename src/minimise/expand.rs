@@ -1,0 +1,224 @@
+//! Expansion: from one on-set window to prime cubes that avoid the off-set.
+//!
+//! A key design decision is to see a cube around a seed window `m` as the
+//! set of bits it keeps, and the off-set as *difference sets* `d = m ^ q`: the
+//! cube with mask `M` avoids the off window `q` exactly when `M` meets `d`. A
+//! valid cube is then a hitting set of the differences, and a prime one a
+//! minimal hitting set. The differences are reduced once per seed (a bit that
+//! alone separates `m` from some `q` is mandatory, and a difference that
+//! contains another is implied by it), which makes every later validity
+//! check a short scan.
+
+use rand_core::{RngCore, SeedableRng};
+use rand_pcg::Pcg64;
+
+use super::cube::{Cube, FREE_BITS};
+use crate::runtime::{WindowKey, CENTRE, SIDE};
+
+/// The reduced off-set differences around one seed.
+pub(crate) struct Blocking {
+    /// Bits every valid cube around the seed must keep.
+    pub must: u64,
+    /// Differences not already met by `must`, none containing another.
+    pub rest: Vec<u64>,
+}
+
+impl Blocking {
+    /// Reduces the differences of `seed` to every window of `off`.
+    pub fn new(seed: u64, off: &[u64]) -> Blocking {
+        let mut diffs: Vec<u64> = off.iter().map(|&q| (seed ^ q) & FREE_BITS).collect();
+        let must = diffs
+            .iter()
+            .filter(|d| d.count_ones() == 1)
+            .fold(0, |m, d| m | d);
+        diffs.retain(|d| d & must == 0);
+        diffs.sort_unstable_by_key(|d| (d.count_ones(), *d));
+        diffs.dedup();
+        let mut rest: Vec<u64> = Vec::new();
+        for d in diffs {
+            if !rest.iter().any(|&r| r & d == r) {
+                rest.push(d);
+            }
+        }
+        Blocking { must, rest }
+    }
+
+    /// Whether the cube around the seed that keeps the bits `mask` avoids
+    /// the whole off-set.
+    #[inline]
+    pub fn valid(&self, mask: u64) -> bool {
+        mask & self.must == self.must && self.rest.iter().all(|d| d & mask != 0)
+    }
+}
+
+/// Cells from the window's rim inwards (then by index): literals are
+/// dropped in this order, so rules keep the cells closest to the mover.
+fn rim_first_cells() -> Vec<usize> {
+    let mut cells: Vec<usize> = (0..SIDE * SIDE).filter(|&k| k != CENTRE).collect();
+    let ring = |k: usize| {
+        let (c, r) = ((k / SIDE) as i32 - 2, (k % SIDE) as i32 - 2);
+        c.abs().max(r.abs()) * 10 + c.abs() + r.abs()
+    };
+    cells.sort_by_key(|&k| (std::cmp::Reverse(ring(k)), k));
+    cells
+}
+
+/// Makes `mask` prime: drops whole cells, then single bits, while the cube
+/// stays valid.
+pub(crate) fn make_prime(blocking: &Blocking, mut mask: u64) -> u64 {
+    let cells = rim_first_cells();
+    for &k in &cells {
+        let bits = 3u64 << (2 * k);
+        if mask & bits != 0 && blocking.valid(mask & !bits) {
+            mask &= !bits;
+        }
+    }
+    for &k in &cells {
+        for bit in [1u64 << (2 * k), 2u64 << (2 * k)] {
+            if mask & bit != 0 && blocking.valid(mask & !bit) {
+                mask &= !bit;
+            }
+        }
+    }
+    mask
+}
+
+/// Primes around `seed`: for each visiting order of the on-set, grow the
+/// cube by merging every on window whose supercube stays valid, then make
+/// it prime. Order 0 visits the on-set by distance to the seed; the others
+/// are seeded shuffles.
+pub(crate) fn primes(
+    seed: u64,
+    on: &[u64],
+    off: &[u64],
+    orders: usize,
+    rng_seed: u64,
+) -> Vec<Cube> {
+    let blocking = Blocking::new(seed, off);
+    let mut by_distance: Vec<u64> = on.iter().copied().filter(|&p| p != seed).collect();
+    by_distance.sort_by_key(|&p| (((p ^ seed) & FREE_BITS).count_ones(), p));
+    let mut rng = Pcg64::seed_from_u64(rng_seed ^ seed);
+    let mut out = Vec::with_capacity(orders.max(1));
+    for order in 0..orders.max(1) {
+        let mut visit = by_distance.clone();
+        if order > 0 {
+            shuffle(&mut visit, &mut rng);
+        }
+        let mut mask = FREE_BITS;
+        for p in visit {
+            let merged = mask & !(p ^ seed);
+            if merged != mask && blocking.valid(merged) {
+                mask = merged;
+            }
+        }
+        out.push(Cube::new(make_prime(&blocking, mask), seed));
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// The cube with the fewest constrained cells (then literals) that contains
+/// every window of `points` and avoids `off`, found greedily; `fallback` (a
+/// valid cube containing `points`) when the greedy one is not better.
+pub(crate) fn fewest_cells(points: &[u64], off: &[u64], fallback: Cube) -> Cube {
+    let Some(&first) = points.first() else {
+        return fallback;
+    };
+    let allowed = points
+        .iter()
+        .fold(FREE_BITS, |m, &p| m & !(p ^ first) & FREE_BITS);
+    let blocking = Blocking::new(first, off);
+    if blocking.must & !allowed != 0 {
+        return fallback;
+    }
+    let mut remaining: Vec<u64> = blocking
+        .rest
+        .iter()
+        .map(|d| d & allowed)
+        .filter(|&d| d & blocking.must == 0)
+        .collect();
+    if remaining.contains(&0) {
+        return fallback;
+    }
+    let mut mask = blocking.must;
+    let cells = rim_first_cells();
+    while !remaining.is_empty() {
+        // The cell (its allowed bits) that meets the most differences; ties
+        // go to the cell nearest the centre.
+        let best = cells
+            .iter()
+            .rev()
+            .map(|&k| 3u64 << (2 * k) & allowed)
+            .filter(|&bits| bits != 0)
+            .max_by_key(|&bits| remaining.iter().filter(|&&d| d & bits != 0).count());
+        let Some(bits) = best else {
+            return fallback;
+        };
+        mask |= bits;
+        remaining.retain(|d| d & bits == 0);
+    }
+    let mask = make_prime(&blocking, mask);
+    let cube = Cube::new(mask, first);
+    if (cube.cells(), cube.literals()) < (fallback.cells(), fallback.literals()) {
+        cube
+    } else {
+        fallback
+    }
+}
+
+/// Fisher–Yates with the portable generator, so orders are the same on
+/// every platform.
+fn shuffle(v: &mut [u64], rng: &mut Pcg64) {
+    for i in (1..v.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        v.swap(i, j);
+    }
+}
+
+/// The cell index of a cell's robot bit, for readers of masks in tests.
+#[cfg(test)]
+pub(crate) fn bit_of(dx: i32, dy: i32) -> u64 {
+    1u64 << (2 * WindowKey::offset_index(dx, dy).expect("in the window"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::Cell;
+
+    #[test]
+    fn primes_avoid_the_off_set_and_cannot_grow() {
+        let e = WindowKey::offset_index(1, 0).unwrap();
+        let n = WindowKey::offset_index(0, 1).unwrap();
+        let base = WindowKey::LONE;
+        // On: east empty; off: east a module. North varies in both.
+        let on = [
+            base.bits(),
+            base.with_cell(n, Cell::Module).bits(),
+            base.with_cell(n, Cell::Obstacle).bits(),
+        ];
+        let off = [
+            base.with_cell(e, Cell::Module).bits(),
+            base.with_cell(e, Cell::Module)
+                .with_cell(n, Cell::Module)
+                .bits(),
+        ];
+        let cubes = primes(on[0], &on, &off, 3, 7);
+        assert_eq!(cubes.len(), 1);
+        let cube = cubes[0];
+        assert_eq!(
+            cube.mask(),
+            bit_of(1, 0),
+            "only `east is not a module` is needed"
+        );
+        assert!(on.iter().all(|&p| cube.contains(p)));
+        assert!(off.iter().all(|&q| !cube.contains(q)));
+        let b = Blocking::new(on[0], &off);
+        assert_eq!(b.must, bit_of(1, 0));
+        assert!(
+            b.rest.is_empty(),
+            "the second difference contains the first"
+        );
+    }
+}
