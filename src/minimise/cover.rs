@@ -48,13 +48,6 @@ impl Bits {
             *a &= !b;
         }
     }
-    pub fn first(&self) -> Option<usize> {
-        self.0
-            .iter()
-            .enumerate()
-            .find(|(_, &w)| w != 0)
-            .map(|(i, w)| i * 64 + w.trailing_zeros() as usize)
-    }
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.0.iter().enumerate().flat_map(|(i, &w)| {
             (0..64)
@@ -245,7 +238,6 @@ mod tests {
         assert!(a.is_subset(&b) && !b.is_subset(&a));
         assert_eq!(a.and_count(&b), 3);
         assert_eq!(b.iter().collect::<Vec<_>>(), [0, 1, 64, 129]);
-        assert_eq!(a.first(), Some(0));
         let mut c = b.clone();
         c.remove_all(&a);
         assert_eq!(c.iter().collect::<Vec<_>>(), [1]);

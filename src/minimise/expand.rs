@@ -13,7 +13,7 @@ use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
 
 use super::cube::{Cube, FREE_BITS};
-use crate::runtime::{WindowKey, CENTRE, SIDE};
+use crate::runtime::{CENTRE, SIDE};
 
 /// The reduced off-set differences around one seed.
 pub(crate) struct Blocking {
@@ -36,7 +36,7 @@ impl Blocking {
         diffs.dedup();
         let mut rest: Vec<u64> = Vec::new();
         for d in diffs {
-            if !rest.iter().any(|&r| r & d == r) {
+            if !rest.iter().any(|&r| r & !d == 0) {
                 rest.push(d);
             }
         }
@@ -176,16 +176,18 @@ fn shuffle(v: &mut [u64], rng: &mut Pcg64) {
     }
 }
 
-/// The cell index of a cell's robot bit, for readers of masks in tests.
+/// The robot bit of the cell at offset `(dx, dy)`, for readers of masks in
+/// tests.
 #[cfg(test)]
 pub(crate) fn bit_of(dx: i32, dy: i32) -> u64 {
-    1u64 << (2 * WindowKey::offset_index(dx, dy).expect("in the window"))
+    let k = crate::runtime::WindowKey::offset_index(dx, dy).expect("in the window");
+    1u64 << (2 * k)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::runtime::Cell;
+    use crate::runtime::{Cell, WindowKey};
 
     #[test]
     fn primes_avoid_the_off_set_and_cannot_grow() {
