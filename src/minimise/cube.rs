@@ -99,6 +99,22 @@ impl Cube {
         })
     }
 
+    /// The smallest cube holding this one and the window `key`.
+    pub fn supercube(self, key: u64) -> Cube {
+        // Undo the canonical form first, or `o` ∪ `.` would lose its
+        // "not an obstacle" and grow to `?`.
+        let (mut mask, mut value) = (self.mask, self.value);
+        for k in 0..SIDE * SIDE {
+            let robot = 1u64 << (2 * k);
+            let obstacle = robot << 1;
+            if value & (robot | obstacle) != 0 {
+                mask |= robot | obstacle;
+            }
+        }
+        value &= mask;
+        Cube::new(mask & !((key ^ value) & mask), key)
+    }
+
     /// The rule that does `action` on this cube.
     pub fn rule(self, action: Label) -> CompiledRule {
         CompiledRule {
@@ -154,6 +170,18 @@ mod tests {
         assert!(x.contains(WindowKey::LONE.with_cell(e, Cell::Obstacle).bits()));
         let plus = Cube::new(2 << (2 * e), key);
         assert_eq!(plus.symbol(e), '+');
+        // `o` ∪ `.` is `+`, `o` ∪ `#` is `?`.
+        let o = Cube::new(
+            3 << (2 * e),
+            WindowKey::LONE.with_cell(e, Cell::Module).bits(),
+        );
+        assert_eq!(o.supercube(WindowKey::LONE.bits()).symbol(e), '+');
+        let hash = WindowKey::LONE.with_cell(e, Cell::Obstacle).bits();
+        assert_eq!(o.supercube(hash).symbol(e), '?');
+        assert_eq!(
+            o.supercube(hash).supercube(WindowKey::LONE.bits()).mask(),
+            0
+        );
         assert_eq!(
             plus.rows(),
             [".....", ".....", "..@+.", ".....", "....."].map(|r| r.replace('.', "?"))

@@ -167,6 +167,65 @@ pub(crate) fn fewest_cells(points: &[u64], off: &[u64], fallback: Cube) -> Cube 
     }
 }
 
+/// Improves a cover of `on` by emptying cubes: a cube whose own windows
+/// (those no other cube holds) can each be taken in by growing another cube
+/// to its supercube with the window, without touching the off-set, is
+/// dropped. Repeats until no cube can go. The cover stays valid throughout.
+pub(crate) fn absorb(mut cubes: Vec<Cube>, on: &[u64], off: &[u64]) -> Vec<Cube> {
+    let avoids = |c: Cube| off.iter().all(|&q| !c.contains(q));
+    loop {
+        let mut improved = false;
+        let mut i = 0;
+        while i < cubes.len() {
+            let own: Vec<u64> = on
+                .iter()
+                .copied()
+                .filter(|&p| {
+                    cubes[i].contains(p)
+                        && cubes
+                            .iter()
+                            .enumerate()
+                            .all(|(j, c)| j == i || !c.contains(p))
+                })
+                .collect();
+            let mut trial = cubes.clone();
+            let victim = trial.remove(i);
+            let mut ok = true;
+            for &p in &own {
+                if trial.iter().any(|c| c.contains(p)) {
+                    continue;
+                }
+                // The other cube that needs to grow least.
+                let grown = trial
+                    .iter()
+                    .enumerate()
+                    .map(|(j, c)| (j, c.supercube(p)))
+                    .filter(|&(_, g)| avoids(g))
+                    .max_by_key(|&(j, g)| (g.literals(), std::cmp::Reverse(j)));
+                match grown {
+                    Some((j, g)) => trial[j] = g,
+                    None => {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if ok {
+                debug_assert!(on
+                    .iter()
+                    .all(|&p| !victim.contains(p) || trial.iter().any(|c| c.contains(p))));
+                cubes = trial;
+                improved = true;
+            } else {
+                i += 1;
+            }
+        }
+        if !improved {
+            return cubes;
+        }
+    }
+}
+
 /// Fisher–Yates with the portable generator, so orders are the same on
 /// every platform.
 fn shuffle(v: &mut [u64], rng: &mut Pcg64) {

@@ -40,6 +40,7 @@ use crate::runtime::{CompiledRule, Label, WindowKey};
 pub struct MinimiseConfig {
     orders: usize,
     node_limit: u64,
+    seed_all_up_to: usize,
     seed: u64,
 }
 
@@ -48,6 +49,7 @@ impl Default for MinimiseConfig {
         MinimiseConfig {
             orders: 6,
             node_limit: 200_000,
+            seed_all_up_to: 2_000,
             seed: 0x6c72_635f_6d69_6e31,
         }
     }
@@ -65,6 +67,13 @@ impl MinimiseConfig {
     /// greedy cover stands. Default 200 000.
     pub fn node_limit(mut self, limit: u64) -> Self {
         self.node_limit = limit;
+        self
+    }
+
+    /// On-sets up to this size grow primes from every window; larger ones
+    /// only from windows no earlier prime covers. Default 2 000.
+    pub fn seed_all_up_to(mut self, n: usize) -> Self {
+        self.seed_all_up_to = n;
         self
     }
 
@@ -118,10 +127,12 @@ pub struct LabelCover {
 pub fn cover_problem(problem: &Problem, cfg: &MinimiseConfig) -> LabelCover {
     let on: Vec<u64> = problem.on.iter().map(|k| k.bits()).collect();
     let off: Vec<u64> = problem.off.iter().map(|k| k.bits()).collect();
-    // Expand: every on window no candidate covers yet seeds primes.
+    // Expand: every on window seeds primes when the on-set is small enough,
+    // otherwise every one that no candidate covers yet.
+    let seed_all = on.len() <= cfg.seed_all_up_to;
     let mut candidates: Vec<Cube> = Vec::new();
     for &m in &on {
-        if !candidates.iter().any(|c| c.contains(m)) {
+        if seed_all || !candidates.iter().any(|c| c.contains(m)) {
             candidates.extend(expand::primes(m, &on, &off, cfg.orders, cfg.seed));
         }
     }
@@ -137,6 +148,9 @@ pub fn cover_problem(problem: &Problem, cfg: &MinimiseConfig) -> LabelCover {
     // Shrink: each cube to the fewest cells that still cover the windows
     // assigned to it (each on window to the first chosen cube holding it).
     let mut cubes: Vec<Cube> = chosen.picks.iter().map(|&i| candidates[i]).collect();
+    if !chosen.exact {
+        cubes = expand::absorb(cubes, &on, &off);
+    }
     let mut assigned = vec![Vec::new(); cubes.len()];
     for &p in &on {
         if let Some(i) = cubes.iter().position(|c| c.contains(p)) {
