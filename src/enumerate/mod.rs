@@ -1,0 +1,267 @@
+//! Enumeration: the 5×5 windows a controller's modules reach from a start
+//! set, the collected set the minimiser must reproduce.
+//!
+//! Three sources, all deterministic and gathered into one sorted set:
+//! - the training windows;
+//! - every window a module reads in the controller's episodes from each
+//!   start world under the sequential scheduler and under the random one for
+//!   seeds `0..seeds` (the simulator's observer, so the episode rules are
+//!   the simulator's own);
+//! - where the start world is small enough, a breadth-first search over
+//!   every scheduling order ([`explore_orders`]), with a state bound and a
+//!   report of the worlds where it was hit.
+//!
+//! A key design decision is that decisions are memoised per window
+//! ([`Memo`]): a learned model costs a kernel sum per decision, and the
+//! episodes and the search ask about the same windows again and again.
+
+mod orders;
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::sync::RwLock;
+
+pub use orders::{explore_orders, OrdersReport};
+
+use crate::lattice::World;
+use crate::runtime::{Controller, Label, WindowKey};
+
+/// What enumeration explores. Build with [`EnumerateConfig::default`] and
+/// the setters.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EnumerateConfig {
+    seeds: u64,
+    state_bound: usize,
+    orders_max_modules: usize,
+}
+
+impl Default for EnumerateConfig {
+    fn default() -> Self {
+        EnumerateConfig {
+            seeds: 8,
+            state_bound: 20_000,
+            orders_max_modules: 12,
+        }
+    }
+}
+
+impl EnumerateConfig {
+    /// Seeds of the random scheduler: episodes run for seeds `0..seeds`.
+    /// Default 8.
+    pub fn seeds(mut self, seeds: u64) -> Self {
+        self.seeds = seeds;
+        self
+    }
+
+    /// States the all-orders search explores per start world before it
+    /// stops. Default 20 000.
+    pub fn state_bound(mut self, bound: usize) -> Self {
+        self.state_bound = bound;
+        self
+    }
+
+    /// Start worlds with at most this many modules get the all-orders
+    /// search (0: none). Default 12 (a 3×4 rectangle).
+    pub fn orders_max_modules(mut self, n: usize) -> Self {
+        self.orders_max_modules = n;
+        self
+    }
+
+    pub fn get_seeds(&self) -> u64 {
+        self.seeds
+    }
+
+    pub fn get_state_bound(&self) -> usize {
+        self.state_bound
+    }
+}
+
+/// A start world and the name reports show it by (`3x4` for a rectangle).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Start {
+    pub name: String,
+    pub world: World,
+}
+
+/// The all-orders search of one start world.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OrdersRun {
+    pub start: String,
+    pub report: OrdersReport,
+}
+
+/// The collected windows and how they were found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Enumeration {
+    /// Every collected window, sorted.
+    pub windows: BTreeSet<WindowKey>,
+    /// Windows from the training set alone.
+    pub training: usize,
+    /// Episodes run.
+    pub episodes: usize,
+    /// The all-orders searches, in start order.
+    pub orders: Vec<OrdersRun>,
+}
+
+impl Enumeration {
+    /// States explored by all the all-orders searches together.
+    pub fn states(&self) -> usize {
+        self.orders.iter().map(|o| o.report.states).sum()
+    }
+
+    /// The starts whose search hit the state bound.
+    pub fn bound_hit(&self) -> Vec<&str> {
+        self.orders
+            .iter()
+            .filter(|o| !o.report.complete)
+            .map(|o| o.start.as_str())
+            .collect()
+    }
+}
+
+/// The all-orders part of enumeration (the episodes part lives with the
+/// simulator's observer): searches every small enough start and adds the
+/// training windows.
+pub fn enumerate_orders(
+    starts: &[Start],
+    controller: &dyn Controller,
+    training: &[WindowKey],
+    cfg: &EnumerateConfig,
+) -> Enumeration {
+    use rayon::prelude::*;
+    let memo = Memo::new(controller);
+    let searched: Vec<(OrdersRun, BTreeSet<WindowKey>)> = starts
+        .par_iter()
+        .filter(|s| s.world.modules().len() <= cfg.orders_max_modules)
+        .map(|s| {
+            let mut windows = BTreeSet::new();
+            let report = explore_orders(&s.world, &memo, cfg.state_bound, &mut windows);
+            let run = OrdersRun {
+                start: s.name.clone(),
+                report,
+            };
+            (run, windows)
+        })
+        .collect();
+    let mut windows: BTreeSet<WindowKey> = training.iter().copied().collect();
+    let training = windows.len();
+    let mut orders = Vec::new();
+    for (run, found) in searched {
+        windows.extend(found);
+        orders.push(run);
+    }
+    Enumeration {
+        windows,
+        training,
+        episodes: 0,
+        orders,
+    }
+}
+
+/// Labels every window with the controller's decision.
+pub fn label_all(
+    windows: &BTreeSet<WindowKey>,
+    controller: &dyn Controller,
+) -> BTreeMap<WindowKey, Label> {
+    use rayon::prelude::*;
+    let keys: Vec<WindowKey> = windows.iter().copied().collect();
+    let labels: Vec<Label> = keys.par_iter().map(|&k| controller.decide(k)).collect();
+    keys.into_iter().zip(labels).collect()
+}
+
+/// A controller that remembers its answers: the same decisions, each asked
+/// of the inner controller once.
+pub struct Memo<'a> {
+    inner: &'a dyn Controller,
+    cache: RwLock<HashMap<WindowKey, Label>>,
+}
+
+impl<'a> Memo<'a> {
+    pub fn new(inner: &'a dyn Controller) -> Memo<'a> {
+        Memo {
+            inner,
+            cache: RwLock::new(HashMap::new()),
+        }
+    }
+}
+
+impl Controller for Memo<'_> {
+    fn decide(&self, key: WindowKey) -> Label {
+        if let Some(&l) = self
+            .cache
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+        {
+            return l;
+        }
+        let l = self.inner.decide(key);
+        self.cache
+            .write()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, l);
+        l
+    }
+}
+
+/// The default start set: rectangles rows × cols for rows, cols in 2..=8,
+/// on a floor.
+pub fn default_starts() -> Vec<Start> {
+    rectangles(2..=8, 2..=8)
+}
+
+/// Rectangles of every size in `rows` × `cols`, row-major by size.
+pub fn rectangles(
+    rows: std::ops::RangeInclusive<u32>,
+    cols: std::ops::RangeInclusive<u32>,
+) -> Vec<Start> {
+    rows.flat_map(|r| {
+        cols.clone().map(move |c| Start {
+            name: format!("{r}x{c}"),
+            world: World::rectangle(r, c),
+        })
+    })
+    .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::{check_local, Cell};
+    use crate::runtime::FnController;
+
+    fn eastward(key: WindowKey) -> Label {
+        let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
+        for dir in [Label::NE, Label::E, Label::SE] {
+            if cell(0, 1) == Cell::Empty && check_local(cell, dir).is_ok() {
+                return dir;
+            }
+        }
+        Label::Stay
+    }
+
+    #[test]
+    fn orders_search_small_starts_and_reports_the_bound() {
+        let c = FnController(eastward);
+        let starts = rectangles(2..=3, 2..=5);
+        let cfg = EnumerateConfig::default()
+            .orders_max_modules(9)
+            .state_bound(50);
+        let e = enumerate_orders(&starts, &c, &[WindowKey::LONE], &cfg);
+        let searched: Vec<&str> = e.orders.iter().map(|o| o.start.as_str()).collect();
+        assert_eq!(searched, ["2x2", "2x3", "2x4", "3x2", "3x3"]);
+        assert_eq!(e.training, 1);
+        assert!(e.windows.contains(&WindowKey::LONE));
+        assert!(e.states() >= 5);
+        for o in &e.orders {
+            assert!(o.report.states <= 50);
+            assert_eq!(o.report.complete, o.report.states < 50, "{}", o.start);
+        }
+        assert_eq!(
+            e,
+            enumerate_orders(&starts, &c, &[WindowKey::LONE], &cfg),
+            "deterministic"
+        );
+        let labels = label_all(&e.windows, &Memo::new(&c));
+        assert!(labels.iter().all(|(&k, &l)| eastward(k) == l));
+    }
+}
