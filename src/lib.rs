@@ -30,6 +30,7 @@
 pub use lrc_runtime as runtime;
 
 pub mod diag;
+pub mod emit;
 pub mod enumerate;
 pub mod io;
 pub mod lattice;

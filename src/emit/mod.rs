@@ -1,0 +1,117 @@
+//! Emission: the compiled rule table as a `.lr` file with its provenance.
+//!
+//! The header records what the table was made from, so that a reader can
+//! rebuild it: the demonstration files and their SHA-256, the model and its
+//! parameters, its LOOCV error, the numbers of windows and states explored,
+//! and the lrc version. A key design decision is that nothing in it depends
+//! on the run (no date, no timing, no absolute path the user did not give),
+//! so the same input gives a byte-identical file; timings go to the report.
+
+use sha2::{Digest, Sha256};
+
+/// Where a compiled table came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Provenance {
+    /// The demonstration files as the user named them, with their text.
+    pub demos: Vec<(String, String)>,
+    /// `svm` or `rls`.
+    pub model: String,
+    /// The model's parameters, in a fixed order (`c`, `gamma` or `lambda`,
+    /// `gamma`), with their values as text.
+    pub params: Vec<(String, String)>,
+    /// How the parameters were chosen (`loocv`, `given`, `gait`).
+    pub select: String,
+    /// LOOCV error: wrong / total.
+    pub loocv: (usize, usize),
+    /// Collected windows and all-orders states explored.
+    pub windows: usize,
+    pub states: usize,
+    /// Start worlds whose all-orders search hit the state bound.
+    pub bound_hit: usize,
+}
+
+/// The SHA-256 of `text`, in lower-case hex.
+pub fn sha256_hex(text: &str) -> String {
+    let digest = Sha256::digest(text.as_bytes());
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The provenance as `meta` lines (key, value), in the order the header
+/// shows them.
+pub fn meta(p: &Provenance) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for (i, (path, text)) in p.demos.iter().enumerate() {
+        out.push((
+            format!("demo.{}", i + 1),
+            format!("{path} sha256:{}", sha256_hex(text)),
+        ));
+    }
+    out.push(("model".into(), p.model.clone()));
+    for (k, v) in &p.params {
+        out.push((format!("model.{k}"), v.clone()));
+    }
+    out.push(("model.select".into(), p.select.clone()));
+    let (wrong, total) = p.loocv;
+    let rate = if total == 0 {
+        0.0
+    } else {
+        wrong as f64 / total as f64
+    };
+    out.push(("loocv".into(), format!("{rate:.4} ({wrong}/{total})")));
+    out.push(("windows".into(), p.windows.to_string()));
+    out.push((
+        "states".into(),
+        if p.bound_hit == 0 {
+            p.states.to_string()
+        } else {
+            format!("{} (state bound hit on {} starts)", p.states, p.bound_hit)
+        },
+    ));
+    out.push(("lrc".into(), env!("CARGO_PKG_VERSION").into()));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn provenance_lines_are_fixed_by_the_input() {
+        let p = Provenance {
+            demos: vec![("demos/2x2.demo".into(), "abc".into())],
+            model: "svm".into(),
+            params: vec![("c".into(), "1000".into()), ("gamma".into(), "0.05".into())],
+            select: "loocv".into(),
+            loocv: (3, 170),
+            windows: 1234,
+            states: 56,
+            bound_hit: 1,
+        };
+        let m = meta(&p);
+        assert_eq!(
+            m[0],
+            (
+                "demo.1".to_string(),
+                "demos/2x2.demo sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad".to_string()
+            )
+        );
+        assert_eq!(m, meta(&p));
+        let keys: Vec<&str> = m.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(
+            keys,
+            [
+                "demo.1",
+                "model",
+                "model.c",
+                "model.gamma",
+                "model.select",
+                "loocv",
+                "windows",
+                "states",
+                "lrc"
+            ]
+        );
+        assert_eq!(m[5].1, "0.0176 (3/170)");
+        assert_eq!(m[7].1, "56 (state bound hit on 1 starts)");
+    }
+}
