@@ -7,12 +7,11 @@
 //! on the run (no date, no timing, no absolute path the user did not give),
 //! so the same input gives a byte-identical file; timings go to the report.
 
-use sha2::{Digest, Sha256};
-
 /// Where a compiled table came from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Provenance {
-    /// The demonstration files as the user named them, with their text.
+    /// The demonstration files as the user named them, with the SHA-256 of
+    /// their bytes (lower-case hex).
     pub demos: Vec<(String, String)>,
     /// `svm` or `rls`.
     pub model: String,
@@ -30,21 +29,12 @@ pub struct Provenance {
     pub bound_hit: usize,
 }
 
-/// The SHA-256 of `text`, in lower-case hex.
-pub fn sha256_hex(text: &str) -> String {
-    let digest = Sha256::digest(text.as_bytes());
-    digest.iter().map(|b| format!("{b:02x}")).collect()
-}
-
 /// The provenance as `meta` lines (key, value), in the order the header
 /// shows them.
 pub fn meta(p: &Provenance) -> Vec<(String, String)> {
     let mut out = Vec::new();
-    for (i, (path, text)) in p.demos.iter().enumerate() {
-        out.push((
-            format!("demo.{}", i + 1),
-            format!("{path} sha256:{}", sha256_hex(text)),
-        ));
+    for (i, (path, sha256)) in p.demos.iter().enumerate() {
+        out.push((format!("demo.{}", i + 1), format!("{path} sha256:{sha256}")));
     }
     out.push(("model".into(), p.model.clone()));
     for (k, v) in &p.params {
@@ -78,7 +68,7 @@ mod tests {
     #[test]
     fn provenance_lines_are_fixed_by_the_input() {
         let p = Provenance {
-            demos: vec![("demos/2x2.demo".into(), "abc".into())],
+            demos: vec![("demos/2x2.demo".into(), "ba78".into())],
             model: "svm".into(),
             params: vec![("c".into(), "1000".into()), ("gamma".into(), "0.05".into())],
             select: "loocv".into(),
@@ -92,7 +82,7 @@ mod tests {
             m[0],
             (
                 "demo.1".to_string(),
-                "demos/2x2.demo sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad".to_string()
+                "demos/2x2.demo sha256:ba78".to_string()
             )
         );
         assert_eq!(m, meta(&p));
