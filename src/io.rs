@@ -60,20 +60,31 @@ fn walk(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) -> Result<()> {
     Ok(())
 }
 
-/// Writes `bytes` to `path` atomically (temporary file, then rename). The
-/// folder must exist: lrc does not create folders it was not asked for.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let shown = path.display().to_string();
+/// Checks, before any long work, that `path` could be written by
+/// [`write_atomic`]: its folder exists.
+pub fn check_output_folder(path: &Path) -> Result<()> {
+    output_folder(path).map(|_| ())
+}
+
+fn output_folder(path: &Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
     if !dir.is_dir() {
         return Err(Error::Io {
-            path: shown,
+            path: path.display().to_string(),
             message: format!("the folder {} does not exist", dir.display()),
         });
     }
+    Ok(dir)
+}
+
+/// Writes `bytes` to `path` atomically (temporary file, then rename). The
+/// folder must exist: lrc does not create folders it was not asked for.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let shown = path.display().to_string();
+    let dir = output_folder(path)?;
     let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(|e| io_error(&shown, &e))?;
     tmp.write_all(bytes).map_err(|e| io_error(&shown, &e))?;
     tmp.as_file().sync_all().map_err(|e| io_error(&shown, &e))?;
@@ -117,6 +128,8 @@ mod tests {
         write_atomic(&p, b"two").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         let missing = dir.path().join("nope").join("out.lr");
+        assert!(check_output_folder(&missing).is_err());
+        assert!(check_output_folder(&p).is_ok());
         let err = write_atomic(&missing, b"x").unwrap_err().to_string();
         assert!(err.contains("does not exist"), "{err}");
         assert!(!missing.exists());

@@ -1,0 +1,83 @@
+//! `lrc compile`, stage by stage: the all-orders search, labelling and the
+//! minimiser on fixed inputs.
+//!
+//! ```sh
+//! cargo bench --bench compile
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use lrc::enumerate::{enumerate_orders, rectangles, EnumerateConfig};
+use lrc::lattice::{check_local, Cell, Label, WindowKey};
+use lrc::minimise::{cover_problem, minimise, MinimiseConfig, Problem};
+use lrc::runtime::FnController;
+
+fn eastward(key: WindowKey) -> Label {
+    let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
+    for dir in [Label::NE, Label::E, Label::SE] {
+        if cell(0, 1) == Cell::Empty && check_local(cell, dir).is_ok() {
+            return dir;
+        }
+    }
+    Label::Stay
+}
+
+fn fixture(name: &str) -> Vec<Problem> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/minimise")
+        .join(name);
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let keys = |v: &serde_json::Value| -> Vec<WindowKey> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|k| WindowKey::from_bits(k.as_u64().unwrap()).unwrap())
+            .collect()
+    };
+    doc["problems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| Problem {
+            label: p["label"].as_str().unwrap().parse().unwrap(),
+            on: keys(&p["on"]),
+            off: keys(&p["off"]),
+        })
+        .collect()
+}
+
+fn stages(c: &mut Criterion) {
+    let controller = FnController(eastward);
+    let starts = rectangles(2..=8, 2..=8);
+    let cfg = EnumerateConfig::default();
+    c.bench_function("enumerate/all-orders 2..8x2..8 (toy eastward)", |b| {
+        b.iter(|| enumerate_orders(&starts, &controller, &[], &cfg))
+    });
+    let e = enumerate_orders(&starts, &controller, &[], &cfg);
+    let decisions: BTreeMap<WindowKey, Label> =
+        e.windows.iter().map(|&k| (k, eastward(k))).collect();
+    c.bench_function("minimise/toy eastward windows", |b| {
+        b.iter(|| minimise(&decisions, &MinimiseConfig::default()))
+    });
+    for name in ["toy_problems.json", "scrambled_problems.json"] {
+        let problems = fixture(name);
+        c.bench_function(&format!("minimise/fixture {name}"), |b| {
+            b.iter(|| {
+                problems
+                    .iter()
+                    .map(|p| cover_problem(p, &MinimiseConfig::default()).cubes.len())
+                    .sum::<usize>()
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = stages
+}
+criterion_main!(benches);
