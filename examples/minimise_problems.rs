@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use lrc::lattice::{check_local, check_move, Cell, Label, Pos, WindowKey, World};
-use lrc::minimise::problems;
+use lrc::minimise::problems_json;
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -97,22 +97,8 @@ fn main() {
 }
 
 fn write(out: &str, what: &str, seen: &BTreeMap<WindowKey, Label>) {
-    let problems: Vec<serde_json::Value> = problems(seen)
-        .iter()
-        .map(|p| {
-            serde_json::json!({
-                "label": p.label.name(),
-                "on": p.on.iter().map(|k| k.bits()).collect::<Vec<_>>(),
-                "off": p.off.iter().map(|k| k.bits()).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    let doc = serde_json::json!({
-        "source": format!("examples/minimise_problems.rs: windows of a toy eastward controller on rectangles 2..6 x 2..6, sequential rounds and random ones (seeds 1..3); labels: {what}"),
-        "windows": seen.len(),
-        "problems": problems,
-    });
-    let text = serde_json::to_string(&doc).expect("json") + "\n";
+    let source = format!("examples/minimise_problems.rs: windows of a toy eastward controller on rectangles 2..6 x 2..6, sequential rounds and random ones (seeds 1..3); labels: {what}");
+    let text = problems_json(seen, &source);
     lrc::io::write_atomic(Path::new(out), text.as_bytes()).expect("write the fixture");
     eprintln!("{} windows, written to {out}", seen.len());
 }

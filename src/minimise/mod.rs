@@ -106,6 +106,28 @@ pub fn problems(decisions: &BTreeMap<WindowKey, Label>) -> Vec<Problem> {
         .collect()
 }
 
+/// The problems as JSON, `{"source", "windows", "problems": [{"label",
+/// "on", "off"}]}` with keys as integers: the input of
+/// `scripts/espresso_reference.py`.
+pub fn problems_json(decisions: &BTreeMap<WindowKey, Label>, source: &str) -> String {
+    let problems: Vec<serde_json::Value> = problems(decisions)
+        .iter()
+        .map(|p| {
+            serde_json::json!({
+                "label": p.label.name(),
+                "on": p.on.iter().map(|k| k.bits()).collect::<Vec<_>>(),
+                "off": p.off.iter().map(|k| k.bits()).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "source": source,
+        "windows": decisions.len(),
+        "problems": problems,
+    });
+    serde_json::to_string(&doc).expect("json") + "\n"
+}
+
 /// How one label's cover came out.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LabelCover {
