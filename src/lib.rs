@@ -22,7 +22,10 @@
 //!
 //! Beside the pipeline: [`runtime`] (keys, labels, the `Controller` trait,
 //! rule execution; its own dependency-free crate), [`lattice`] (the model of
-//! `MODEL.md`), `sim` (episodes and traces), [`diag`] (diagnostics as data),
+//! `MODEL.md`), [`sim`] (episodes, schedulers, traces, evaluation over a
+//! matrix of start worlds; [`sim::run_episode`], [`sim::eval`]),
+//! [`controllers`] (controllers named on the command line), [`diag`]
+//! (diagnostics as data),
 //! [`io`] (all file access), [`svg`] and [`progress`] (what a person looks
 //! at).
 
@@ -30,6 +33,7 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod controllers;
 pub mod dataset;
 pub mod demo;
 pub mod diag;
@@ -39,6 +43,7 @@ pub mod io;
 pub mod lattice;
 pub mod minimise;
 pub mod progress;
+pub mod sim;
 pub mod svg;
 pub mod syntax;
 

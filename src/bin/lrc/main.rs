@@ -10,7 +10,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod demos;
+mod eval;
 mod samples;
+mod sim;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -27,6 +29,10 @@ enum Command {
     Demos(demos::Args),
     /// Write the training set of demonstrations (LIBSVM or JSON).
     Samples(samples::Args),
+    /// Run one episode of a controller.
+    Sim(sim::Args),
+    /// Run a controller on a matrix of rectangles (and world files).
+    Eval(eval::Args),
 }
 
 /// Runs one subcommand.
@@ -34,7 +40,17 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
     match command {
         Command::Demos(args) => demos::run(args),
         Command::Samples(args) => samples::run(args),
+        Command::Sim(args) => sim::run(args),
+        Command::Eval(args) => eval::run(args),
     }
+}
+
+/// Reads a start world file: the demonstration language's picture
+/// notation (or a demonstration file, whose first start world is used).
+fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
+    let source = lrc::io::read_source(path)?;
+    let world = lrc::demo::load_world(&source)?;
+    lrc::sim::StartWorld::named(path.display().to_string(), world)
 }
 
 fn main() -> ExitCode {
