@@ -9,10 +9,11 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lrc::enumerate::{enumerate_orders, rectangles, EnumerateConfig};
+use lrc::enumerate::{enumerate_orders, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::minimise::{cover_problem, minimise, MinimiseConfig, Problem};
 use lrc::runtime::FnController;
+use lrc::sim::StartWorld;
 
 fn eastward(key: WindowKey) -> Label {
     let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
@@ -51,7 +52,9 @@ fn fixture(name: &str) -> Vec<Problem> {
 
 fn stages(c: &mut Criterion) {
     let controller = FnController(eastward);
-    let starts = rectangles(2..=8, 2..=8);
+    let starts: Vec<StartWorld> = (2..=8)
+        .flat_map(|r| (2..=8).map(move |c| StartWorld::rectangle(r, c)))
+        .collect();
     let cfg = EnumerateConfig::default();
     c.bench_function("enumerate/all-orders 2..8x2..8 (toy eastward)", |b| {
         b.iter(|| enumerate_orders(&starts, &controller, &[], &cfg))

@@ -22,8 +22,8 @@ use std::sync::RwLock;
 
 pub use orders::{explore_orders, OrdersReport};
 
-use crate::lattice::World;
 use crate::runtime::{Controller, Label, WindowKey};
+use crate::sim::{run_episode_observed, Scheduler, SimConfig, StartWorld};
 
 /// What enumeration explores. Build with [`EnumerateConfig::default`] and
 /// the setters.
@@ -38,7 +38,7 @@ impl Default for EnumerateConfig {
     fn default() -> Self {
         EnumerateConfig {
             seeds: 8,
-            state_bound: 20_000,
+            state_bound: 2_000,
             orders_max_modules: 12,
         }
     }
@@ -53,7 +53,7 @@ impl EnumerateConfig {
     }
 
     /// States the all-orders search explores per start world before it
-    /// stops. Default 20 000.
+    /// stops. Default 2 000.
     pub fn state_bound(mut self, bound: usize) -> Self {
         self.state_bound = bound;
         self
@@ -73,13 +73,6 @@ impl EnumerateConfig {
     pub fn get_state_bound(&self) -> usize {
         self.state_bound
     }
-}
-
-/// A start world and the name reports show it by (`3x4` for a rectangle).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Start {
-    pub name: String,
-    pub world: World,
 }
 
 /// The all-orders search of one start world.
@@ -118,11 +111,54 @@ impl Enumeration {
     }
 }
 
-/// The all-orders part of enumeration (the episodes part lives with the
-/// simulator's observer): searches every small enough start and adds the
-/// training windows.
+/// Every window of every episode of `controller` from each start, under the
+/// sequential scheduler and the random one for seeds `0..cfg.seeds`, plus
+/// the all-orders search on small starts and the training windows.
+pub fn enumerate(
+    starts: &[StartWorld],
+    controller: &dyn Controller,
+    training: &[WindowKey],
+    cfg: &EnumerateConfig,
+) -> Enumeration {
+    use rayon::prelude::*;
+    let memo = Memo::new(controller);
+    let mut jobs: Vec<(usize, Scheduler, u64)> = Vec::new();
+    for i in 0..starts.len() {
+        jobs.push((i, Scheduler::Sequential, 0));
+        for seed in 0..cfg.seeds {
+            jobs.push((i, Scheduler::Random, seed));
+        }
+    }
+    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
+    let seen: Vec<BTreeSet<WindowKey>> = jobs
+        .par_iter()
+        .map(|&(i, scheduler, seed)| {
+            let sim = SimConfig::builder()
+                .scheduler(scheduler)
+                .seed(seed)
+                .build()
+                .expect("the default budget is valid");
+            let mut windows = BTreeSet::new();
+            run_episode_observed(&starts[i].world, &memo, &sim, |_, _, key, _| {
+                windows.insert(key);
+            });
+            bar.inc(1);
+            windows
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut out = enumerate_orders(starts, &memo, training, cfg);
+    for w in seen {
+        out.windows.extend(w);
+    }
+    out.episodes = jobs.len();
+    out
+}
+
+/// The all-orders part of enumeration: searches every small enough start
+/// and adds the training windows.
 pub fn enumerate_orders(
-    starts: &[Start],
+    starts: &[StartWorld],
     controller: &dyn Controller,
     training: &[WindowKey],
     cfg: &EnumerateConfig,
@@ -203,26 +239,6 @@ impl Controller for Memo<'_> {
     }
 }
 
-/// The default start set: rectangles rows × cols for rows, cols in 2..=8,
-/// on a floor.
-pub fn default_starts() -> Vec<Start> {
-    rectangles(2..=8, 2..=8)
-}
-
-/// Rectangles of every size in `rows` × `cols`, row-major by size.
-pub fn rectangles(
-    rows: std::ops::RangeInclusive<u32>,
-    cols: std::ops::RangeInclusive<u32>,
-) -> Vec<Start> {
-    rows.flat_map(|r| {
-        cols.clone().map(move |c| Start {
-            name: format!("{r}x{c}"),
-            world: World::rectangle(r, c),
-        })
-    })
-    .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,7 +258,9 @@ mod tests {
     #[test]
     fn orders_search_small_starts_and_reports_the_bound() {
         let c = FnController(eastward);
-        let starts = rectangles(2..=3, 2..=5);
+        let starts: Vec<StartWorld> = (2..=3)
+            .flat_map(|r| (2..=5).map(move |c| StartWorld::rectangle(r, c)))
+            .collect();
         let cfg = EnumerateConfig::default()
             .orders_max_modules(9)
             .state_bound(50);
@@ -263,5 +281,31 @@ mod tests {
         );
         let labels = label_all(&e.windows, &Memo::new(&c));
         assert!(labels.iter().all(|(&k, &l)| eastward(k) == l));
+    }
+
+    #[test]
+    fn episodes_add_the_windows_of_every_schedule() {
+        let c = FnController(eastward);
+        let starts = [StartWorld::rectangle(2, 5), StartWorld::rectangle(4, 4)];
+        let cfg = EnumerateConfig::default().seeds(3).orders_max_modules(0);
+        let e = enumerate(&starts, &c, &[], &cfg);
+        assert_eq!(e.episodes, 2 * (1 + 3));
+        assert!(e.orders.is_empty());
+        // The first turn of the sequential order is the south-west corner's,
+        // in the start world.
+        for s in &starts {
+            let corner = crate::lattice::Pos::new(0, 0);
+            assert!(e.windows.contains(&s.world.window(corner)));
+        }
+        // Replaying one episode through the observer sees nothing new.
+        let sim = SimConfig::builder()
+            .scheduler(Scheduler::Random)
+            .seed(2)
+            .build()
+            .unwrap();
+        run_episode_observed(&starts[1].world, &c, &sim, |_, _, k, _| {
+            assert!(e.windows.contains(&k));
+        });
+        assert_eq!(e, enumerate(&starts, &c, &[], &cfg), "deterministic");
     }
 }
