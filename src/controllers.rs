@@ -58,14 +58,16 @@ pub fn load(arg: &str) -> Result<BoxedController> {
             .into())
         }
     }
-    // Read first, so an unreadable file is reported as such.
-    let _source = crate::io::read_source(path)?;
-    let what = if ext == "json" {
-        "trained models (.json) are read by lrc::learn::load_model"
-    } else {
-        "rule tables (.lr) are read by lrc::rules::parse"
-    };
-    Err(Diagnostic::file(arg, format!("{what}, which this build does not have yet")).into())
+    let source = crate::io::read_source(path)?;
+    if ext == "json" {
+        let model = crate::learn::load_model(&source)?;
+        return Ok(Box::new(Memoized::new(model)));
+    }
+    Err(Diagnostic::file(
+        arg,
+        "rule tables (.lr) are read by lrc::rules::parse, which this build does not have yet",
+    )
+    .into())
 }
 
 /// A built-in controller by name.

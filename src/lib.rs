@@ -41,6 +41,7 @@ pub mod emit;
 pub mod enumerate;
 pub mod io;
 pub mod lattice;
+pub mod learn;
 pub mod minimise;
 pub mod progress;
 pub mod sim;
