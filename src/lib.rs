@@ -33,13 +33,17 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod compile;
 pub mod controllers;
 pub mod dataset;
 pub mod demo;
 pub mod diag;
+pub mod emit;
+pub mod enumerate;
 pub mod io;
 pub mod lattice;
 pub mod learn;
+pub mod minimise;
 pub mod progress;
 pub mod rules;
 pub mod sim;

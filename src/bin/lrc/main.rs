@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod compile;
 mod demos;
 mod diff;
 mod eval;
@@ -31,6 +32,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Compile demonstrations into a rule table (.lr): train, collect the
+    /// reached windows, minimise, emit.
+    Compile(compile::Args),
     /// Work with demonstration files.
     Demos(demos::Args),
     /// Write the training set of demonstrations (LIBSVM or JSON).
@@ -54,6 +58,7 @@ enum Command {
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
     match command {
+        Command::Compile(args) => compile::run(args),
         Command::Demos(args) => demos::run(args),
         Command::Samples(args) => samples::run(args),
         Command::Fmt(args) => fmt::run(args),

@@ -1,0 +1,207 @@
+//! `lrc compile <demos…> -o rules.lr`: demonstrations to a rule table.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use lrc::compile::{CompileConfig, Select};
+use lrc::enumerate::EnumerateConfig;
+use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
+use lrc::sim::StartWorld;
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Kind {
+    Svm,
+    Rls,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SelectArg {
+    Loocv,
+    Gait,
+}
+
+/// Learn a controller from demonstrations, collect the windows it reaches
+/// from the start set, and minimise it into a rule table (first match wins,
+/// no match is STAY) that decides every collected window as the model does.
+/// Prints a report; writes the table with -o (else prints it). Exit 0 when
+/// the table's episodes on the start set are the model's, move for move.
+#[derive(clap::Args)]
+pub struct Args {
+    /// `.demo` files or folders holding them.
+    #[arg(required = true)]
+    demos: Vec<PathBuf>,
+    /// The `.lr` file to write (its folder must exist).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// The classifier.
+    #[arg(long, value_enum, default_value = "svm")]
+    model: Kind,
+    /// A fixed C (SVM) instead of the LOOCV grid 1000..60000.
+    #[arg(long)]
+    c: Option<f64>,
+    /// A fixed gamma instead of the LOOCV grid 0.01..0.2.
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// A fixed lambda (RLS) instead of the LOOCV grid 1e-5..0.1.
+    #[arg(long)]
+    lambda: Option<f64>,
+    /// How to choose among the grid's models: fewest LOOCV errors, or the
+    /// gait that succeeds on most of the start set (LOOCV breaks ties).
+    #[arg(long, value_enum, default_value = "loocv")]
+    select: SelectArg,
+    /// Start rectangles, ROWSxCOLS with inclusive ranges allowed
+    /// (`2..8x2..8`, `3x4`); repeatable. Default 2..8x2..8 unless --worlds
+    /// is given alone.
+    #[arg(long, value_name = "ROWSxCOLS")]
+    rect: Vec<String>,
+    /// Also every start world (`.world` file) in this folder.
+    #[arg(long)]
+    worlds: Option<PathBuf>,
+    /// Seeds 0..N of the random scheduler's episodes (enumeration and
+    /// evaluation).
+    #[arg(long, default_value_t = 8)]
+    seeds: u64,
+    /// States the all-orders search explores per start before it stops.
+    #[arg(long, default_value_t = 2_000)]
+    state_bound: usize,
+    /// Starts with at most this many modules get the all-orders search.
+    #[arg(long, default_value_t = 12)]
+    orders_max_modules: usize,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Also write the per-label minimisation problems (on- and off-sets)
+    /// here as JSON, the input of `scripts/espresso_reference.py`.
+    #[arg(long, value_name = "FILE")]
+    problems: Option<PathBuf>,
+}
+
+/// Parses `2..8x2..8`, `3x4`, `3x2..5`.
+fn parse_rect(text: &str) -> lrc::Result<((u32, u32), (u32, u32))> {
+    let bad = || {
+        lrc::Error::usage(format!(
+            "--rect {text:?}: expected ROWSxCOLS, each a number or an inclusive range LO..HI, e.g. 2..8x2..8"
+        ))
+    };
+    let range = |s: &str| -> lrc::Result<(u32, u32)> {
+        let (lo, hi) = match s.split_once("..") {
+            Some((a, b)) => (
+                a.trim().parse().map_err(|_| bad())?,
+                b.trim().parse().map_err(|_| bad())?,
+            ),
+            None => {
+                let v = s.trim().parse().map_err(|_| bad())?;
+                (v, v)
+            }
+        };
+        if lo == 0 || lo > hi || hi > 64 {
+            return Err(bad());
+        }
+        Ok((lo, hi))
+    };
+    let (r, c) = text.split_once('x').ok_or_else(bad)?;
+    Ok((range(r)?, range(c)?))
+}
+
+fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
+    match v {
+        Some(v) if !(v.is_finite() && v > 0.0) => Err(lrc::Error::usage(format!(
+            "--{flag} must be a positive number, not {v}"
+        ))),
+        Some(v) => Grid::single(v, spacing).map(Some),
+        None => Ok(None),
+    }
+}
+
+pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    let kind = match args.model {
+        Kind::Svm => ModelKind::Svm,
+        Kind::Rls => ModelKind::Rls,
+    };
+    match kind {
+        ModelKind::Svm if args.lambda.is_some() => {
+            return Err(lrc::Error::usage("--lambda is for --model rls"))
+        }
+        ModelKind::Rls if args.c.is_some() => {
+            return Err(lrc::Error::usage("--c is for --model svm"))
+        }
+        _ => {}
+    }
+    let mut grid = GridSettings::builder(kind);
+    if let Some(g) = fixed(args.c, Spacing::Geometric, "c")? {
+        grid = grid.c(g);
+    }
+    if let Some(g) = fixed(args.gamma, Spacing::Linear, "gamma")? {
+        grid = grid.gamma(g);
+    }
+    if let Some(g) = fixed(args.lambda, Spacing::Geometric, "lambda")? {
+        grid = grid.lambda(g);
+    }
+    let mut starts: Vec<StartWorld> = Vec::new();
+    let rects = if args.rect.is_empty() && args.worlds.is_none() {
+        vec!["2..8x2..8".to_string()]
+    } else {
+        args.rect.clone()
+    };
+    for r in &rects {
+        let (rows, cols) = parse_rect(r)?;
+        starts.extend(lrc::compile::rectangles(rows, cols));
+    }
+    if let Some(dir) = &args.worlds {
+        let files = lrc::io::collect_files(std::slice::from_ref(dir), "world")?;
+        if files.is_empty() {
+            return Err(lrc::Error::usage(format!(
+                "no .world files in {}",
+                dir.display()
+            )));
+        }
+        for path in files {
+            starts.push(crate::world_file(&path)?);
+        }
+    }
+    for out in args.output.iter().chain(&args.problems) {
+        lrc::io::check_output_folder(out)?;
+    }
+    let demos = lrc::demo::load(&args.demos)?;
+    let mut cfg = CompileConfig::new(kind);
+    cfg.grid = grid.build();
+    cfg.select = match args.select {
+        SelectArg::Loocv => Select::Loocv,
+        SelectArg::Gait => Select::Gait,
+    };
+    cfg.starts = starts;
+    cfg.enumerate = EnumerateConfig::default()
+        .seeds(args.seeds)
+        .state_bound(args.state_bound)
+        .orders_max_modules(args.orders_max_modules);
+    let compiled = lrc::compile::compile(&demos, &cfg)?;
+    if let Some(path) = &args.problems {
+        let source = format!(
+            "lrc compile {}: the model's decisions on the collected windows",
+            args.demos
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        let json = lrc::minimise::problems_json(&compiled.decisions, &source);
+        lrc::io::write_atomic(path, json.as_bytes())?;
+    }
+    match &args.output {
+        Some(out) => lrc::io::write_atomic(out, compiled.text.as_bytes())?,
+        None if !args.json => print!("{}", compiled.text),
+        None => {}
+    }
+    if args.json {
+        print!("{}", compiled.report.to_json());
+    } else if args.output.is_some() {
+        print!("{}", compiled.report.text());
+    } else {
+        eprint!("{}", compiled.report.text());
+    }
+    Ok(if compiled.report.agreement.differing.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

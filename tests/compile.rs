@@ -1,0 +1,136 @@
+//! `lrc compile` end to end on the committed demonstrations: the tables
+//! (SVM and RLS) are pinned by snapshots, the table decides every collected
+//! window as the model, and its episodes on the start set are the model's,
+//! move for move.
+//!
+//! The parameters are fixed (`--c`/`--gamma`/`--lambda`) and the start set
+//! is the rectangles 2..4 × 2..5 so the suite stays fast; the full default
+//! run is the README's main command.
+
+use std::path::PathBuf;
+
+use lrc::compile::{compile, rectangles, CompileConfig, Compiled};
+use lrc::enumerate::EnumerateConfig;
+use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
+use lrc::runtime::Controller;
+use lrc::sim::{run_episode, Scheduler, SimConfig};
+
+fn demos() -> lrc::demo::DemoSet {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("demos");
+    let mut set = lrc::demo::load(&[dir]).expect("the committed demonstrations check");
+    // Paths relative to the repository, as `lrc compile demos/` shows them.
+    for f in &mut set.files {
+        if let Some(i) = f.path.find("demos/") {
+            f.path = f.path[i..].to_string();
+        }
+    }
+    set
+}
+
+fn config(kind: ModelKind) -> CompileConfig {
+    let grid = match kind {
+        ModelKind::Svm => GridSettings::builder(kind)
+            .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+            .gamma(Grid::single(0.01, Spacing::Linear).unwrap()),
+        ModelKind::Rls => GridSettings::builder(kind)
+            .lambda(Grid::single(1e-3, Spacing::Geometric).unwrap())
+            .gamma(Grid::single(0.05, Spacing::Linear).unwrap()),
+    };
+    let mut cfg = CompileConfig::new(kind);
+    cfg.grid = grid.build();
+    cfg.starts = rectangles((2, 4), (2, 5));
+    cfg.enumerate = EnumerateConfig::default()
+        .seeds(2)
+        .state_bound(300)
+        .orders_max_modules(9);
+    cfg.name = format!("{}-test", kind.name());
+    cfg
+}
+
+/// The checks every compiled table must pass.
+fn check(c: &Compiled, cfg: &CompileConfig) {
+    let table = c.table.controller();
+    // Every collected window: the table decides as the model.
+    for (&k, &l) in &c.decisions {
+        assert_eq!(table.decide(k), l, "window\n{k}");
+        assert_eq!(c.model.decide(k), l);
+    }
+    assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
+    // Every episode of the start set: the same trace, move for move.
+    assert!(c.report.agreement.differing.is_empty());
+    for s in &cfg.starts {
+        for (scheduler, seed) in [
+            (Scheduler::Sequential, 0),
+            (Scheduler::Random, 0),
+            (Scheduler::Random, 1),
+        ] {
+            let sim = SimConfig::builder()
+                .scheduler(scheduler)
+                .seed(seed)
+                .record_trace(true)
+                .build()
+                .unwrap();
+            let by_table = run_episode(&s.world, &table, &sim);
+            let by_model = run_episode(&s.world, &c.model, &sim);
+            assert_eq!(by_table, by_model, "{} {scheduler} {seed}", s.name);
+        }
+    }
+    // The text is a table: it parses back to itself.
+    let source = lrc::Source::new("compiled.lr", c.text.clone());
+    assert_eq!(lrc::rules::parse(&source).unwrap(), c.table);
+}
+
+#[test]
+fn svm_table() {
+    let cfg = config(ModelKind::Svm);
+    let c = compile(&demos(), &cfg).unwrap();
+    check(&c, &cfg);
+    insta::assert_snapshot!(c.text);
+}
+
+#[test]
+fn rls_table() {
+    let cfg = config(ModelKind::Rls);
+    let c = compile(&demos(), &cfg).unwrap();
+    check(&c, &cfg);
+    assert_eq!(
+        compile(&demos(), &cfg).unwrap().text,
+        c.text,
+        "byte-identical"
+    );
+    insta::assert_snapshot!(c.text);
+}
+
+#[test]
+fn gait_selection_takes_the_grid_model_that_succeeds_most() {
+    let mut cfg = config(ModelKind::Svm);
+    cfg.grid = GridSettings::builder(ModelKind::Svm)
+        .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+        .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
+        .build();
+    cfg.select = lrc::compile::Select::Gait;
+    cfg.starts = rectangles((3, 4), (3, 4));
+    cfg.enumerate = EnumerateConfig::default().seeds(1).orders_max_modules(0);
+    let c = compile(&demos(), &cfg).unwrap();
+    let eval_cfg = lrc::sim::EvalConfig::builder().build().unwrap();
+    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
+        .samples
+        .iter()
+        .map(|s| (s.key, s.label))
+        .collect();
+    let successes: Vec<usize> = c
+        .report
+        .grid
+        .points
+        .iter()
+        .map(|p| {
+            let m = lrc::learn::fit_model(&data, p).unwrap();
+            lrc::sim::eval(&cfg.starts, &m, &eval_cfg).success
+        })
+        .collect();
+    assert_eq!(successes.len(), 2);
+    let best = *successes.iter().max().unwrap();
+    assert_eq!(successes[c.report.chosen], best, "{successes:?}");
+    assert!(c.text.contains("meta model.select \"gait\""));
+    check(&c, &cfg);
+}

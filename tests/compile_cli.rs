@@ -1,0 +1,133 @@
+//! `lrc compile` through the binary: bad input exits 2 and writes nothing;
+//! a small run writes a table that `lrc fmt --check` accepts and prints the
+//! report.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn lrc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("LRC_NO_PROGRESS", "1")
+        .output()
+        .expect("the binary runs")
+}
+
+/// Runs a bad compile, checks exit 2 and no output file; returns stderr.
+fn refused(args: &[&str], out: &Path) -> String {
+    let o = lrc(args);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!out.exists(), "nothing is written");
+    String::from_utf8(o.stderr).unwrap()
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rules.lr");
+    let o = out.to_str().unwrap();
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let err = refused(&["compile", empty.to_str().unwrap(), "-o", o], &out);
+    assert!(err.contains("no .demo files"), "{err}");
+    let err = refused(&["compile", "demos/", "-o", o, "--rect", "3by4"], &out);
+    assert!(err.contains("--rect \"3by4\": expected ROWSxCOLS"), "{err}");
+    let err = refused(&["compile", "demos/", "-o", o, "--rect", "0..3x2"], &out);
+    assert!(err.contains("expected ROWSxCOLS"), "{err}");
+    let missing = dir.path().join("nope").join("rules.lr");
+    let err = refused(
+        &["compile", "demos/", "-o", missing.to_str().unwrap()],
+        &missing,
+    );
+    assert!(err.contains("does not exist"), "{err}");
+    let err = refused(
+        &[
+            "compile",
+            "demos/",
+            "-o",
+            o,
+            "--worlds",
+            empty.to_str().unwrap(),
+        ],
+        &out,
+    );
+    assert!(err.contains("no .world files"), "{err}");
+    let err = refused(
+        &[
+            "compile", "demos/", "-o", o, "--model", "svm", "--lambda", "0.1",
+        ],
+        &out,
+    );
+    assert!(err.contains("--lambda is for --model rls"), "{err}");
+    let err = refused(&["compile", "demos/", "-o", o, "--gamma=-1"], &out);
+    assert!(err.contains("positive"), "{err}");
+}
+
+#[test]
+fn a_small_compile_writes_a_canonical_table_and_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rules.lr");
+    let problems = dir.path().join("problems.json");
+    let args = [
+        "compile",
+        "demos/",
+        "-o",
+        out.to_str().unwrap(),
+        "--c",
+        "1000",
+        "--gamma",
+        "0.01",
+        "--rect",
+        "2..3x2..4",
+        "--seeds",
+        "2",
+        "--state-bound",
+        "200",
+        "--problems",
+        problems.to_str().unwrap(),
+    ];
+    let o = lrc(&args);
+    let report = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{report}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for line in ["model ", "windows ", "rules ", "stages ", "table "] {
+        assert!(report.contains(line), "no `{line}` line in\n{report}");
+    }
+    assert!(
+        report.contains("the same moves as the model in every episode"),
+        "{report}"
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("meta model \"svm\""));
+    let fmt = lrc(&["fmt", "--check", out.to_str().unwrap()]);
+    assert_eq!(
+        fmt.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&fmt.stderr)
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&problems).unwrap()).unwrap();
+    assert!(!doc["problems"].as_array().unwrap().is_empty());
+    // The same again is byte-identical; --json gives the report as data.
+    let again = dir.path().join("again.lr");
+    let mut args2 = args.to_vec();
+    args2[3] = again.to_str().unwrap();
+    args2.push("--json");
+    let o = lrc(&args2);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(std::fs::read_to_string(&again).unwrap(), text);
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(json["evaluation"]["differing"].as_array().unwrap().len(), 0);
+    assert!(json["rules"].as_u64().unwrap() > 0);
+}
