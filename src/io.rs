@@ -88,6 +88,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(|e| io_error(&shown, &e))?;
     tmp.write_all(bytes).map_err(|e| io_error(&shown, &e))?;
     tmp.as_file().sync_all().map_err(|e| io_error(&shown, &e))?;
+    // tempfile creates its files owner-only (0600); an output file should
+    // have the permissions of the one it replaces, or the usual 0644.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(mode))
+            .map_err(|e| io_error(&shown, &e))?;
+    }
     tmp.persist(path).map_err(|e| io_error(&shown, &e.error))?;
     Ok(())
 }
@@ -127,6 +136,15 @@ mod tests {
         write_atomic(&p, b"one").unwrap();
         write_atomic(&p, b"two").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&p).unwrap().permissions().mode() & 0o777;
+            assert_eq!(
+                mode, 0o644,
+                "a new output file is readable by all, not 0600"
+            );
+        }
         let missing = dir.path().join("nope").join("out.lr");
         assert!(check_output_folder(&missing).is_err());
         assert!(check_output_folder(&p).is_ok());
