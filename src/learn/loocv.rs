@@ -17,14 +17,13 @@
 //! give the same counts. Grid points run in parallel with rayon, and
 //! results are collected in grid order, so reports are deterministic.
 
-use std::borrow::Cow;
-
 use rayon::prelude::*;
 
 use super::kernel::{merge, RbfTable};
 use super::rls::{fit_with_alpha, LooBasis, RlsParams};
 use super::svm::{
-    check_training_set, fit_points, fit_svm, solve_pair_from, vote, BinarySolution, SvmParams,
+    check_training_set, class_pairs, fit_pair, fit_svm, reuse_at_larger_c, solve_pair_from, vote,
+    BinarySolution, SvmParams,
 };
 use super::{fit_model, Model, ModelKind};
 use crate::diag::{Error, Result};
@@ -327,27 +326,30 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
     };
     let points = match settings.kind {
         ModelKind::Svm => {
-            let grid: Vec<(f64, f64)> = c_values
-                .iter()
-                .flat_map(|&c| gamma_values.iter().map(move |&g| (c, g)))
-                .collect();
-            let bar = crate::progress::bar(grid.len() as u64, "LOOCV svm");
-            let pts = grid
+            // One job per γ: its C column is solved in increasing C so the
+            // duals can be reused (see [`svm_loocv_errors_over_c`]).
+            let bar = crate::progress::bar(gamma_values.len() as u64, "LOOCV svm");
+            let per_gamma = gamma_values
                 .par_iter()
-                .map(|&(c, gamma)| {
-                    let params = SvmParams::builder().c(c).gamma(gamma).build()?;
-                    let errors = svm_loocv_errors(data, &params)?;
+                .map(|&gamma| {
+                    let errors = svm_loocv_errors_over_c(data, &c_values, gamma)?;
                     bar.inc(1);
-                    Ok(GridPoint {
-                        c: Some(c),
-                        gamma,
-                        lambda: None,
-                        loocv_errors: errors,
-                        n,
-                    })
+                    Ok(errors)
                 })
                 .collect::<Result<Vec<_>>>()?;
             bar.finish_and_clear();
+            let mut pts = Vec::new();
+            for (ci, &c) in c_values.iter().enumerate() {
+                for (gi, &gamma) in gamma_values.iter().enumerate() {
+                    pts.push(GridPoint {
+                        c: Some(c),
+                        gamma,
+                        lambda: None,
+                        loocv_errors: per_gamma[gi][ci],
+                        n,
+                    });
+                }
+            }
             pts
         }
         ModelKind::Rls => {
@@ -410,55 +412,123 @@ fn loo_errors(data: &[(WindowKey, Label)], classes: &[Label], predicted: &[usize
 /// The SVM's leave-one-out error count at `params`, with the exact
 /// support-vector shortcut.
 pub fn svm_loocv_errors(data: &[(WindowKey, Label)], params: &SvmParams) -> Result<usize> {
+    let errors = svm_loocv_errors_over_c(data, &[params.c()], params.gamma())?;
+    Ok(errors[0])
+}
+
+/// A solved dual and a C at which it is known optimal (for reuse at a
+/// larger C, see [`reuse_at_larger_c`]).
+type Solved = (f64, BinarySolution);
+
+/// The SVM's leave-one-out error counts at every C of `c_values` (any
+/// order; the counts come back in that order) for one γ.
+///
+/// The C values are solved in increasing order and every dual (the full
+/// problem's and each fold's) remembers its last solution: at the next C
+/// it is reused when [`reuse_at_larger_c`] proves it still optimal (no α
+/// at its upper bound, KKT re-checked), and solved afresh otherwise. On
+/// separable data most duals have no bounded α, so most of a C column
+/// costs no solve; every count equals a full refit's.
+pub fn svm_loocv_errors_over_c(
+    data: &[(WindowKey, Label)],
+    c_values: &[f64],
+    gamma: f64,
+) -> Result<Vec<usize>> {
     let classes = check_training_set(data)?;
     let points = merge(data);
     let weights: Vec<u32> = points.iter().map(|p| p.weight).collect();
-    let table = RbfTable::new(params.gamma());
-    let full = fit_points(&points, &weights, &classes, *params, &table)?;
+    let table = RbfTable::new(gamma);
+    let pairs = class_pairs(&classes);
     let mut class_count = [0usize; 9];
     for &(_, l) in data {
         class_count[l.index() as usize] += 1;
     }
-    let per_point = (0..points.len())
-        .into_par_iter()
-        .map(|pi| {
-            let p = points[pi];
-            if class_count[p.label.index() as usize] == 1 {
-                return Ok(p.weight as usize);
-            }
-            let mut fold_weights = weights.clone();
-            fold_weights[pi] -= 1;
-            let solutions = full
-                .iter()
-                .map(|s| {
+    let mut order: Vec<usize> = (0..c_values.len()).collect();
+    order.sort_by(|&a, &b| c_values[a].total_cmp(&c_values[b]));
+    let mut errors = vec![0usize; c_values.len()];
+    let mut full: Vec<Option<Solved>> = vec![None; pairs.len()];
+    // folds[pi][k]: the last solution of pair k without one copy of point pi.
+    let mut folds: Vec<Vec<Option<Solved>>> = vec![vec![None; pairs.len()]; points.len()];
+    for &ci in &order {
+        let c = c_values[ci];
+        let params = SvmParams::builder().c(c).gamma(gamma).build()?;
+        for (k, &(a, b)) in pairs.iter().enumerate() {
+            let reused = full[k]
+                .as_ref()
+                .and_then(|(c1, s)| reuse_at_larger_c(s, &points, &weights, *c1, c, &table));
+            let sol = match reused {
+                Some(s) => s,
+                None => fit_pair(&points, &weights, a, b, params, &table)?,
+            };
+            full[k] = Some((c, sol));
+        }
+        let full_now: Vec<&BinarySolution> = full.iter().flatten().map(|(_, s)| s).collect();
+        let per_point = folds
+            .par_iter_mut()
+            .enumerate()
+            .map(|(pi, cache)| {
+                let p = points[pi];
+                if class_count[p.label.index() as usize] == 1 {
+                    return Ok(p.weight as usize);
+                }
+                let mut fold_weights = weights.clone();
+                fold_weights[pi] -= 1;
+                for (k, s) in full_now.iter().enumerate() {
                     let involved = s.positive == p.label || s.negative == p.label;
-                    if involved && s.is_support(pi) {
-                        let initial: Vec<usize> = s.coef.iter().map(|&(i, _)| i).collect();
-                        solve_pair_from(
-                            &points,
-                            &fold_weights,
-                            s.positive,
-                            s.negative,
-                            *params,
-                            &table,
-                            &initial,
-                        )
-                        .map(Cow::Owned)
-                    } else {
-                        Ok(Cow::Borrowed(s))
+                    if !(involved && s.is_support(pi)) {
+                        continue;
                     }
+                    // The full solution itself when the removed copy's
+                    // box is inactive (αᵢ < C·(wᵢ − 1)): the fold's dual
+                    // differs from the full one only in that bound, so the
+                    // argument of [`reuse_at_larger_c`] (with C₂ = C₁)
+                    // makes it the fold's optimum too.
+                    let reused = reuse_at_larger_c(s, &points, &fold_weights, c, c, &table)
+                        .or_else(|| {
+                            cache[k].as_ref().and_then(|(c1, f)| {
+                                reuse_at_larger_c(f, &points, &fold_weights, *c1, c, &table)
+                            })
+                        });
+                    let sol = match reused {
+                        Some(f) => f,
+                        None => {
+                            let initial: Vec<usize> = s.coef.iter().map(|&(i, _)| i).collect();
+                            solve_pair_from(
+                                &points,
+                                &fold_weights,
+                                s.positive,
+                                s.negative,
+                                params,
+                                &table,
+                                &initial,
+                            )?
+                        }
+                    };
+                    cache[k] = Some((c, sol));
+                }
+                let refs: Vec<&BinarySolution> = full_now
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| {
+                        let involved = s.positive == p.label || s.negative == p.label;
+                        if involved && s.is_support(pi) {
+                            cache[k].as_ref().map_or(*s, |(_, f)| f)
+                        } else {
+                            *s
+                        }
+                    })
+                    .collect();
+                let predicted = vote(&classes, &refs, &points, &table, p.key);
+                Ok(if predicted == p.label {
+                    0
+                } else {
+                    p.weight as usize
                 })
-                .collect::<Result<Vec<Cow<BinarySolution>>>>()?;
-            let refs: Vec<&BinarySolution> = solutions.iter().map(|c| c.as_ref()).collect();
-            let predicted = vote(&classes, &refs, &points, &table, p.key);
-            Ok(if predicted == p.label {
-                0
-            } else {
-                p.weight as usize
             })
-        })
-        .collect::<Result<Vec<usize>>>()?;
-    Ok(per_point.iter().sum())
+            .collect::<Result<Vec<usize>>>()?;
+        errors[ci] = per_point.iter().sum();
+    }
+    Ok(errors)
 }
 
 /// The slow reference: refits the SVM without each sample in turn. A refit
@@ -540,6 +610,20 @@ mod tests {
             let fast = svm_loocv_errors(&data, &params).unwrap();
             let slow = svm_loocv_errors_by_refit(&data, &params).unwrap();
             assert_eq!(fast, slow, "C = {c}, gamma = {gamma}");
+        }
+    }
+
+    #[test]
+    fn svm_reuse_across_c_equals_full_refits() {
+        let data = synthetic();
+        let cs = [60000.0, 1000.0, 5.0, 7000.0];
+        for gamma in [0.05, 0.2] {
+            let chained = svm_loocv_errors_over_c(&data, &cs, gamma).unwrap();
+            for (&c, &fast) in cs.iter().zip(&chained) {
+                let params = SvmParams::builder().c(c).gamma(gamma).build().unwrap();
+                let slow = svm_loocv_errors_by_refit(&data, &params).unwrap();
+                assert_eq!(fast, slow, "C = {c}, gamma = {gamma}");
+            }
         }
     }
 

@@ -23,8 +23,8 @@ pub mod svs;
 pub use heatmap::heatmap_svg;
 pub use loocv::{
     loocv_grid, rls_loocv_errors, rls_loocv_errors_by_refit, svm_loocv_errors,
-    svm_loocv_errors_by_refit, train, Grid, GridPoint, GridReport, GridSettings,
-    GridSettingsBuilder, Spacing,
+    svm_loocv_errors_by_refit, svm_loocv_errors_over_c, train, Grid, GridPoint, GridReport,
+    GridSettings, GridSettingsBuilder, Spacing,
 };
 pub use model::{load_model, InputHash, Provenance, FORMAT_VERSION};
 pub use rls::{fit_rls, RlsModel, RlsParams, RlsParamsBuilder};

@@ -221,6 +221,9 @@ pub(crate) struct BinarySolution {
     pub coef: Vec<(usize, f64)>,
     /// b, the multiplier of the equality row.
     pub bias: f64,
+    /// (index into the merged points, α) of every point of the final
+    /// working set, thresholded or not; points outside it have α = 0.
+    pub alpha: Vec<(usize, f64)>,
 }
 
 impl BinarySolution {
@@ -237,6 +240,78 @@ impl BinarySolution {
         }
         f
     }
+}
+
+/// An α counts as strictly inside its box [0, C·w] when it is below
+/// (1 − this)·C·w. The solver's tolerances are 1e-10, so an α that is at
+/// its bound at the optimum comes back within ~1e-10·C·w of it: this margin
+/// is 10⁴ times that, and an α at the bound can never pass for a free one.
+pub const BOX_MARGIN: f64 = 1e-6;
+
+/// Reuses a solution solved at C₁ for the same problem at a larger C₂,
+/// when that is exact, or `None`.
+///
+/// Why it is exact: the dual at C is `min ½αᵀQα − 1ᵀα, yᵀα = 0,
+/// 0 ≤ α ≤ C·w`. If the optimum α* at C₁ has every αᵢ < C₁·wᵢ (no upper
+/// bound active), its KKT conditions are those of the problem with the
+/// upper bounds dropped: αᵢ > 0 ⇒ yᵢf(xᵢ) = 1, αᵢ = 0 ⇒ yᵢf(xᵢ) ≥ 1, with
+/// the same bias. C appears in none of them, and α* is feasible for every
+/// C₂ > C₁, so α* (and b) is optimal at C₂ too; the dual's optimum on
+/// merged points gives one classifier, so the decision values, and hence
+/// every vote and LOOCV error, are those a fresh solve at C₂ gives. The
+/// box test uses [`BOX_MARGIN`]; the support vectors are re-thresholded at
+/// [`SV_THRESHOLD`]·C₂ as a fresh solve would be; and rather than trust
+/// the argument blindly the KKT conditions are re-checked at C₂ over every
+/// point of the pair (`weights`, > 0), at [`KKT_TOLERANCE`], as a working
+/// set solve checks its own answer.
+pub(crate) fn reuse_at_larger_c(
+    solution: &BinarySolution,
+    points: &[Point],
+    weights: &[u32],
+    c1: f64,
+    c2: f64,
+    table: &RbfTable,
+) -> Option<BinarySolution> {
+    if c2 < c1 {
+        return None;
+    }
+    let inside = solution
+        .alpha
+        .iter()
+        .all(|&(i, a)| a < (1.0 - BOX_MARGIN) * c1 * weights[i] as f64);
+    if !inside {
+        return None;
+    }
+    let threshold = SV_THRESHOLD * c2;
+    let sign = |i: usize| {
+        if points[i].label == solution.positive {
+            1.0
+        } else {
+            -1.0
+        }
+    };
+    let reused = BinarySolution {
+        positive: solution.positive,
+        negative: solution.negative,
+        coef: solution
+            .alpha
+            .iter()
+            .filter(|&&(_, a)| a > threshold)
+            .map(|&(i, a)| (i, a * sign(i)))
+            .collect(),
+        bias: solution.bias,
+        alpha: solution.alpha.clone(),
+    };
+    let members = pair_members(points, weights, solution.positive, solution.negative);
+    let kkt = members.iter().all(|&i| {
+        let margin = sign(i) * reused.value(points, table, points[i].key);
+        if reused.is_support(i) {
+            (margin - 1.0).abs() <= KKT_TOLERANCE
+        } else {
+            margin >= 1.0 - KKT_TOLERANCE
+        }
+    });
+    kkt.then_some(reused)
 }
 
 /// Solves the binary dual of classes `positive` < `negative` over the
@@ -407,11 +482,13 @@ fn solve_members(
         .filter(|&(_, &alpha)| alpha > threshold)
         .map(|((&i, &yi), &alpha)| (i, alpha * yi))
         .collect();
+    let alpha = members.iter().copied().zip(sol.x.iter().copied()).collect();
     Ok(BinarySolution {
         positive,
         negative,
         coef,
         bias: sol.z[0],
+        alpha,
     })
 }
 
@@ -453,11 +530,21 @@ pub(crate) fn fit_points(
 ) -> Result<Vec<BinarySolution>> {
     class_pairs(classes)
         .into_iter()
-        .map(|(a, b)| {
-            let initial = nearest_to_the_other_class(points, weights, a, b);
-            solve_pair_from(points, weights, a, b, params, table, &initial)
-        })
+        .map(|(a, b)| fit_pair(points, weights, a, b, params, table))
         .collect()
+}
+
+/// Fits one pair of a full problem, from its points nearest the other class.
+pub(crate) fn fit_pair(
+    points: &[Point],
+    weights: &[u32],
+    positive: Label,
+    negative: Label,
+    params: SvmParams,
+    table: &RbfTable,
+) -> Result<BinarySolution> {
+    let initial = nearest_to_the_other_class(points, weights, positive, negative);
+    solve_pair_from(points, weights, positive, negative, params, table, &initial)
 }
 
 /// How many points a pair's first working set holds.
