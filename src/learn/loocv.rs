@@ -22,8 +22,8 @@ use rayon::prelude::*;
 use super::kernel::{merge, RbfTable};
 use super::rls::{fit_with_alpha, LooBasis, RlsParams};
 use super::svm::{
-    check_training_set, class_pairs, fit_pair, fit_svm, reuse_at_larger_c, solve_pair_from, vote,
-    BinarySolution, SvmParams,
+    check_training_set, class_pairs, fit_pair, fit_svm, reuse_at_larger_c, solve_on_active_sets,
+    solve_pair_from, vote, BinarySolution, SvmParams,
 };
 use super::{fit_model, Model, ModelKind};
 use crate::diag::{Error, Result};
@@ -453,9 +453,11 @@ pub fn svm_loocv_errors_over_c(
         let c = c_values[ci];
         let params = SvmParams::builder().c(c).gamma(gamma).build()?;
         for (k, &(a, b)) in pairs.iter().enumerate() {
-            let reused = full[k]
-                .as_ref()
-                .and_then(|(c1, s)| reuse_at_larger_c(s, &points, &weights, *c1, c, &table));
+            let reused = full[k].as_ref().and_then(|(c1, s)| {
+                reuse_at_larger_c(s, &points, &weights, *c1, c, &table).or_else(|| {
+                    solve_on_active_sets(s, &weights, *c1, &points, &weights, c, &table)
+                })
+            });
             let sol = match reused {
                 Some(s) => s,
                 None => fit_pair(&points, &weights, a, b, params, &table)?,
@@ -483,11 +485,26 @@ pub fn svm_loocv_errors_over_c(
                     // differs from the full one only in that bound, so the
                     // argument of [`reuse_at_larger_c`] (with C₂ = C₁)
                     // makes it the fold's optimum too.
+                    // Failing that, the last C's fold solution, as it is
+                    // or on its active sets, then the full solution's
+                    // active sets without this copy.
+                    let from_cache = |(c1, f): &Solved| {
+                        reuse_at_larger_c(f, &points, &fold_weights, *c1, c, &table).or_else(|| {
+                            solve_on_active_sets(
+                                f,
+                                &fold_weights,
+                                *c1,
+                                &points,
+                                &fold_weights,
+                                c,
+                                &table,
+                            )
+                        })
+                    };
                     let reused = reuse_at_larger_c(s, &points, &fold_weights, c, c, &table)
+                        .or_else(|| cache[k].as_ref().and_then(from_cache))
                         .or_else(|| {
-                            cache[k].as_ref().and_then(|(c1, f)| {
-                                reuse_at_larger_c(f, &points, &fold_weights, *c1, c, &table)
-                            })
+                            solve_on_active_sets(s, &weights, c, &points, &fold_weights, c, &table)
                         });
                     let sol = match reused {
                         Some(f) => f,

@@ -27,6 +27,8 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
 
+use faer::{linalg::solvers::Solve, Mat};
+
 use super::kernel::{classes, merge, Point, RbfTable};
 use crate::diag::{Error, Result};
 use crate::runtime::{Controller, Label, WindowKey};
@@ -312,6 +314,109 @@ pub(crate) fn reuse_at_larger_c(
         }
     });
     kkt.then_some(reused)
+}
+
+/// Solves the dual over `weights` at `c` by guessing that its active sets
+/// are those of `template` (solved over `template_weights` at
+/// `template_c`), or `None` when the guess is wrong.
+///
+/// Why it is exact: with the points split into free F (0 < α < C·w),
+/// bounded B (α = C·w) and zero Z (α = 0), the KKT conditions of the dual
+/// are the linear system yᵢf(xᵢ) = 1 on F with yᵀα = 0, i.e.
+/// `[Q_FF y_F; y_Fᵀ 0][α_F; b] = [1 − Q_FB·α_B; −y_Bᵀα_B]`, plus the
+/// inequalities 0 < α_F < C·w, yᵢf(xᵢ) ≤ 1 on B and ≥ 1 on Z. A solution
+/// of the system that meets the inequalities (checked here over every
+/// point of the pair at [`KKT_TOLERANCE`], α_F against [`BOX_MARGIN`] and
+/// [`SV_THRESHOLD`]) is an optimum of the dual, whatever the guess came
+/// from: the next C of a grid (the sets stay put while C moves a little:
+/// the regularisation path is piecewise linear) or the full problem for a
+/// leave-one-out fold (one point fewer). Every guess is verified; a wrong
+/// one costs a small dense solve and falls back to clarabel.
+pub(crate) fn solve_on_active_sets(
+    template: &BinarySolution,
+    template_weights: &[u32],
+    template_c: f64,
+    points: &[Point],
+    weights: &[u32],
+    c: f64,
+    table: &RbfTable,
+) -> Option<BinarySolution> {
+    let sign = |i: usize| {
+        if points[i].label == template.positive {
+            1.0
+        } else {
+            -1.0
+        }
+    };
+    let mut free = Vec::new();
+    let mut bounded = Vec::new();
+    for &(i, a) in &template.alpha {
+        if weights[i] == 0 || a <= SV_THRESHOLD * template_c {
+            continue;
+        }
+        if a > (1.0 - BOX_MARGIN) * template_c * template_weights[i] as f64 {
+            bounded.push(i);
+        } else {
+            free.push(i);
+        }
+    }
+    if free.is_empty() {
+        return None;
+    }
+    let m = free.len();
+    let k = |i: usize, j: usize| sign(i) * sign(j) * table.eval(points[i].key, points[j].key);
+    let bound = |i: usize| c * weights[i] as f64;
+    let lhs = Mat::from_fn(m + 1, m + 1, |r, col| match (r < m, col < m) {
+        (true, true) => k(free[r], free[col]),
+        (true, false) => sign(free[r]),
+        (false, true) => sign(free[col]),
+        (false, false) => 0.0,
+    });
+    let rhs = Mat::from_fn(m + 1, 1, |r, _| {
+        if r < m {
+            1.0 - bounded
+                .iter()
+                .map(|&j| k(free[r], j) * bound(j))
+                .sum::<f64>()
+        } else {
+            -bounded.iter().map(|&j| sign(j) * bound(j)).sum::<f64>()
+        }
+    });
+    let x = lhs.partial_piv_lu().solve(&rhs);
+    let mut alpha: Vec<(usize, f64)> = Vec::with_capacity(m + bounded.len());
+    for (r, &i) in free.iter().enumerate() {
+        let a = x[(r, 0)];
+        let ok = a.is_finite() && a > SV_THRESHOLD * c && a < (1.0 - BOX_MARGIN) * bound(i);
+        if !ok {
+            return None;
+        }
+        alpha.push((i, a));
+    }
+    alpha.extend(bounded.iter().map(|&i| (i, bound(i))));
+    alpha.sort_unstable_by_key(|&(i, _)| i);
+    let bias = x[(m, 0)];
+    if !bias.is_finite() {
+        return None;
+    }
+    let solution = BinarySolution {
+        positive: template.positive,
+        negative: template.negative,
+        coef: alpha.iter().map(|&(i, a)| (i, a * sign(i))).collect(),
+        bias,
+        alpha,
+    };
+    let members = pair_members(points, weights, template.positive, template.negative);
+    let kkt = members.iter().all(|&i| {
+        let margin = sign(i) * solution.value(points, table, points[i].key);
+        if free.binary_search(&i).is_ok() {
+            (margin - 1.0).abs() <= KKT_TOLERANCE
+        } else if bounded.binary_search(&i).is_ok() {
+            margin <= 1.0 + KKT_TOLERANCE
+        } else {
+            margin >= 1.0 - KKT_TOLERANCE
+        }
+    });
+    kkt.then_some(solution)
 }
 
 /// Solves the binary dual of classes `positive` < `negative` over the
