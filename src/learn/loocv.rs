@@ -9,7 +9,12 @@
 //!   full problem's support vectors and grows until every point of the pair
 //!   meets its optimality condition. A sample whose class has one sample
 //!   only is an error without a solve: the refit cannot know its class.
-//!   Repeated (window, label) samples share one computation.
+//!   Repeated (window, label) samples share one computation. Across the C
+//!   grid, each dual is first answered from a guess verified by its KKT
+//!   conditions (the last C's solution when no α is at its bound, else
+//!   the last C's or the full problem's active sets, see
+//!   [`super::svm::solve_on_active_sets`]); clarabel only solves when a
+//!   guess fails.
 //! - RLS: the closed form of [`super::rls`], one eigen-decomposition per γ.
 //!
 //! The slow references ([`svm_loocv_errors_by_refit`],
