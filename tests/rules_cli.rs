@@ -3,22 +3,9 @@
 //! by a snapshot of its exit code and stderr).
 
 use std::path::Path;
-use std::process::Command;
 
-/// Runs `lrc` in the crate's folder; returns (exit code, stdout, stderr).
-fn lrc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("lrc runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::lrc;
 
 #[test]
 fn bad_rule_files_are_located_diagnostics_with_exit_2() {

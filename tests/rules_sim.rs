@@ -1,22 +1,8 @@
 //! The hand-written rules in the simulator: `lrc eval` on a CI-sized matrix
 //! (the full 2..16 matrix is a README command) and `lrc diff`.
 
-use std::process::Command;
-
-/// Runs `lrc` in the crate's folder; returns (exit code, stdout, stderr).
-fn lrc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("lrc runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::lrc;
 
 #[test]
 fn eastward_succeeds_on_every_small_rectangle_under_the_sequential_scheduler() {
