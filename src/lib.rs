@@ -33,6 +33,7 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod check;
 pub mod compile;
 pub mod controllers;
 pub mod dataset;

@@ -98,3 +98,18 @@ fn diff_of_bad_input_is_exit_2() {
     ]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn check_finds_no_hazard_in_the_hand_written_rules() {
+    let (code, stdout, stderr) = lrc(&["check", "rules/eastward.lr", "--rect", "2..5x2..5"]);
+    assert_eq!(code, 0, "{stderr}");
+    insta::assert_snapshot!(stdout);
+}
+
+#[test]
+fn check_draws_a_disconnection_hazard_and_exits_1() {
+    let (code, stdout, stderr) = lrc(&["check", "tests/rules/hazard.lr", "--rect", "1x3..4"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stdout.contains("rule swing_between:"), "{stdout}");
+    insta::assert_snapshot!(stdout);
+}

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod check;
 mod compile;
 mod demos;
 mod diff;
@@ -32,6 +33,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Check a rule table: dead rules, overlaps, disconnection hazards.
+    Check(check::Args),
     /// Compile demonstrations into a rule table (.lr): train, collect the
     /// reached windows, minimise, emit.
     Compile(compile::Args),
@@ -58,6 +61,7 @@ enum Command {
 /// Runs one subcommand.
 fn run(command: Command) -> lrc::Result<ExitCode> {
     match command {
+        Command::Check(args) => check::run(args),
         Command::Compile(args) => compile::run(args),
         Command::Demos(args) => demos::run(args),
         Command::Samples(args) => samples::run(args),
