@@ -18,7 +18,14 @@
 //!   start set.
 //! - **minimise**: a rule table with don't-care cells that reproduces the
 //!   model on every reached window.
-//! - **emit**: the `.lr` text (and generated Rust) with provenance.
+//! - **emit**: the `.lr` text with provenance ([`emit`], printed by
+//!   [`rules::print`]); generated Rust is not built yet.
+//! - **check**: dead rules, overlapping rules and disconnection hazards of a
+//!   table ([`check::check`]).
+//!
+//! [`compile::compile`] runs learn → enumerate → minimise → emit for
+//! `lrc compile`; [`rules`] holds the `.lr` table, its execution and
+//! `lrc diff`.
 //!
 //! Beside the pipeline: [`runtime`] (keys, labels, the `Controller` trait,
 //! rule execution; its own dependency-free crate), [`lattice`] (the model of
