@@ -15,7 +15,7 @@ use lrc::compile::{compile, rectangles, CompileConfig};
 use lrc::enumerate::{enumerate_orders, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
-use lrc::minimise::{cover_problem, minimise, MinimiseConfig, Problem};
+use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
 use lrc::runtime::FnController;
 
 fn eastward(key: WindowKey) -> Label {
@@ -32,25 +32,7 @@ fn fixture(name: &str) -> Vec<Problem> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/minimise")
         .join(name);
-    let doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let keys = |v: &serde_json::Value| -> Vec<WindowKey> {
-        v.as_array()
-            .unwrap()
-            .iter()
-            .map(|k| WindowKey::from_bits(k.as_u64().unwrap()).unwrap())
-            .collect()
-    };
-    doc["problems"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| Problem {
-            label: p["label"].as_str().unwrap().parse().unwrap(),
-            on: keys(&p["on"]),
-            off: keys(&p["off"]),
-        })
-        .collect()
+    problems_from_json(&std::fs::read_to_string(path).unwrap()).expect("a problems file")
 }
 
 fn end_to_end(c: &mut Criterion) {

@@ -8,13 +8,12 @@
 
 use std::time::Instant;
 
-use lrc::minimise::{cover_problem, MinimiseConfig, Problem};
-use lrc::runtime::WindowKey;
+use lrc::minimise::{cover_problem, problems_from_json, MinimiseConfig};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let text = std::fs::read_to_string(&args[1]).expect("a problems file");
-    let doc: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let problems = problems_from_json(&text).expect("a problems file");
     let mut cfg = MinimiseConfig::default();
     if let Some(o) = args.get(2) {
         cfg = cfg.orders(o.parse().expect("orders"));
@@ -22,19 +21,7 @@ fn main() {
     if let Some(n) = args.get(3) {
         cfg = cfg.seed_all_up_to(n.parse().expect("a size"));
     }
-    let keys = |v: &serde_json::Value| -> Vec<WindowKey> {
-        v.as_array()
-            .unwrap()
-            .iter()
-            .map(|k| WindowKey::from_bits(k.as_u64().unwrap()).unwrap())
-            .collect()
-    };
-    for p in doc["problems"].as_array().unwrap() {
-        let problem = Problem {
-            label: p["label"].as_str().unwrap().parse().unwrap(),
-            on: keys(&p["on"]),
-            off: keys(&p["off"]),
-        };
+    for problem in problems {
         let t = Instant::now();
         let c = cover_problem(&problem, &cfg);
         println!(

@@ -8,29 +8,10 @@
 
 use std::path::Path;
 
-use lrc::minimise::{cover_problem, MinimiseConfig, Problem};
-use lrc::runtime::{Label, WindowKey};
+use lrc::minimise::{cover_problem, problems_from_json, MinimiseConfig, Problem};
 
 fn load_problems(path: &Path) -> Vec<Problem> {
-    let doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let keys = |v: &serde_json::Value| -> Vec<WindowKey> {
-        v.as_array()
-            .unwrap()
-            .iter()
-            .map(|k| WindowKey::from_bits(k.as_u64().unwrap()).unwrap())
-            .collect()
-    };
-    doc["problems"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| Problem {
-            label: p["label"].as_str().unwrap().parse::<Label>().unwrap(),
-            on: keys(&p["on"]),
-            off: keys(&p["off"]),
-        })
-        .collect()
+    problems_from_json(&std::fs::read_to_string(path).unwrap()).expect("a problems file")
 }
 
 /// Checks every problem of one fixture pair; returns lines for the log.

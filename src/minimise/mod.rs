@@ -128,6 +128,30 @@ pub fn problems_json(decisions: &BTreeMap<WindowKey, Label>, source: &str) -> St
     serde_json::to_string(&doc).expect("json") + "\n"
 }
 
+/// Reads what [`problems_json`] wrote: the per-label problems of a
+/// problems file (Espresso fixtures, `lrc compile --problems`). `None` when
+/// the text is not such a file.
+pub fn problems_from_json(text: &str) -> Option<Vec<Problem>> {
+    let doc: serde_json::Value = serde_json::from_str(text).ok()?;
+    let keys = |v: &serde_json::Value| -> Option<Vec<WindowKey>> {
+        v.as_array()?
+            .iter()
+            .map(|k| WindowKey::from_bits(k.as_u64()?).ok())
+            .collect()
+    };
+    doc["problems"]
+        .as_array()?
+        .iter()
+        .map(|p| {
+            Some(Problem {
+                label: p["label"].as_str()?.parse().ok()?,
+                on: keys(&p["on"])?,
+                off: keys(&p["off"])?,
+            })
+        })
+        .collect()
+}
+
 /// How one label's cover came out.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LabelCover {
@@ -262,6 +286,17 @@ mod tests {
             }
         }
         Label::Stay
+    }
+
+    #[test]
+    fn problems_files_read_back_as_written() {
+        let decisions = rectangle_windows();
+        let back = problems_from_json(&problems_json(&decisions, "toy")).expect("reads");
+        assert_eq!(back, problems(&decisions));
+        assert_eq!(
+            problems_from_json("{\"problems\": [{\"label\": \"NNE\"}]}"),
+            None
+        );
     }
 
     fn rectangle_windows() -> BTreeMap<WindowKey, Label> {
