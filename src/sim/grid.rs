@@ -334,8 +334,19 @@ impl Grid {
         let Some(&start) = neighbours.first() else {
             return true;
         };
-        let epoch = self.next_epoch();
         let skip = self.index(p);
+        let epoch = self.flood(start, skip, |r| {
+            (r.x - p.x).abs() <= radius && (r.y - p.y).abs() <= radius
+        });
+        neighbours.iter().all(|&i| self.stamp[i] == epoch)
+    }
+
+    /// Stamps, with a fresh epoch, every module cell reachable from cell
+    /// `start` by edge steps over modules, leaving out cell `skip` and
+    /// cells outside `within`; returns the epoch. The queue ends holding
+    /// exactly the stamped cells.
+    fn flood(&mut self, start: usize, skip: Option<usize>, within: impl Fn(Pos) -> bool) -> u32 {
+        let epoch = self.next_epoch();
         self.queue.clear();
         self.queue.push(start);
         self.stamp[start] = epoch;
@@ -345,7 +356,7 @@ impl Grid {
             head += 1;
             let q = self.pos_of_index(i);
             for r in q.edge_neighbours() {
-                if (r.x - p.x).abs() > radius || (r.y - p.y).abs() > radius {
+                if !within(r) {
                     continue;
                 }
                 if let Some(j) = self.index(r) {
@@ -356,7 +367,7 @@ impl Grid {
                 }
             }
         }
-        neighbours.iter().all(|&i| self.stamp[i] == epoch)
+        epoch
     }
 
     fn pos_of_index(&self, i: usize) -> Pos {
@@ -376,24 +387,7 @@ impl Grid {
         else {
             return 0;
         };
-        let epoch = self.next_epoch();
-        self.queue.clear();
-        self.queue.push(start);
-        self.stamp[start] = epoch;
-        let mut head = 0;
-        while head < self.queue.len() {
-            let i = self.queue[head];
-            head += 1;
-            let q = self.pos_of_index(i);
-            for r in q.edge_neighbours() {
-                if let Some(j) = self.index(r) {
-                    if Some(j) != skip && self.ids[j] != NONE && self.stamp[j] != epoch {
-                        self.stamp[j] = epoch;
-                        self.queue.push(j);
-                    }
-                }
-            }
-        }
+        self.flood(start, skip, |_| true);
         self.queue.len()
     }
 
