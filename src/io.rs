@@ -66,6 +66,15 @@ pub fn check_output_folder(path: &Path) -> Result<()> {
     output_folder(path).map(|_| ())
 }
 
+/// Creates the folder `path` (and its parents) if it does not exist, for
+/// commands that write several files into one folder.
+pub fn create_folder(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: format!("cannot create the folder: {e}"),
+    })
+}
+
 fn output_folder(path: &Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),

@@ -22,6 +22,9 @@
 //!   [`rules::print`]); generated Rust is not built yet.
 //! - **check**: dead rules, overlapping rules and disconnection hazards of a
 //!   table ([`check::check`]).
+//! - **verify**: every configuration reachable under every turn order from
+//!   small starts, with verdicts on safety and progress and the shortest
+//!   counterexamples ([`verify::verify`]).
 //!
 //! [`compile::compile`] runs learn → enumerate → minimise → emit for
 //! `lrc compile`; [`rules`] holds the `.lr` table, its execution and
@@ -57,5 +60,6 @@ pub mod rules;
 pub mod sim;
 pub mod svg;
 pub mod syntax;
+pub mod verify;
 
 pub use diag::{Diagnostic, Error, Result, Source};

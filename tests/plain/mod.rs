@@ -228,6 +228,22 @@ pub fn episode(
     Run { lines, blocked }
 }
 
+/// The start world of a trace's header line.
+pub fn header_world(head: &Value) -> Result<Plain, String> {
+    let pts = |v: &Value| -> BTreeSet<P> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p[0].as_i64().unwrap() as i32, p[1].as_i64().unwrap() as i32))
+            .collect()
+    };
+    Ok(Plain {
+        floor: head["floor"].as_bool().ok_or("no floor")?,
+        modules: pts(&head["modules"]),
+        obstacles: pts(&head["obstacles"]),
+    })
+}
+
 /// Replays a trace (JSON Lines text) under the plain model and checks
 /// every claim in it: each executed move is legal, a `disconnects` move is
 /// legal but for connectivity and is the last, and the outcome line agrees
@@ -241,18 +257,7 @@ pub fn replay(text: &str) -> Result<String, String> {
     if head["lrc_trace"] != json!(1) {
         return Err("no lrc_trace header".into());
     }
-    let pts = |v: &Value| -> BTreeSet<P> {
-        v.as_array()
-            .unwrap()
-            .iter()
-            .map(|p| (p[0].as_i64().unwrap() as i32, p[1].as_i64().unwrap() as i32))
-            .collect()
-    };
-    let mut w = Plain {
-        floor: head["floor"].as_bool().ok_or("no floor")?,
-        modules: pts(&head["modules"]),
-        obstacles: pts(&head["obstacles"]),
-    };
+    let mut w = header_world(head)?;
     let n = w.modules.len() as i64;
     let sum0 = w.sum_x();
     let (body, end) = lines[1..].split_at(lines.len() - 2);

@@ -65,18 +65,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         }
     }
     if let Some(dir) = &args.worlds {
-        // Every bad file is reported, not only the first.
-        let mut bad = Vec::new();
-        for path in lrc::io::collect_files(std::slice::from_ref(dir), "world")? {
-            match crate::world_file(&path) {
-                Ok(world) => worlds.push(world),
-                Err(lrc::Error::Input(diagnostics)) => bad.extend(diagnostics),
-                Err(other) => return Err(other),
-            }
-        }
-        if !bad.is_empty() {
-            return Err(lrc::Error::Input(bad));
-        }
+        worlds.extend(crate::world_files(dir)?);
     }
     let mut b = EvalConfig::builder()
         .schedulers(&args.scheduler)

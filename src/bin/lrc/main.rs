@@ -21,6 +21,7 @@ mod samples;
 mod sim;
 mod svs;
 mod train;
+mod verify;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -56,6 +57,9 @@ enum Command {
     Predict(predict::Args),
     /// The support vectors of an SVM model per class (and their picture).
     Svs(svs::Args),
+    /// Every turn order on small start worlds: disconnections, deadlocks,
+    /// livelocks, with the shortest counterexamples.
+    Verify(verify::Args),
 }
 
 /// Runs one subcommand.
@@ -72,6 +76,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Train(args) => train::run(args),
         Command::Predict(args) => predict::run(args),
         Command::Svs(args) => svs::run(args),
+        Command::Verify(args) => verify::run(args),
     }
 }
 
@@ -81,6 +86,24 @@ fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
     let source = lrc::io::read_source(path)?;
     let world = lrc::demo::load_world(&source)?;
     lrc::sim::StartWorld::named(path.display().to_string(), world)
+}
+
+/// Every `.world` file under `dir`, in sorted order; every bad file is
+/// reported, not only the first.
+fn world_files(dir: &std::path::Path) -> lrc::Result<Vec<lrc::sim::StartWorld>> {
+    let mut worlds = Vec::new();
+    let mut bad = Vec::new();
+    for path in lrc::io::collect_files(std::slice::from_ref(&dir.to_path_buf()), "world")? {
+        match world_file(&path) {
+            Ok(world) => worlds.push(world),
+            Err(lrc::Error::Input(diagnostics)) => bad.extend(diagnostics),
+            Err(other) => return Err(other),
+        }
+    }
+    if !bad.is_empty() {
+        return Err(lrc::Error::Input(bad));
+    }
+    Ok(worlds)
 }
 
 fn main() -> ExitCode {

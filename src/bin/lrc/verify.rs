@@ -1,0 +1,87 @@
+//! `lrc verify CONTROLLER`: every configuration reachable under every turn
+//! order from small start worlds, with verdicts on safety and progress and
+//! the shortest counterexamples.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use lrc::rules::diff;
+use lrc::sim::StartWorld;
+use lrc::verify::{self, VerifySettings};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The controller: a trained model (.json), a rule table (.lr) or
+    /// builtin:NAME.
+    pub controller: String,
+    /// Rectangles on a floor, ROWSxCOLS with each side a number or an
+    /// inclusive range; repeat for more (e.g. --rect 2..4x2..4 --rect 2x5..8).
+    #[arg(long, value_parser = diff::parse_rect_range, default_value = "2..4x2..4")]
+    pub rect: Vec<((u32, u32), (u32, u32))>,
+    /// Also every start world (`.world` file) in this folder.
+    #[arg(long)]
+    pub worlds: Option<PathBuf>,
+    /// States stored per start before the search stops (reported as
+    /// incomplete).
+    #[arg(long, default_value_t = 2_000_000)]
+    pub max_states: usize,
+    /// Counterexamples kept per kind and start, shortest first.
+    #[arg(long, default_value_t = 3)]
+    pub keep: usize,
+    /// Counterexamples drawn in the text report.
+    #[arg(long, default_value_t = 3)]
+    pub show: usize,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write every counterexample kept here: START-KIND-RANK.jsonl (the
+    /// trace), .demo (a demonstration stub) and .svg (the configuration).
+    #[arg(long)]
+    pub counterexamples: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    let settings = VerifySettings::builder()
+        .max_states(args.max_states)
+        .counterexamples(args.keep)
+        .build()?;
+    let mut starts: Vec<StartWorld> = Vec::new();
+    for &(rows, cols) in &args.rect {
+        for r in rows.0..=rows.1 {
+            for c in cols.0..=cols.1 {
+                if !starts.iter().any(|s| s.rect == Some((r, c))) {
+                    starts.push(StartWorld::rectangle(r, c));
+                }
+            }
+        }
+    }
+    if let Some(dir) = &args.worlds {
+        starts.extend(crate::world_files(dir)?);
+    }
+    verify::check_starts(&starts)?;
+    let controller = lrc::controllers::load(&args.controller)?;
+    if let Some(dir) = &args.counterexamples {
+        lrc::io::create_folder(dir)?;
+    }
+    let bar = lrc::progress::bar(starts.len() as u64, "verify");
+    let report = verify::verify_with_progress(&controller, &starts, &settings, &bar)?;
+    bar.finish_and_clear();
+    if let Some(dir) = &args.counterexamples {
+        for c in report.counterexamples() {
+            let stem = dir.join(c.stem());
+            lrc::io::write_atomic(&stem.with_extension("jsonl"), c.trace_text().as_bytes())?;
+            lrc::io::write_atomic(&stem.with_extension("demo"), c.demo_stub().as_bytes())?;
+            lrc::io::write_atomic(&stem.with_extension("svg"), c.svg().as_bytes())?;
+        }
+    }
+    if args.json {
+        print!("{}", report.to_json());
+    } else {
+        print!("{}", report.to_text(args.show));
+    }
+    Ok(if report.is_clean() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

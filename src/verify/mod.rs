@@ -1,0 +1,415 @@
+//! The verifier (`lrc verify`): every configuration a controller's robot can
+//! reach from each start world when any module may take the next turn, and
+//! per start a verdict on safety (no reachable disconnection) and progress
+//! (success stays reachable; no trap), with the shortest counterexamples.
+//!
+//! The semantics is interleaving: from a configuration, any module may take
+//! the next turn. Its decision (read from its window, as in an episode) is
+//! STAY or a move blocked by a local rule (no edge: nothing changes), a legal
+//! move (an edge to the new configuration) or a move legal but for
+//! connectivity (a **disconnection**). Every round order of `MODEL.md`,
+//! sequential or random, is a sequence of such turns, so what cannot happen
+//! here cannot happen in any episode; the converse does not hold (some
+//! interleavings are no round order's), which is why cycles an unfair order
+//! needs are reported apart from certain failures.
+//!
+//! A key design decision is the representation: configurations are
+//! absolute, and a configuration whose centre of mass has advanced by the
+//! goal distance is a success state, a sink. Taking configurations up to
+//! translation would merge the revisited shapes of a rolling gait, but
+//! success would then be a property of paths (the sum of the shifts along
+//! them), not of states, and with obstacles there is no translation symmetry
+//! at all; with success as a sink both kinds of world are searched the same
+//! way, progress is plain reachability, and the success threshold keeps an
+//! eastward gait's state space finite. A controller that drifts west for ever
+//! has an infinite state space: its search hits the bound and says so.
+//!
+//! Passes: [`explore`] (breadth first, the queue is the state list, blocks
+//! of it expanded in parallel, decisions memoised per window), [`properties`]
+//! (strongly connected components with petgraph), [`counterexample`]
+//! (traces, pictures, demonstration stubs). [`verify`] runs them on a start
+//! set; the verdicts are exact when a search completes, and a search that hit
+//! the state bound is never reported safe.
+
+mod config;
+mod counterexample;
+mod explore;
+mod properties;
+mod report;
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::diag::{Diagnostic, Error, Result};
+use crate::runtime::Controller;
+use crate::sim::{StartWorld, SUCCESS_DX};
+
+pub use config::{Config, Space, MAX_MODULES};
+pub use counterexample::{Counterexample, Kind};
+pub use explore::{explore, Decisions, Disconnection, Explored};
+pub use properties::{properties, Properties, Trap, TrapKind};
+
+/// The settings of a verification. Build with [`VerifySettings::builder`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VerifySettings {
+    max_states: usize,
+    counterexamples: usize,
+    goal_dx: i64,
+}
+
+impl VerifySettings {
+    pub fn builder() -> VerifySettingsBuilder {
+        VerifySettingsBuilder(VerifySettings {
+            max_states: 2_000_000,
+            counterexamples: 3,
+            goal_dx: SUCCESS_DX,
+        })
+    }
+
+    pub fn max_states(&self) -> usize {
+        self.max_states
+    }
+
+    pub fn counterexamples(&self) -> usize {
+        self.counterexamples
+    }
+
+    pub fn goal_dx(&self) -> i64 {
+        self.goal_dx
+    }
+}
+
+impl Default for VerifySettings {
+    fn default() -> Self {
+        VerifySettings::builder()
+            .build()
+            .expect("the defaults are valid")
+    }
+}
+
+/// Builds [`VerifySettings`]; each setting documents its default.
+#[derive(Clone, Debug)]
+pub struct VerifySettingsBuilder(VerifySettings);
+
+impl VerifySettingsBuilder {
+    /// States stored per start before the search stops (and says it is
+    /// incomplete). Default 2 000 000 (about 130 MB for the states, their
+    /// index and edges).
+    pub fn max_states(mut self, n: usize) -> Self {
+        self.0.max_states = n;
+        self
+    }
+
+    /// Counterexamples kept per kind and start, shortest first (the counts
+    /// are always complete). Default 3.
+    pub fn counterexamples(mut self, n: usize) -> Self {
+        self.0.counterexamples = n;
+        self
+    }
+
+    /// The advance of the centre of mass, in cells, that is success.
+    /// Default 5 (`MODEL.md`).
+    pub fn goal_dx(mut self, dx: i64) -> Self {
+        self.0.goal_dx = dx;
+        self
+    }
+
+    /// Validates: at least one state, a goal of at least one cell.
+    pub fn build(self) -> Result<VerifySettings> {
+        if self.0.max_states == 0 {
+            return Err(Error::usage("--max-states must be at least 1"));
+        }
+        if self.0.goal_dx < 1 {
+            return Err(Error::usage("the goal distance must be at least 1"));
+        }
+        Ok(self.0)
+    }
+}
+
+/// A verdict on one property of one start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Proved over every reachable configuration.
+    Holds,
+    /// A counterexample exists (exact, complete search or not).
+    Fails,
+    /// No counterexample among the states explored, but the search hit the
+    /// bound: nothing is proved.
+    Unknown,
+}
+
+impl Verdict {
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::Fails => "fails",
+            Verdict::Unknown => "unknown",
+        }
+    }
+}
+
+/// What the verifier found on one start world.
+#[derive(Clone, Debug)]
+pub struct StartReport {
+    pub name: String,
+    pub modules: usize,
+    /// Configurations stored (the start, success states and the open
+    /// frontier included).
+    pub states: usize,
+    /// Configurations whose every turn was examined.
+    pub expanded: usize,
+    /// Legal moves between stored configurations.
+    pub edges: usize,
+    /// Configurations at the goal.
+    pub success_states: usize,
+    /// Whether every reachable configuration was expanded.
+    pub complete: bool,
+    pub safety: Verdict,
+    pub progress: Verdict,
+    /// Disconnecting decisions (configuration, module) found.
+    pub disconnecting_moves: usize,
+    /// Configurations with at least one disconnecting decision.
+    pub disconnecting_states: usize,
+    pub deadlocks: usize,
+    /// Configurations where the only moves decided disconnect.
+    pub disconnect_traps: usize,
+    /// Livelocks (bottom components with a cycle) and their configurations.
+    pub livelocks: usize,
+    pub livelock_states: usize,
+    /// Configurations from which success is certainly unreachable.
+    pub doomed_states: usize,
+    /// Cycles only an unfair order keeps the robot in, and their states.
+    pub unfair_cycles: usize,
+    pub unfair_states: usize,
+    /// The shortest counterexamples, at most the setting's number per kind,
+    /// by kind then length.
+    pub counterexamples: Vec<Counterexample>,
+    /// Wall-clock seconds of this start's search and analysis.
+    pub seconds: f64,
+}
+
+impl StartReport {
+    /// Both properties proved.
+    pub fn is_clean(&self) -> bool {
+        self.safety == Verdict::Holds && self.progress == Verdict::Holds
+    }
+}
+
+/// What the verifier found on a start set.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub starts: Vec<StartReport>,
+    pub settings: VerifySettings,
+    /// Distinct windows the controller was asked about.
+    pub windows: usize,
+    pub seconds: f64,
+}
+
+impl Report {
+    /// Every property proved on every start (so every search completed).
+    pub fn is_clean(&self) -> bool {
+        self.starts.iter().all(StartReport::is_clean)
+    }
+
+    pub fn states(&self) -> usize {
+        self.starts.iter().map(|s| s.states).sum()
+    }
+
+    /// Every counterexample, start by start.
+    pub fn counterexamples(&self) -> impl Iterator<Item = &Counterexample> {
+        self.starts.iter().flat_map(|s| s.counterexamples.iter())
+    }
+}
+
+/// Checks that every start can be verified: connected, at most
+/// [`MAX_MODULES`] modules, encodable.
+pub fn check_starts(starts: &[StartWorld]) -> Result<()> {
+    if starts.is_empty() {
+        return Err(Error::usage("the start set is empty"));
+    }
+    for s in starts {
+        let n = s.world.modules().len();
+        if n == 0 {
+            return Err(Diagnostic::file(&s.name, "the start world has no module").into());
+        }
+        if n > MAX_MODULES {
+            return Err(Diagnostic::file(
+                &s.name,
+                format!(
+                    "the start world has {n} modules: lrc verify handles at most {MAX_MODULES} (every configuration of a larger robot does not fit the 128-bit encoding, and its state space outgrows any bound)"
+                ),
+            )
+            .into());
+        }
+        if !s.world.is_connected() {
+            return Err(
+                Diagnostic::file(&s.name, "the start world is not one connected robot").into(),
+            );
+        }
+        let modules: Vec<_> = s.world.modules().iter().copied().collect();
+        if Config::encode(&modules).is_err() {
+            return Err(Diagnostic::file(
+                &s.name,
+                "the start world lies too far from the origin to encode (x, y must fit 16 bits)",
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// Verifies `controller` on every start of `starts` (in parallel, results in
+/// start order).
+pub fn verify(
+    controller: &dyn Controller,
+    starts: &[StartWorld],
+    settings: &VerifySettings,
+) -> Result<Report> {
+    verify_with_progress(
+        controller,
+        starts,
+        settings,
+        &indicatif::ProgressBar::hidden(),
+    )
+}
+
+/// [`verify`], advancing `bar` by one per start verified (the binary passes
+/// a visible bar; the library draws none).
+pub fn verify_with_progress(
+    controller: &dyn Controller,
+    starts: &[StartWorld],
+    settings: &VerifySettings,
+    bar: &indicatif::ProgressBar,
+) -> Result<Report> {
+    check_starts(starts)?;
+    let clock = Instant::now();
+    let decisions = Decisions::new(controller);
+    let reports: Vec<StartReport> = starts
+        .par_iter()
+        .map(|s| {
+            let r = verify_start(&decisions, s, settings);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    Ok(Report {
+        starts: reports,
+        settings: settings.clone(),
+        windows: decisions.len(),
+        seconds: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// The search, the properties and the counterexamples of one start.
+fn verify_start(
+    decisions: &Decisions,
+    start: &StartWorld,
+    settings: &VerifySettings,
+) -> StartReport {
+    let clock = Instant::now();
+    let ex = explore(
+        &start.world,
+        decisions,
+        settings.goal_dx,
+        settings.max_states,
+        |_| {},
+    )
+    .expect("check_starts refused starts that do not encode");
+    let props = properties(&ex);
+    let complete = ex.complete();
+    let keep = settings.counterexamples;
+    let mut examples = Vec::new();
+    for (rank, d) in ex.disconnections.iter().take(keep).enumerate() {
+        examples.push(counterexample::disconnection(
+            &ex,
+            &start.name,
+            rank + 1,
+            d.state,
+            d.from,
+            d.dir,
+        ));
+    }
+    let count = |kind: TrapKind| props.traps.iter().filter(|t| t.kind == kind).count();
+    for (rank, t) in props
+        .traps
+        .iter()
+        .filter(|t| t.kind == TrapKind::Deadlock)
+        .take(keep)
+        .enumerate()
+    {
+        examples.push(counterexample::deadlock(
+            &ex,
+            decisions.controller(),
+            &start.name,
+            rank + 1,
+            t.states[0],
+        ));
+    }
+    let livelocks: Vec<&Trap> = props
+        .traps
+        .iter()
+        .filter(|t| t.kind == TrapKind::Livelock)
+        .collect();
+    for (rank, t) in livelocks.iter().take(keep).enumerate() {
+        let entry = t.states[0];
+        let cycle = properties::cycle_through(&ex, &t.states, entry);
+        examples.push(counterexample::cycle(
+            &ex,
+            Kind::Livelock,
+            &start.name,
+            rank + 1,
+            entry,
+            &cycle,
+            t.states.len(),
+        ));
+    }
+    for (rank, c) in props.unfair_cycles.iter().take(keep).enumerate() {
+        let cycle = properties::cycle_through(&ex, c, c[0]);
+        examples.push(counterexample::cycle(
+            &ex,
+            Kind::UnfairCycle,
+            &start.name,
+            rank + 1,
+            c[0],
+            &cycle,
+            c.len(),
+        ));
+    }
+    let disconnecting_states = {
+        let mut s: Vec<u32> = ex.disconnections.iter().map(|d| d.state).collect();
+        s.dedup();
+        s.len()
+    };
+    let verdict = |failed: bool| {
+        if failed {
+            Verdict::Fails
+        } else if complete {
+            Verdict::Holds
+        } else {
+            Verdict::Unknown
+        }
+    };
+    StartReport {
+        name: start.name.clone(),
+        modules: start.world.modules().len(),
+        states: ex.states.len(),
+        expanded: ex.expanded,
+        edges: ex.targets.len(),
+        success_states: ex.success.iter().filter(|&&s| s).count(),
+        complete,
+        safety: verdict(!ex.disconnections.is_empty()),
+        progress: verdict(props.doomed() > 0),
+        disconnecting_moves: ex.disconnections.len(),
+        disconnecting_states,
+        deadlocks: count(TrapKind::Deadlock),
+        disconnect_traps: count(TrapKind::DisconnectOnly),
+        livelocks: livelocks.len(),
+        livelock_states: livelocks.iter().map(|t| t.states.len()).sum(),
+        doomed_states: props.doomed(),
+        unfair_cycles: props.unfair_cycles.len(),
+        unfair_states: props.unfair_cycles.iter().map(Vec::len).sum(),
+        counterexamples: examples,
+        seconds: clock.elapsed().as_secs_f64(),
+    }
+}
