@@ -3,10 +3,12 @@
 //! A [`Table`] is a [`Header`] (name, window, how rules combine, provenance)
 //! and an ordered list of [`Rule`]s, each a 5×5 [`Pattern`] of
 //! [`CellPattern`]s with an action. Tables come from [`parse`] (a `.lr`
-//! file) or from code (the compile step builds them and [`print`]s them).
+//! file: the syntax layer's spanned AST, read and checked once here) or
+//! from code (the compile step builds them and [`print`]s them).
 //!
 //! A key design decision is that the table is plain data with one
-//! validating constructor, [`Table::new`]: every table that exists prints to
+//! invariant, stated once in [`Table::problems`] and enforced by both ways
+//! in ([`Table::new`] and [`parse`]): every table that exists prints to
 //! text that parses back to the same table (`parse(print(t)) == t`), so the
 //! `.lr` text is a faithful, stable interface and `lrc fmt` is a pure
 //! function of the table. Execution is separate: [`Table::compile`] lowers
@@ -16,8 +18,8 @@
 mod compile;
 pub mod diff;
 mod print;
+mod read;
 
-use std::collections::BTreeSet;
 use std::fmt;
 
 use crate::diag::{Error, Result, Source};
@@ -25,14 +27,10 @@ use crate::runtime::{Label, SIDE};
 
 pub use compile::TableController;
 pub use print::print;
+pub use read::parse;
 
 /// The version written on a `.lr` file's first line (`lrc-rules 1`).
 pub const FORMAT_VERSION: u32 = 1;
-
-/// Parses a `.lr` file. Bad input is a located diagnostic.
-pub fn parse(source: &Source) -> Result<Table> {
-    crate::syntax::rules::parse(source)
-}
 
 /// What one cell of a pattern asks of the window (the shared alphabet).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -140,23 +138,56 @@ impl Pattern {
     /// spaces ignored, `@` at the centre; `None` if that is not what it is.
     /// Handy in code and tests; files go through [`parse`].
     pub fn from_picture(rows: [&str; SIDE]) -> Option<Pattern> {
+        Pattern::from_rows(&rows).ok()
+    }
+
+    /// Builds a pattern from its picture rows, north first, symbols
+    /// separated by any white space, `@` at the centre: the one reading of
+    /// a picture, for files and code alike. The error says which row and
+    /// byte of it is wrong.
+    pub fn from_rows(rows: &[&str]) -> std::result::Result<Pattern, PictureError> {
+        if rows.len() != SIDE {
+            return Err(PictureError::Rows { rows: rows.len() });
+        }
         let mut out = Pattern::ANY;
         for (r, text) in rows.iter().enumerate() {
-            let symbols: Vec<char> = text.chars().filter(|c| !c.is_whitespace()).collect();
+            let text = text.trim_end();
+            let symbols: Vec<(usize, char)> = text
+                .char_indices()
+                .filter(|(_, c)| !c.is_whitespace())
+                .collect();
             if symbols.len() != SIDE {
-                return None;
+                return Err(PictureError::Symbols {
+                    row: r,
+                    symbols: symbols.len(),
+                    byte: symbols.get(SIDE).map_or(text.len(), |s| s.0),
+                });
             }
-            for (c, &s) in symbols.iter().enumerate() {
-                if (r, c) == (2, 2) {
-                    if s != '@' {
-                        return None;
+            for (c, &(byte, found)) in symbols.iter().enumerate() {
+                match ((r, c) == (2, 2), found) {
+                    (true, '@') => {}
+                    (true, found) => {
+                        return Err(PictureError::CentreNotSelf {
+                            row: r,
+                            byte,
+                            found,
+                        })
                     }
-                } else {
-                    out.rows[r][c] = CellPattern::from_symbol(s)?;
+                    (false, '@') => return Err(PictureError::SelfOffCentre { row: r, byte }),
+                    (false, found) => match CellPattern::from_symbol(found) {
+                        Some(p) => out.rows[r][c] = p,
+                        None => {
+                            return Err(PictureError::UnknownSymbol {
+                                row: r,
+                                byte,
+                                found,
+                            })
+                        }
+                    },
                 }
             }
         }
-        Some(out)
+        Ok(out)
     }
 
     /// The pattern at offset `(dx, dy)`; `None` at the centre or outside.
@@ -186,6 +217,34 @@ impl Pattern {
             symbols.join(" ")
         })
     }
+}
+
+/// Why picture rows are not a pattern; `row` counts from 0 (north) and
+/// `byte` is an offset into that row's text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureError {
+    /// Not five rows.
+    Rows { rows: usize },
+    /// A row without five symbols; `byte` is the sixth symbol or the end.
+    Symbols {
+        row: usize,
+        symbols: usize,
+        byte: usize,
+    },
+    /// The centre is not `@`.
+    CentreNotSelf {
+        row: usize,
+        byte: usize,
+        found: char,
+    },
+    /// `@` somewhere else.
+    SelfOffCentre { row: usize, byte: usize },
+    /// A symbol outside the alphabet.
+    UnknownSymbol {
+        row: usize,
+        byte: usize,
+        found: char,
+    },
 }
 
 impl fmt::Debug for Pattern {
@@ -329,46 +388,54 @@ impl Table {
         rules: Vec<Rule>,
         comment: impl IntoIterator<Item = impl Into<String>>,
     ) -> Result<Table> {
-        let comment: Vec<String> = comment.into_iter().map(Into::into).collect();
-        check_comment(&comment, "the file comment")?;
-        if header.name.contains(['\n', '\r']) {
-            return Err(Error::usage("a table name must be one line"));
-        }
-        let mut keys = BTreeSet::new();
-        for (k, v) in &header.meta {
-            if !is_word(k, true) {
-                return Err(Error::usage(format!(
-                    "meta key `{k}` is not a word (letters, digits, `_`, `-`, `.`, starting with a letter)"
-                )));
-            }
-            if !keys.insert(k.as_str()) {
-                return Err(Error::usage(format!("meta key `{k}` is given twice")));
-            }
-            if v.contains(['\n', '\r']) {
-                return Err(Error::usage(format!("meta `{k}` must be one line")));
-            }
-        }
-        let mut names = BTreeSet::new();
-        for rule in &rules {
-            if !is_word(&rule.name, false) {
-                return Err(Error::usage(format!(
-                    "rule name `{}` is not a word (letters, digits, `_`, `-`, starting with a letter)",
-                    rule.name
-                )));
-            }
-            if !names.insert(rule.name.as_str()) {
-                return Err(Error::usage(format!("two rules are named `{}`", rule.name)));
-            }
-            check_comment(
-                &rule.comment,
-                &format!("the comment of rule `{}`", rule.name),
-            )?;
-        }
-        Ok(Table {
+        let table = Table {
             header,
             rules,
-            comment,
-        })
+            comment: comment.into_iter().map(Into::into).collect(),
+        };
+        match table.problems().first() {
+            None => Ok(table),
+            Some(p) => Err(Error::usage(match p.note() {
+                None => p.message(),
+                Some(note) => format!("{} ({note})", p.message()),
+            })),
+        }
+    }
+
+    /// Every break of the invariant, in header-then-rule order. A meta
+    /// key or rule name that is not a word is not also reported as a
+    /// duplicate.
+    pub(crate) fn problems(&self) -> Vec<Problem> {
+        let mut out = Vec::new();
+        let one_line = |s: &str| !s.contains(['\n', '\r']);
+        let comment_ok = |lines: &[String]| lines.iter().all(|l| one_line(l) && l.trim_end() == l);
+        if !comment_ok(&self.comment) {
+            out.push(Problem::FileComment);
+        }
+        if !one_line(&self.header.name) {
+            out.push(Problem::NameLines);
+        }
+        for (index, (key, value)) in self.header.meta.iter().enumerate() {
+            let key = key.clone();
+            if !is_word(&key, true) {
+                out.push(Problem::MetaKey { index, key });
+            } else if self.header.meta[..index].iter().any(|(k, _)| *k == key) {
+                out.push(Problem::DuplicateMetaKey { index, key });
+            } else if !one_line(value) {
+                out.push(Problem::MetaValueLines { index, key });
+            }
+        }
+        for (index, rule) in self.rules.iter().enumerate() {
+            let name = rule.name.clone();
+            if !is_word(&name, false) {
+                out.push(Problem::RuleName { index, name });
+            } else if let Some(first) = self.rules[..index].iter().position(|r| r.name == name) {
+                out.push(Problem::DuplicateRule { index, first, name });
+            } else if !comment_ok(&rule.comment) {
+                out.push(Problem::RuleComment { index, name });
+            }
+        }
+        out
     }
 
     pub fn header(&self) -> &Header {
@@ -391,15 +458,74 @@ impl Table {
     }
 }
 
-fn check_comment(lines: &[String], what: &str) -> Result<()> {
-    for line in lines {
-        if line.contains(['\n', '\r']) || line.trim_end() != line {
-            return Err(Error::usage(format!(
-                "{what} has a line with a line break or trailing white space: {line:?}"
-            )));
+/// A break of the table invariant; `index` is that of the meta line or
+/// rule concerned.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Problem {
+    /// The file comment has a line with a line break or trailing space.
+    FileComment,
+    /// The table name has a line break.
+    NameLines,
+    MetaKey {
+        index: usize,
+        key: String,
+    },
+    DuplicateMetaKey {
+        index: usize,
+        key: String,
+    },
+    MetaValueLines {
+        index: usize,
+        key: String,
+    },
+    RuleName {
+        index: usize,
+        name: String,
+    },
+    /// `first` is the index of the rule that has the name already.
+    DuplicateRule {
+        index: usize,
+        first: usize,
+        name: String,
+    },
+    RuleComment {
+        index: usize,
+        name: String,
+    },
+}
+
+impl Problem {
+    /// What is wrong, in the words a diagnostic shows.
+    pub(crate) fn message(&self) -> String {
+        match self {
+            Problem::FileComment => {
+                "the file comment has a line with a line break or trailing white space".into()
+            }
+            Problem::NameLines => "a table name must be one line".into(),
+            Problem::MetaKey { key, .. } => format!("meta key `{key}` is not a word"),
+            Problem::DuplicateMetaKey { key, .. } => format!("meta key `{key}` is given twice"),
+            Problem::MetaValueLines { key, .. } => format!("meta `{key}` must be one line"),
+            Problem::RuleName { name, .. } => format!("`{name}` is not a rule name"),
+            Problem::DuplicateRule { name, .. } => format!("a second rule named `{name}`"),
+            Problem::RuleComment { name, .. } => format!(
+                "the comment of rule `{name}` has a line with a line break or trailing white space"
+            ),
         }
     }
-    Ok(())
+
+    /// How to mend it, where there is more to say than the message.
+    pub(crate) fn note(&self) -> Option<String> {
+        match self {
+            Problem::MetaKey { .. } => {
+                Some("a key is letters, digits, `_`, `-`, `.`, starting with a letter".into())
+            }
+            Problem::RuleName { .. } => {
+                Some("a rule name is letters, digits, `_` and `-`, starting with a letter".into())
+            }
+            Problem::DuplicateRule { .. } => Some("rule names are unique".into()),
+            _ => None,
+        }
+    }
 }
 
 /// Whether `s` is a word: a letter, then letters, digits, `_`, `-` (and `.`

@@ -16,12 +16,7 @@ use crate::diag::{Result, Source};
 #[grammar = "../grammar/demo.pest"]
 struct DemoParser;
 
-/// A word of the source and the byte offset where it starts.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Word {
-    pub text: String,
-    pub offset: usize,
-}
+pub use super::Word;
 
 /// A drawn picture: its rows, north first, with leading spaces removed.
 #[derive(Clone, Debug, PartialEq, Eq)]

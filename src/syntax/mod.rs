@@ -12,6 +12,13 @@ pub mod rules;
 
 use crate::diag::{Diagnostic, Source};
 
+/// A word of the source and the byte offset where it starts.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Word {
+    pub text: String,
+    pub offset: usize,
+}
+
 /// A pest error as a diagnostic at its position, the expected items named
 /// by `describe` (rules it gives no name are left out).
 pub(crate) fn pest_diagnostic<R: pest::RuleType>(

@@ -1,72 +1,143 @@
-//! Parsing `.lr` rule files (`grammar/rules.pest`) into [`Table`]s.
+//! Parsing `.lr` rule files (`grammar/rules.pest`) into a spanned AST.
 //!
 //! A key design decision is that the grammar only finds the lines (header
-//! lines, rule heads, picture rows, comments) and this module checks what
-//! they hold: symbols, sizes, labels, names, duplicates. That way every
-//! mistake is reported at its own line and column with a message that names
-//! the fix, instead of pest's list of expected rules.
+//! lines, rule heads, picture rows, comments) and this layer only says what
+//! each line holds, as words with their byte offsets. What the words mean
+//! (the version, the window, symbols, sizes, labels, names, duplicates) is
+//! checked once, by `crate::rules` when it reads the AST into a table, so
+//! every mistake is reported at its own line and column with a message that
+//! names the fix, instead of pest's list of expected rules. This module
+//! knows nothing of rule tables.
 
 use pest::iterators::Pair;
 use pest::Parser;
 use pest_derive::Parser;
 
+use super::Word;
 use crate::diag::{Diagnostic, Error, Result, Source};
-use crate::rules::{
-    is_word, CellPattern, Combine, Header, Pattern, Table, WindowSize, FORMAT_VERSION,
-};
-use crate::runtime::{Label, SIDE};
 
 #[derive(Parser)]
 #[grammar = "../grammar/rules.pest"]
 struct RulesParser;
 
-const ALPHABET: &str = "`@` self (centre only), `o` module, `.` empty, `#` obstacle, `x` not a module, `+` not an obstacle, `?` any";
+/// A quoted string as written: the text between the quotes, escapes and
+/// all, and the offset of its first character.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StringLit(pub Word);
 
-/// Parses a `.lr` file.
-pub fn parse(source: &Source) -> Result<Table> {
+/// Why a string's escapes do not decode: the offset of the backslash and
+/// the character after it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BadEscape {
+    pub offset: usize,
+    pub found: char,
+}
+
+impl StringLit {
+    /// The string's value: `\"`, `\\` and `\t` decoded.
+    pub fn decode(&self) -> std::result::Result<String, BadEscape> {
+        let mut out = String::new();
+        let mut chars = self.0.text.char_indices();
+        while let Some((_, c)) = chars.next() {
+            if c != '\\' {
+                out.push(c);
+                continue;
+            }
+            match chars.next() {
+                Some((_, '"')) => out.push('"'),
+                Some((_, '\\')) => out.push('\\'),
+                Some((_, 't')) => out.push('\t'),
+                Some((i, found)) => {
+                    return Err(BadEscape {
+                        offset: self.0.offset + i - 1,
+                        found,
+                    })
+                }
+                None => unreachable!("the grammar pairs every backslash"),
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// One line of the header; `at` is where the line's keyword starts.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum HeaderLine {
+    /// `lrc-rules VERSION`.
+    Magic { version: Word },
+    /// `name "..."`.
+    Name { at: usize, name: StringLit },
+    /// `window SIZE`.
+    Window { at: usize, size: Word },
+    /// `combine TEXT` (the text trimmed at the end).
+    Combine { at: usize, text: Word },
+    /// `meta KEY "VALUE"`.
+    Meta { key: Word, value: StringLit },
+}
+
+/// The header: where it starts and its lines in file order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct HeaderAst {
+    pub offset: usize,
+    pub lines: Vec<HeaderLine>,
+}
+
+/// One rule as drawn: `rule NAME -> ACTION` and its picture rows.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RuleAst {
+    /// Comment lines above the rule, without `//` and one leading space.
+    pub comment: Vec<String>,
+    /// Where the head line starts (its indentation included) and ends.
+    pub head: (usize, usize),
+    pub name: Word,
+    /// The word after `->`, if any.
+    pub action: Option<Word>,
+    /// The picture rows, without their indentation.
+    pub rows: Vec<Word>,
+}
+
+/// A whole `.lr` file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RulesFileAst {
+    /// The file comment (above the header).
+    pub comment: Vec<String>,
+    pub header: HeaderAst,
+    pub rules: Vec<RuleAst>,
+}
+
+/// Parses a `.lr` file into its AST. Only a text that is not made of the
+/// language's lines is an error here.
+pub fn parse(source: &Source) -> Result<RulesFileAst> {
     let mut pairs = RulesParser::parse(Rule::file, &source.text)
         .map_err(|e| Error::from(syntax_error(source, &e)))?;
     let file = pairs.next().expect("the file rule matched");
-    let mut diags = Vec::new();
     let mut comment = Vec::new();
     let mut header = None;
     let mut rules = Vec::new();
     for pair in file.into_inner() {
         match pair.as_rule() {
             Rule::comment => comment.push(comment_text(pair)),
-            Rule::header => match parse_header(source, pair) {
-                Ok(h) => header = Some(h),
-                Err(d) => diags.extend(d),
-            },
-            Rule::rule => match parse_rule(source, pair) {
-                Ok(r) => rules.push(r),
-                Err(d) => diags.push(d),
-            },
+            Rule::header => header = Some(header_ast(pair)),
+            Rule::rule => rules.push(rule_ast(pair)),
             _ => {}
         }
     }
-    // Rule names must be unique; report the second occurrence.
-    let mut seen: Vec<&(usize, crate::rules::Rule)> = Vec::new();
-    for r in &rules {
-        if let Some(first) = seen.iter().find(|s| s.1.name == r.1.name) {
-            let (line, _) = source.line_col(first.0);
-            diags.push(
-                Diagnostic::at(source, r.0, format!("a second rule named `{}`", r.1.name))
-                    .with_note(format!(
-                        "the first is on line {line}; rule names are unique"
-                    )),
-            );
-        } else {
-            seen.push(r);
-        }
+    Ok(RulesFileAst {
+        comment,
+        header: header.expect("the grammar requires a header"),
+        rules,
+    })
+}
+
+fn word(p: Pair<'_, Rule>) -> Word {
+    Word {
+        text: p.as_str().to_string(),
+        offset: p.as_span().start(),
     }
-    if !diags.is_empty() {
-        diags.sort_by_key(|d| d.location.as_ref().map(|l| (l.line, l.col)));
-        return Err(Error::Input(diags));
-    }
-    let header = header.expect("the grammar requires a header");
-    let rules = rules.into_iter().map(|(_, r)| r).collect();
-    Table::with_comment(header, rules, comment)
+}
+
+fn string_lit(p: Pair<'_, Rule>) -> StringLit {
+    StringLit(word(p.into_inner().next().expect("a string has an inside")))
 }
 
 fn comment_text(pair: Pair<Rule>) -> String {
@@ -79,176 +150,42 @@ fn comment_text(pair: Pair<Rule>) -> String {
     text.trim_end().to_string()
 }
 
-fn parse_header(source: &Source, pair: Pair<Rule>) -> std::result::Result<Header, Vec<Diagnostic>> {
-    let start = pair.as_span().start();
-    let mut diags = Vec::new();
-    let mut name: Option<String> = None;
-    let mut window_seen = false;
-    let mut combine_seen = false;
-    let mut meta: Vec<(String, String)> = Vec::new();
+fn header_ast(pair: Pair<Rule>) -> HeaderAst {
+    let offset = pair.as_span().start();
+    let mut lines = Vec::new();
     for line in pair.into_inner() {
         let at = line.as_span().start();
         let kind = line.as_rule();
         let mut parts = line.into_inner();
-        match kind {
-            Rule::magic => {
-                let v = parts.next().expect("magic has a version");
-                if v.as_str() != FORMAT_VERSION.to_string() {
-                    diags.push(
-                        Diagnostic::at(
-                            source,
-                            v.as_span().start(),
-                            format!("unknown format version `{}`", v.as_str()),
-                        )
-                        .with_note(format!("this lrc reads `lrc-rules {FORMAT_VERSION}`")),
-                    );
-                }
-            }
-            Rule::name_line => {
-                if name.is_some() {
-                    diags.push(Diagnostic::at(
-                        source,
-                        at,
-                        "the header names the table twice",
-                    ));
-                }
-                match unquote(source, parts.next().expect("a name")) {
-                    Ok(s) => name = Some(s),
-                    Err(d) => diags.push(d),
-                }
-            }
-            Rule::window_line => {
-                let w = parts.next().expect("a size");
-                if window_seen {
-                    diags.push(Diagnostic::at(
-                        source,
-                        at,
-                        "the header gives the window twice",
-                    ));
-                }
-                window_seen = true;
-                if w.as_str() != WindowSize::FiveByFive.text() {
-                    diags.push(
-                        Diagnostic::at(
-                            source,
-                            w.as_span().start(),
-                            format!("unsupported window `{}`", w.as_str()),
-                        )
-                        .with_note("modules see a 5x5 window (MODEL.md): write `window 5x5`"),
-                    );
-                }
-            }
+        let mut next = || parts.next().expect("the grammar gives the line its parts");
+        lines.push(match kind {
+            Rule::magic => HeaderLine::Magic {
+                version: word(next()),
+            },
+            Rule::name_line => HeaderLine::Name {
+                at,
+                name: string_lit(next()),
+            },
+            Rule::window_line => HeaderLine::Window {
+                at,
+                size: word(next()),
+            },
             Rule::combine_line => {
-                let c = parts.next().expect("a combining rule");
-                if combine_seen {
-                    diags.push(Diagnostic::at(
-                        source,
-                        at,
-                        "the header gives the combining rule twice",
-                    ));
-                }
-                combine_seen = true;
-                if c.as_str().trim_end() != Combine::FirstMatch.text() {
-                    diags.push(
-                        Diagnostic::at(
-                            source,
-                            c.as_span().start(),
-                            format!("unknown combining rule `{}`", c.as_str().trim_end()),
-                        )
-                        .with_note(format!("write `combine {}`", Combine::FirstMatch.text())),
-                    );
-                }
+                let mut text = word(next());
+                text.text.truncate(text.text.trim_end().len());
+                HeaderLine::Combine { at, text }
             }
-            Rule::meta_line => {
-                let key = parts.next().expect("a key");
-                let value = parts.next().expect("a value");
-                let k = key.as_str().to_string();
-                if !is_word(&k, true) {
-                    diags.push(
-                        Diagnostic::at(
-                            source,
-                            key.as_span().start(),
-                            format!("meta key `{k}` is not a word"),
-                        )
-                        .with_note(
-                            "a key is letters, digits, `_`, `-`, `.`, starting with a letter",
-                        ),
-                    );
-                } else if meta.iter().any(|(m, _)| *m == k) {
-                    diags.push(Diagnostic::at(
-                        source,
-                        key.as_span().start(),
-                        format!("meta key `{k}` is given twice"),
-                    ));
-                }
-                match unquote(source, value) {
-                    Ok(v) => meta.push((k, v)),
-                    Err(d) => diags.push(d),
-                }
-            }
-            _ => {}
-        }
+            Rule::meta_line => HeaderLine::Meta {
+                key: word(next()),
+                value: string_lit(next()),
+            },
+            _ => continue,
+        });
     }
-    let mut missing = Vec::new();
-    if name.is_none() {
-        missing.push("`name \"...\"`");
-    }
-    if !window_seen {
-        missing.push("`window 5x5`");
-    }
-    if !combine_seen {
-        missing.push("`combine first match wins, no match: STAY`");
-    }
-    if !missing.is_empty() {
-        diags.push(
-            Diagnostic::at(source, start, "the header is incomplete")
-                .with_note(format!("missing: {}", missing.join(", ")))
-                .with_note("a reader of one file must know its window and how its rules combine"),
-        );
-    }
-    if !diags.is_empty() {
-        return Err(diags);
-    }
-    let mut header = Header::new(name.unwrap_or_default());
-    header.meta = meta;
-    Ok(header)
+    HeaderAst { offset, lines }
 }
 
-// Errors are rare and built once per bad file; boxing them buys nothing.
-#[allow(clippy::result_large_err)]
-fn unquote(source: &Source, pair: Pair<Rule>) -> std::result::Result<String, Diagnostic> {
-    let inner = pair.into_inner().next().expect("a string has an inside");
-    let base = inner.as_span().start();
-    let mut out = String::new();
-    let mut chars = inner.as_str().char_indices();
-    while let Some((_, c)) = chars.next() {
-        if c != '\\' {
-            out.push(c);
-            continue;
-        }
-        match chars.next() {
-            Some((_, '"')) => out.push('"'),
-            Some((_, '\\')) => out.push('\\'),
-            Some((_, 't')) => out.push('\t'),
-            Some((i, other)) => {
-                return Err(Diagnostic::at(
-                    source,
-                    base + i - 1,
-                    format!("unknown escape `\\{other}` in a string"),
-                )
-                .with_note(r#"strings know `\"`, `\\` and `\t`"#))
-            }
-            None => unreachable!("the grammar pairs every backslash"),
-        }
-    }
-    Ok(out)
-}
-
-#[allow(clippy::result_large_err)]
-fn parse_rule(
-    source: &Source,
-    pair: Pair<Rule>,
-) -> std::result::Result<(usize, crate::rules::Rule), Diagnostic> {
+fn rule_ast(pair: Pair<Rule>) -> RuleAst {
     let mut comment = Vec::new();
     let mut head = None;
     let mut rows = Vec::new();
@@ -256,121 +193,22 @@ fn parse_rule(
         match part.as_rule() {
             Rule::comment => comment.push(comment_text(part)),
             Rule::rule_head => head = Some(part),
-            Rule::row => rows.push(part.into_inner().next().expect("a row has text")),
+            Rule::row => rows.push(word(part.into_inner().next().expect("a row has text"))),
             _ => {}
         }
     }
     let head = head.expect("a rule has a head");
-    let head_span = head.as_span();
-    let head_end = head_span.end();
+    let span = (head.as_span().start(), head.as_span().end());
     let mut words = head.into_inner();
-    let name_pair = words.next().expect("a rule has a name");
-    let name = name_pair.as_str().to_string();
-    let name_at = name_pair.as_span().start();
-    if !is_word(&name, false) {
-        return Err(
-            Diagnostic::at(source, name_at, format!("`{name}` is not a rule name"))
-                .with_note("a rule name is letters, digits, `_` and `-`, starting with a letter"),
-        );
-    }
-    let action = match words.next() {
-        None => {
-            return Err(
-                Diagnostic::at(source, head_end, format!("rule `{name}` has no action")).with_note(
-                    "write `rule NAME -> DIR`, DIR one of STAY, N, NE, E, SE, S, SW, W, NW",
-                ),
-            )
-        }
-        Some(a) => match a.as_str().parse::<Label>() {
-            Ok(l) => l,
-            Err(e) => {
-                return Err(Diagnostic::at(
-                    source,
-                    a.as_span().start(),
-                    format!("unknown action `{}`", a.as_str()),
-                )
-                .with_note(e.to_string()))
-            }
-        },
-    };
-    if rows.len() != SIDE {
-        let at = rows
-            .get(SIDE)
-            .map_or(head_span.start(), |r| r.as_span().start());
-        return Err(Diagnostic::at(
-            source,
-            at,
-            format!(
-                "rule `{name}` draws {} pattern row{}, a pattern has 5",
-                rows.len(),
-                if rows.len() == 1 { "" } else { "s" }
-            ),
-        )
-        .with_note("draw the 5x5 window as five indented rows of five symbols, north first"));
-    }
-    let mut pattern_rows = [[CellPattern::Any; SIDE]; SIDE];
-    for (r, row) in rows.iter().enumerate() {
-        let base = row.as_span().start();
-        let text = row.as_str().trim_end();
-        let symbols: Vec<(usize, char)> = text
-            .char_indices()
-            .filter(|(_, c)| !c.is_whitespace())
-            .collect();
-        if symbols.len() != SIDE {
-            let at = symbols.get(SIDE).map_or(base + text.len(), |s| base + s.0);
-            return Err(Diagnostic::at(
-                source,
-                at,
-                format!(
-                    "pattern row {} of rule `{name}` has {} symbol{}, a row has 5",
-                    r + 1,
-                    symbols.len(),
-                    if symbols.len() == 1 { "" } else { "s" }
-                ),
-            ));
-        }
-        for (c, &(i, s)) in symbols.iter().enumerate() {
-            let centre = (r, c) == (2, 2);
-            match (centre, s) {
-                (true, '@') => {}
-                (true, other) => {
-                    return Err(Diagnostic::at(
-                        source,
-                        base + i,
-                        format!("the centre of rule `{name}` is `{other}`, it must be `@`"),
-                    )
-                    .with_note("`@` is the module itself, always at the centre of the window"))
-                }
-                (false, '@') => {
-                    return Err(Diagnostic::at(
-                        source,
-                        base + i,
-                        format!("`@` off the centre in rule `{name}`"),
-                    )
-                    .with_note("`@` is the module itself: row 3, column 3 only"))
-                }
-                (false, other) => match CellPattern::from_symbol(other) {
-                    Some(p) => pattern_rows[r][c] = p,
-                    None => {
-                        return Err(Diagnostic::at(
-                            source,
-                            base + i,
-                            format!("unknown pattern symbol `{other}` in rule `{name}`"),
-                        )
-                        .with_note(ALPHABET))
-                    }
-                },
-            }
-        }
-    }
-    let pattern = Pattern::from_fn(|dx, dy| pattern_rows[(2 - dy) as usize][(dx + 2) as usize]);
-    let rule = crate::rules::Rule {
+    let name = word(words.next().expect("a rule has a name"));
+    let action = words.next().map(word);
+    RuleAst {
+        comment,
+        head: span,
         name,
         action,
-        pattern,
-        comment,
-    };
-    Ok((name_at, rule))
+        rows,
+    }
 }
 
 /// A pest failure as a diagnostic: what the line was expected to be.
@@ -423,4 +261,58 @@ fn syntax_error(source: &Source, e: &pest::error::Error<Rule>) -> Diagnostic {
         )
     };
     Diagnostic::at(source, offset, message).with_note(note)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ast_keeps_every_word_and_where_it_starts() {
+        let text = "// file\nlrc-rules 1\nname \"a\\\"b\"\nwindow 9x9\ncombine anything  \nmeta k \"v\"\n\n// why\nrule 1bad -> UP\n  ? ? ?\n  nonsense\n";
+        let ast = parse(&Source::new("t.lr", text)).unwrap();
+        assert_eq!(ast.comment, ["file"]);
+        let [HeaderLine::Magic { version }, HeaderLine::Name { name, .. }, HeaderLine::Window { size, .. }, HeaderLine::Combine { text: combine, .. }, HeaderLine::Meta { key, value }] =
+            ast.header.lines.as_slice()
+        else {
+            panic!("five header lines: {:?}", ast.header.lines)
+        };
+        assert_eq!((version.text.as_str(), version.offset), ("1", 18));
+        assert_eq!(name.decode().unwrap(), "a\"b");
+        assert_eq!(size.text, "9x9");
+        assert_eq!(combine.text, "anything");
+        assert_eq!(
+            (key.text.as_str(), value.decode().unwrap().as_str()),
+            ("k", "v")
+        );
+        // Meaning is not this layer's business: a bad name, action and
+        // picture all parse.
+        let [rule] = ast.rules.as_slice() else {
+            panic!("one rule")
+        };
+        assert_eq!(rule.comment, ["why"]);
+        assert_eq!(rule.name.text, "1bad");
+        assert_eq!(rule.action.as_ref().unwrap().text, "UP");
+        let rows: Vec<_> = rule.rows.iter().map(|r| r.text.as_str()).collect();
+        assert_eq!(rows, ["? ? ?", "nonsense"]);
+        assert_eq!(rule.rows[0].offset, text.find("? ? ?").unwrap());
+    }
+
+    #[test]
+    fn strings_decode_their_escapes_or_say_where_they_fail() {
+        let lit = |s: &str| {
+            StringLit(Word {
+                text: s.into(),
+                offset: 10,
+            })
+        };
+        assert_eq!(lit(r"a\tb\\").decode().unwrap(), "a\tb\\");
+        assert_eq!(
+            lit(r"ab\q").decode(),
+            Err(BadEscape {
+                offset: 12,
+                found: 'q'
+            })
+        );
+    }
 }
