@@ -275,6 +275,23 @@ fn world_files_are_start_worlds() {
             "tests/bad_worlds/disconnected.world",
         ],
     );
+    for bad in [
+        "goal-zero",
+        "goal-word",
+        "module-in-floor",
+        "module-under-floor",
+        "split-by-obstacle",
+    ] {
+        refused(
+            &format!("world_{}", bad.replace('-', "_")),
+            &[
+                "sim",
+                "builtin:roll",
+                "--world",
+                &format!("tests/bad_worlds/{bad}.world"),
+            ],
+        );
+    }
     refused(
         "world_missing",
         &["sim", "builtin:roll", "--world", "no-such.world"],

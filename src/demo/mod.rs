@@ -20,7 +20,7 @@ use sha2::{Digest, Sha256};
 
 use crate::diag::{Diagnostic, Error, Location, Result, Source};
 use crate::lattice::{check_move, render_around, Cell, Label, Pos, World};
-use crate::syntax::demo::{self as ast, DemoAst, Step, WorldFileAst};
+use crate::syntax::demo::{self as ast, DemoAst, Step, WorldBody};
 
 pub use picture::draw;
 
@@ -157,20 +157,57 @@ pub fn check_source(source: &Source, file: usize) -> Result<Vec<Demonstration>> 
     }
 }
 
-/// The start world of a world file: a file holding one picture (comments
-/// allowed), or a demonstration file, whose first demonstration's start
+/// A world file read and checked: the start world and, when the file sets
+/// one with `goal N`, how far its centre of mass must advance for success.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WorldFile {
+    pub world: World,
+    /// The file's `goal`, if it has one (the simulator's default is 5).
+    pub goal_dx: Option<u32>,
+}
+
+/// The largest goal a world file may set, in cells.
+pub const MAX_GOAL_DX: u32 = 1_000_000;
+
+/// The start world of a world file: an optional `goal N` line (N a whole
+/// number of cells, 1 to [`MAX_GOAL_DX`]), then one picture (comments
+/// allowed) or a demonstration file, whose first demonstration's start
 /// world is used (the whole file is checked first).
-pub fn load_world(source: &Source) -> Result<World> {
-    match ast::parse_world_file(source)? {
-        WorldFileAst::Picture(p) => Ok(start_world(source, &p).map_err(|d| *d)?.world),
-        WorldFileAst::Demos(_) => {
+pub fn load_world(source: &Source) -> Result<WorldFile> {
+    let file = ast::parse_world_file(source)?;
+    let goal_dx = match &file.goal {
+        None => None,
+        Some(word) => Some(goal(source, word).map_err(|d| *d)?),
+    };
+    let world = match file.body {
+        WorldBody::Picture(p) => start_world(source, &p).map_err(|d| *d)?.world,
+        WorldBody::Demos(_) => {
             let demos = check_source(source, 0)?;
-            Ok(demos
+            demos
                 .into_iter()
                 .next()
                 .expect("a checked demo file has a demonstration")
-                .start)
+                .start
         }
+    };
+    Ok(WorldFile { world, goal_dx })
+}
+
+/// The goal word as a number of cells.
+fn goal(source: &Source, word: &ast::Word) -> Result<u32, Box<Diagnostic>> {
+    match word.text.parse::<u64>() {
+        Ok(n) if (1..=MAX_GOAL_DX as u64).contains(&n) => Ok(n as u32),
+        _ => Err(Box::new(
+            Diagnostic::at(
+                source,
+                word.offset,
+                format!(
+                    "the goal must be a whole number of cells from 1 to {MAX_GOAL_DX}, not `{}`",
+                    word.text
+                ),
+            )
+            .with_note("`goal N`: success once the centre of mass has advanced N cells east"),
+        )),
     }
 }
 
@@ -499,10 +536,36 @@ mod tests {
     #[test]
     fn a_world_file_is_a_picture_or_the_first_start_world() {
         let w = load_world(&Source::new("w.world", "// two\n.o\noo\n==\n")).unwrap();
-        assert_eq!(w.modules().len(), 3);
+        assert_eq!(w.world.modules().len(), 3);
+        assert_eq!(w.goal_dx, None);
         let w = load_world(&Source::new("w.demo", SQUARE)).unwrap();
-        assert_eq!(w, World::rectangle(2, 2));
+        assert_eq!(w.world, World::rectangle(2, 2));
         assert!(load_world(&Source::new("w.world", "o.o\n")).is_err());
+        let w = load_world(&Source::new("w.world", "goal 12\noo#\n===\n")).unwrap();
+        assert_eq!(w.goal_dx, Some(12));
+    }
+
+    #[test]
+    fn a_goal_is_a_positive_whole_number() {
+        for bad in [
+            "0",
+            "-3",
+            "twelve",
+            "2.5",
+            "1000001",
+            "99999999999999999999",
+        ] {
+            let text = format!("goal {bad}\noo\n==\n");
+            let err = load_world(&Source::new("w.world", &text))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.starts_with(&format!(
+                    "w.world:1:6: error: the goal must be a whole number of cells from 1 to 1000000, not `{bad}`"
+                )),
+                "{err}"
+            );
+        }
     }
 
     #[test]

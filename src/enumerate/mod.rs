@@ -133,11 +133,9 @@ pub fn enumerate(
     let seen: Vec<BTreeSet<WindowKey>> = jobs
         .par_iter()
         .map(|&(i, scheduler, seed)| {
-            let sim = SimConfig::builder()
-                .scheduler(scheduler)
-                .seed(seed)
-                .build()
-                .expect("the default budget is valid");
+            let sim = starts[i]
+                .sim_config(SimConfig::builder().scheduler(scheduler).seed(seed))
+                .expect("the default budget and the start's goal are valid");
             let mut windows = BTreeSet::new();
             run_episode_observed(&starts[i].world, &memo, &sim, |_, _, key, _| {
                 windows.insert(key);

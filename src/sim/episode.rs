@@ -7,7 +7,8 @@
 //! moves), a move that passes every rule but connectivity ends the episode,
 //! and after each executed move success is tested before the budget. A key
 //! design decision is that success is tested on the exact integer sum of
-//! x-coordinates (advance ≥ 5 · modules), so no rounding can decide it.
+//! x-coordinates (advance ≥ goal · modules, the goal 5 cells unless the
+//! start world sets another), so no rounding can decide it.
 
 use crate::lattice::{check_local, Cell, Pos, World};
 use crate::runtime::{Controller, Label, WindowKey};
@@ -15,12 +16,13 @@ use crate::runtime::{Controller, Label, WindowKey};
 use super::grid::Grid;
 use super::scheduler::TurnOrder;
 use super::trace::{Trace, TraceMove};
-use super::{SimConfig, SUCCESS_DX};
+use super::SimConfig;
 
 /// How an episode ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outcome {
-    /// The centre of mass advanced by 5 cells or more in x.
+    /// The centre of mass advanced by the goal distance (5 cells unless the
+    /// start world sets another) or more in x.
     Success,
     /// The module at `from` decided `dir`, legal but for connectivity.
     Disconnected { from: Pos, dir: Label },
@@ -82,7 +84,10 @@ pub fn run_episode_observed(
     let budget = cfg.move_budget(n);
     let start_sum = grid.sum_x();
     let mut turns = TurnOrder::new(cfg.scheduler(), cfg.seed(), n);
-    let mut trace = cfg.record_trace().then(|| Trace::start(world));
+    let goal = cfg.goal_dx() as i64 * n as i64;
+    let mut trace = cfg
+        .record_trace()
+        .then(|| Trace::start(world, cfg.goal_dx()));
     let (mut moves, mut rounds, mut blocked) = (0u64, 0u64, 0u64);
     let outcome = 'episode: loop {
         rounds += 1;
@@ -126,7 +131,7 @@ pub fn run_episode_observed(
                     disconnects: false,
                 });
             }
-            if grid.sum_x() - start_sum >= SUCCESS_DX * n as i64 {
+            if grid.sum_x() - start_sum >= goal {
                 break 'episode Outcome::Success;
             }
             if moves >= budget {
@@ -295,6 +300,41 @@ mod tests {
         assert_eq!(cfg.move_budget(4), 1000);
         assert_eq!(cfg.move_budget(64), 6400);
         assert!(SimConfig::builder().max_moves(0).build().is_err());
+        let far = SimConfig::builder().goal_dx(22).build().unwrap();
+        assert_eq!(far.move_budget(49), 20 * 22 * 49);
+        assert!(SimConfig::builder().goal_dx(0).build().is_err());
+    }
+
+    #[test]
+    fn the_goal_distance_is_honoured() {
+        // The rolling pair advances half a cell a move: ten moves make the
+        // default goal of 5 cells, but under a goal of 12 the same ten
+        // moves are only part of the way, and the episode goes on to 24.
+        let world = World::rectangle(1, 2);
+        let far = |max_moves| {
+            let cfg = SimConfig::builder()
+                .goal_dx(12)
+                .max_moves(max_moves)
+                .record_trace(true)
+                .build()
+                .unwrap();
+            run_episode(&world, &FnController(roll), &cfg)
+        };
+        let short = far(10);
+        assert_eq!((short.outcome, short.com_dx), (Outcome::Timeout, 5.0));
+        let whole = far(1000);
+        assert_eq!((whole.outcome, whole.moves), (Outcome::Success, 24));
+        assert_eq!(whole.com_dx, 12.0);
+        let text = whole.trace.unwrap().to_jsonl();
+        assert!(
+            text.starts_with(
+                r#"{"lrc_trace":1,"floor":true,"modules":[[0,0],[1,0]],"obstacles":[],"goal_dx":12}"#
+            ),
+            "{text}"
+        );
+        // The default goal is not written.
+        let five = run_episode(&world, &FnController(roll), &cfg());
+        assert!(!five.trace.unwrap().to_jsonl().contains("goal_dx"));
     }
 
     #[test]

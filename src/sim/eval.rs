@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::lattice::World;
 use crate::runtime::Controller;
 
-use super::{run_episode, EpisodeReport, Outcome, Scheduler, SimConfig};
+use super::{run_episode, EpisodeReport, Outcome, Scheduler, SimConfig, DEFAULT_GOAL_DX};
 
 /// A start world of an evaluation, with the name results are reported by.
 #[derive(Clone, Debug)]
@@ -25,6 +25,9 @@ pub struct StartWorld {
     /// The rectangle's size, if it is one.
     pub rect: Option<(u32, u32)>,
     pub world: World,
+    /// How far the centre of mass must advance for success: 5 cells unless
+    /// the world file sets a `goal` ([`StartWorld::with_goal_dx`]).
+    pub goal_dx: u32,
 }
 
 impl StartWorld {
@@ -34,7 +37,21 @@ impl StartWorld {
             name: format!("{rows}x{cols}"),
             rect: Some((rows, cols)),
             world: World::rectangle(rows, cols),
+            goal_dx: DEFAULT_GOAL_DX,
         }
+    }
+
+    /// The same start with another goal distance (at least 1 cell; a world
+    /// file's `goal` line is checked when it is read).
+    pub fn with_goal_dx(mut self, goal_dx: u32) -> StartWorld {
+        self.goal_dx = goal_dx;
+        self
+    }
+
+    /// The settings of one episode from this start: `base` with the start's
+    /// goal distance.
+    pub fn sim_config(&self, base: crate::sim::SimConfigBuilder) -> crate::Result<SimConfig> {
+        base.goal_dx(self.goal_dx).build()
     }
 
     /// A named world (from a file). Refuses a world whose bounding box
@@ -59,6 +76,7 @@ impl StartWorld {
             name,
             rect: None,
             world,
+            goal_dx: DEFAULT_GOAL_DX,
         })
     }
 }
@@ -158,6 +176,13 @@ pub struct EvalResult {
     pub rounds: u64,
     pub blocked: u64,
     pub com_dx: f64,
+    /// The goal distance, in the JSON only when it is not 5.
+    #[serde(skip_serializing_if = "is_default_goal")]
+    pub goal_dx: u32,
+}
+
+fn is_default_goal(goal_dx: &u32) -> bool {
+    *goal_dx == DEFAULT_GOAL_DX
 }
 
 impl EvalResult {
@@ -174,6 +199,7 @@ impl EvalResult {
             rounds: report.rounds,
             blocked: report.blocked,
             com_dx: report.com_dx,
+            goal_dx: cfg.goal_dx(),
         }
     }
 
@@ -209,6 +235,9 @@ impl EvalResult {
         let _ = writeln!(out, "rounds: {}", self.rounds);
         let _ = writeln!(out, "blocked: {}", self.blocked);
         let _ = writeln!(out, "com_dx: {:.2}", self.com_dx);
+        if !is_default_goal(&self.goal_dx) {
+            let _ = writeln!(out, "goal_dx: {}", self.goal_dx);
+        }
         out
     }
 }
@@ -247,7 +276,9 @@ pub fn eval(worlds: &[StartWorld], controller: &dyn Controller, cfg: &EvalConfig
             if let Some(m) = cfg.max_moves {
                 b = b.max_moves(m);
             }
-            let sim = b.build().expect("validated by EvalConfigBuilder::build");
+            let sim = w
+                .sim_config(b)
+                .expect("validated by EvalConfigBuilder::build and the world file");
             let r = run_episode(&w.world, controller, &sim);
             bar.inc(1);
             EvalResult::new(w, &sim, &r)

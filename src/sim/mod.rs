@@ -32,8 +32,12 @@ pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;
 pub use trace::{Trace, TraceMove};
 
-/// How far (in cells) the centre of mass must advance in x for `success`.
-pub const SUCCESS_DX: i64 = 5;
+/// How far (in cells) the centre of mass must advance in x for `success`
+/// unless the start world sets another goal (`MODEL.md`, "Episodes").
+pub const SUCCESS_DX: i64 = DEFAULT_GOAL_DX as i64;
+
+/// The goal distance of a start world that sets none: 5 cells.
+pub const DEFAULT_GOAL_DX: u32 = 5;
 
 /// The settings of one episode. Build with [`SimConfig::builder`].
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -42,6 +46,7 @@ pub struct SimConfig {
     seed: u64,
     max_moves: Option<u64>,
     record_trace: bool,
+    goal_dx: u32,
 }
 
 impl Default for SimConfig {
@@ -51,6 +56,7 @@ impl Default for SimConfig {
             seed: 0,
             max_moves: None,
             record_trace: false,
+            goal_dx: DEFAULT_GOAL_DX,
         }
     }
 }
@@ -73,13 +79,19 @@ impl SimConfig {
         self.record_trace
     }
 
+    /// How far the centre of mass must advance in x for `success`.
+    pub fn goal_dx(&self) -> u32 {
+        self.goal_dx
+    }
+
     /// The move budget for a world of `modules` modules: the configured
-    /// one, or by default `max(1000, 100 × modules)` (a gait that advances
-    /// 5 cells moves every module at least 5 times, and real gaits take
-    /// several moves per cell of advance).
+    /// one, or by default `max(1000, 20 × goal × modules)`, which is
+    /// `max(1000, 100 × modules)` for the default goal of 5 cells (a gait
+    /// that advances g cells moves every module at least g times, and real
+    /// gaits take several moves per cell of advance).
     pub fn move_budget(&self, modules: usize) -> u64 {
         self.max_moves
-            .unwrap_or_else(|| (100 * modules as u64).max(1000))
+            .unwrap_or_else(|| (20 * self.goal_dx as u64 * modules as u64).max(1000))
     }
 }
 
@@ -102,7 +114,8 @@ impl SimConfigBuilder {
     }
 
     /// The move budget; the episode ends with `timeout` after this many
-    /// executed moves. Default: `max(1000, 100 × modules)`.
+    /// executed moves. Default: `max(1000, 20 × goal × modules)`, that is
+    /// `max(1000, 100 × modules)` for the default goal.
     pub fn max_moves(mut self, max_moves: u64) -> Self {
         self.0.max_moves = Some(max_moves);
         self
@@ -114,10 +127,21 @@ impl SimConfigBuilder {
         self
     }
 
-    /// Validates the settings: a move budget must be at least 1.
+    /// The goal distance in cells: the episode succeeds once the centre of
+    /// mass has advanced this far east. Default: [`DEFAULT_GOAL_DX`] (5); a
+    /// start world may set another ([`StartWorld::goal_dx`]).
+    pub fn goal_dx(mut self, goal_dx: u32) -> Self {
+        self.0.goal_dx = goal_dx;
+        self
+    }
+
+    /// Validates the settings: a move budget and a goal must be at least 1.
     pub fn build(self) -> crate::Result<SimConfig> {
         if self.0.max_moves == Some(0) {
             return Err(crate::Error::usage("the move budget must be at least 1"));
+        }
+        if self.0.goal_dx == 0 {
+            return Err(crate::Error::usage("the goal distance must be at least 1"));
         }
         Ok(self.0)
     }

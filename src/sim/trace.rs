@@ -1,6 +1,7 @@
 //! The trace of an episode in `MODEL.md`'s JSON Lines format: a header with
 //! the start world, one line per executed move, the offending move of a
-//! `disconnected` episode marked `"disconnects":true`, and an outcome line.
+//! `disconnected` episode marked `"disconnects":true`, and an outcome line;
+//! the header carries `goal_dx` when the goal distance is not 5.
 //!
 //! A key design decision is that lines are written from small `Serialize`
 //! structs whose field order is the order `MODEL.md` shows, so the text is
@@ -33,6 +34,8 @@ pub struct Trace {
     pub modules: Vec<Pos>,
     /// The start world's listed obstacles, sorted.
     pub obstacles: Vec<Pos>,
+    /// The goal distance (written as `goal_dx` when it is not 5).
+    pub goal_dx: u32,
     pub moves: Vec<TraceMove>,
     /// `(outcome, moves, rounds, com_dx)`, set when the episode ends.
     pub end: Option<(Outcome, u64, u64, f64)>,
@@ -44,6 +47,8 @@ struct Header<'a> {
     floor: bool,
     modules: &'a [[i32; 2]],
     obstacles: &'a [[i32; 2]],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    goal_dx: Option<u32>,
 }
 
 #[derive(Serialize)]
@@ -69,11 +74,12 @@ fn xy(p: Pos) -> [i32; 2] {
 }
 
 impl Trace {
-    pub(crate) fn start(world: &World) -> Trace {
+    pub(crate) fn start(world: &World, goal_dx: u32) -> Trace {
         Trace {
             floor: world.has_floor(),
             modules: world.modules().iter().copied().collect(),
             obstacles: world.obstacles().iter().copied().collect(),
+            goal_dx,
             moves: Vec::new(),
             end: None,
         }
@@ -98,6 +104,7 @@ impl Trace {
             floor: self.floor,
             modules: &modules,
             obstacles: &obstacles,
+            goal_dx: (self.goal_dx != super::DEFAULT_GOAL_DX).then_some(self.goal_dx),
         };
         push_line(&mut out, &header);
         for m in &self.moves {

@@ -57,9 +57,18 @@ pub struct DemoAst {
     pub steps: Vec<Step>,
 }
 
-/// A world file: a lone picture, or demonstrations.
+/// A world file: an optional goal, then a lone picture or demonstrations.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum WorldFileAst {
+pub struct WorldFileAst {
+    /// The word after `goal`, unchecked (the checker says why it is not a
+    /// positive integer).
+    pub goal: Option<Word>,
+    pub body: WorldBody,
+}
+
+/// What a world file draws.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum WorldBody {
     Picture(Picture),
     Demos(Vec<DemoAst>),
 }
@@ -76,27 +85,39 @@ pub fn parse_demo_file(source: &Source) -> Result<Vec<DemoAst>> {
         .collect())
 }
 
-/// Parses a world file: one picture, or a demonstration file.
+/// Parses a world file: an optional `goal N` line, then one picture or a
+/// demonstration file.
 pub fn parse_world_file(source: &Source) -> Result<WorldFileAst> {
     let mut pairs = DemoParser::parse(Rule::world_file, &source.text)
         .map_err(|e| super::pest_diagnostic(source, e, describe))?;
     let file = pairs.next().expect("the grammar yields one world_file");
+    let mut goal = None;
     let mut demos = Vec::new();
     for p in file.into_inner() {
         match p.as_rule() {
-            Rule::picture => return Ok(WorldFileAst::Picture(picture(p))),
+            Rule::goal_line => goal = Some(word(only(p, Rule::goal_value))),
+            Rule::picture => {
+                return Ok(WorldFileAst {
+                    goal,
+                    body: WorldBody::Picture(picture(p)),
+                })
+            }
             Rule::demo => demos.push(demo(p)),
             _ => {}
         }
     }
-    Ok(WorldFileAst::Demos(demos))
+    Ok(WorldFileAst {
+        goal,
+        body: WorldBody::Demos(demos),
+    })
 }
 
 fn describe(rule: Rule) -> Option<&'static str> {
     Some(match rule {
         // A whole file that fails at its first byte is named by its rule.
         Rule::demo_file | Rule::demo => "`demo NAME`",
-        Rule::world_file => "a picture or `demo NAME`",
+        Rule::world_file => "`goal N`, a picture or `demo NAME`",
+        Rule::goal_line | Rule::goal_value => "`goal` and a number of cells",
         Rule::demo_name => "a demonstration name",
         Rule::end_kw => "`end`",
         Rule::start => "`start` and a picture",
@@ -226,8 +247,24 @@ mod tests {
     #[test]
     fn a_world_file_is_a_picture_or_demonstrations() {
         let w = parse_world_file(&Source::new("w", "// world\n.o\noo\n==\n")).unwrap();
-        assert!(matches!(w, WorldFileAst::Picture(p) if p.rows.len() == 3));
+        assert!(w.goal.is_none());
+        assert!(matches!(w.body, WorldBody::Picture(p) if p.rows.len() == 3));
         let w = parse_world_file(&Source::new("w", "demo a\nstart\no\nend\n")).unwrap();
-        assert!(matches!(w, WorldFileAst::Demos(d) if d.len() == 1));
+        assert!(matches!(w.body, WorldBody::Demos(d) if d.len() == 1));
+    }
+
+    #[test]
+    fn a_world_file_may_open_with_a_goal() {
+        let text = "// far\n  goal 12 // cells\n\n.o\noo\n==\n";
+        let w = parse_world_file(&Source::new("w", text)).unwrap();
+        let goal = w.goal.unwrap();
+        assert_eq!(goal.text, "12");
+        assert_eq!(goal.offset, text.find("12").unwrap());
+        assert!(matches!(w.body, WorldBody::Picture(p) if p.rows.len() == 3));
+        // The word is checked later; a goal alone draws nothing.
+        let w = parse_world_file(&Source::new("w", "goal -3\no\n")).unwrap();
+        assert_eq!(w.goal.unwrap().text, "-3");
+        assert!(parse_world_file(&Source::new("w", "goal 4\n")).is_err());
+        assert!(parse_world_file(&Source::new("w", "o\ngoal 4\n")).is_err());
     }
 }

@@ -255,6 +255,14 @@ pub fn replay(text: &str) -> Result<String, String> {
     };
     let n = w.modules.len() as i64;
     let sum0 = w.sum_x();
+    // MODEL.md: the goal distance is 5 cells unless the header says another.
+    let goal = match head.get("goal_dx") {
+        None => 5,
+        Some(g) => match g.as_i64() {
+            Some(g) if g >= 1 && g != 5 => g,
+            _ => return Err(format!("goal_dx {g} is not an integer >= 1 other than 5")),
+        },
+    };
     let (body, end) = lines[1..].split_at(lines.len() - 2);
     let end = &end[0];
     let mut executed = 0u64;
@@ -274,6 +282,12 @@ pub fn replay(text: &str) -> Result<String, String> {
         let dir = NAMES.iter().position(|&s| s == m["dir"]).ok_or("bad dir")?;
         if add(from, DELTAS[dir]) != to || w.cell(from) != C::Module {
             return Err(format!("line {}: not a move of a module", i + 2));
+        }
+        if w.sum_x() - sum0 >= goal * n {
+            return Err(format!(
+                "line {}: a move after the goal was reached (the episode had ended)",
+                i + 2
+            ));
         }
         if m["step"] != json!(executed + 1) {
             return Err(format!("line {}: step out of order", i + 2));
@@ -306,9 +320,9 @@ pub fn replay(text: &str) -> Result<String, String> {
         return Err(format!("com_dx disagrees: {} vs {com_dx}", end["com_dx"]));
     }
     let consistent = match outcome.as_str() {
-        "success" => dx >= 5 * n,
+        "success" => dx >= goal * n,
         "disconnected" => disconnected,
-        "stuck" | "timeout" => !disconnected && dx < 5 * n,
+        "stuck" | "timeout" => !disconnected && dx < goal * n,
         _ => false,
     };
     if !consistent {

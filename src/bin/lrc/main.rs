@@ -76,11 +76,16 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
 }
 
 /// Reads a start world file: the demonstration language's picture
-/// notation (or a demonstration file, whose first start world is used).
+/// notation (or a demonstration file, whose first start world is used),
+/// with its `goal` line if it has one.
 fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
     let source = lrc::io::read_source(path)?;
-    let world = lrc::demo::load_world(&source)?;
-    lrc::sim::StartWorld::named(path.display().to_string(), world)
+    let file = lrc::demo::load_world(&source)?;
+    let start = lrc::sim::StartWorld::named(path.display().to_string(), file.world)?;
+    Ok(match file.goal_dx {
+        Some(goal) => start.with_goal_dx(goal),
+        None => start,
+    })
 }
 
 fn main() -> ExitCode {

@@ -61,7 +61,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(m) = args.max_moves {
         b = b.max_moves(m);
     }
-    let cfg = b.build()?;
+    let cfg = start.sim_config(b)?;
     // A bar over the move budget, updated every few thousand decisions.
     let bar = lrc::progress::bar(cfg.move_budget(start.world.modules().len()), "moves");
     let mut decisions = 0u64;
