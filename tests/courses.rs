@@ -1,0 +1,185 @@
+//! The obstacle courses (`courses/*.world`) and the hand-written rules that
+//! cross them (`rules/eastward-obstacles.lr`): the files parse and are
+//! pinned, the goal distance decides success, every course is crossed
+//! under the sequential scheduler and its trace replays under the plain
+//! model of MODEL.md with its goal, and demonstrations never lean on an
+//! obstacle.
+
+mod plain;
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+use lrc::sim::{run_episode, Outcome, SimConfig, StartWorld};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every course, named by its path relative to the crate, in sorted order.
+fn courses() -> Vec<StartWorld> {
+    let files = lrc::io::collect_files(&[root().join("courses")], "world").unwrap();
+    files
+        .iter()
+        .map(|path| {
+            let source = lrc::io::read_source(path).unwrap();
+            let file = lrc::demo::load_world(&source).unwrap();
+            let name = path.strip_prefix(root()).unwrap().display().to_string();
+            let start = StartWorld::named(name, file.world).unwrap();
+            start.with_goal_dx(file.goal_dx.expect("every course sets its goal"))
+        })
+        .collect()
+}
+
+fn hand_rules() -> Box<dyn lrc::runtime::Controller + Send + Sync> {
+    lrc::controllers::load(root().join("rules/eastward-obstacles.lr").to_str().unwrap()).unwrap()
+}
+
+#[test]
+fn the_courses_parse_and_are_pinned() {
+    let courses = courses();
+    assert!(courses.len() >= 15, "{}", courses.len());
+    let mut text = String::new();
+    for c in &courses {
+        let w = &c.world;
+        let _ = writeln!(
+            text,
+            "{}: goal {}, {} modules, {} obstacle cells",
+            c.name,
+            c.goal_dx,
+            w.modules().len(),
+            w.obstacles().len()
+        );
+        let _ = writeln!(text, "{}\n", lrc::demo::draw(w, &BTreeMap::new()));
+        // A course is crossed only past its last obstacle: the goal takes
+        // the robot's west end beyond the obstacles' east end (a step up
+        // runs on under the robot, so there it is the step's start).
+        let west = w.modules().iter().map(|p| p.x).min().unwrap();
+        let xs = w.obstacles().iter().map(|p| p.x);
+        let past = if c.name.contains("step-up") {
+            xs.min().unwrap()
+        } else {
+            xs.max().unwrap()
+        };
+        assert!(
+            west + c.goal_dx as i32 > past,
+            "{}: goal {} leaves the robot before x = {past}",
+            c.name,
+            c.goal_dx
+        );
+    }
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn the_hand_rules_cross_every_course_and_the_traces_replay_with_their_goal() {
+    let rules = hand_rules();
+    for c in courses() {
+        let cfg = c
+            .sim_config(SimConfig::builder().record_trace(true))
+            .unwrap();
+        let r = run_episode(&c.world, rules.as_ref(), &cfg);
+        assert_eq!(r.outcome, Outcome::Success, "{}", c.name);
+        assert!(r.com_dx >= c.goal_dx as f64, "{}", c.name);
+        let text = r.trace.unwrap().to_jsonl();
+        let head = text.lines().next().unwrap();
+        assert!(
+            head.ends_with(&format!(",\"goal_dx\":{}}}", c.goal_dx)),
+            "{}: {head}",
+            c.name
+        );
+        assert_eq!(
+            plain::replay(&text),
+            Ok("success".to_string()),
+            "{}",
+            c.name
+        );
+    }
+}
+
+#[test]
+fn five_cells_on_a_course_with_goal_12_is_not_a_success() {
+    let rules = hand_rules();
+    let course = courses()
+        .into_iter()
+        .find(|c| c.name.ends_with("one-8x8.world"))
+        .unwrap()
+        .with_goal_dx(12);
+    let cfg = course
+        .sim_config(SimConfig::builder().record_trace(true))
+        .unwrap();
+    let r = run_episode(&course.world, rules.as_ref(), &cfg);
+    assert_eq!(r.outcome, Outcome::Success);
+    assert!(r.com_dx >= 12.0);
+    // Replay the trace: the robot had advanced 5 cells long before the
+    // end, and the episode went on.
+    let n = course.world.modules().len() as i64;
+    let start: i64 = course.world.modules().iter().map(|p| p.x as i64).sum();
+    let mut sum = start;
+    let mut five_at = None;
+    let trace = r.trace.unwrap();
+    for m in trace.executed() {
+        sum += (m.to.x - m.from.x) as i64;
+        if five_at.is_none() && sum - start >= 5 * n {
+            five_at = Some(m.step);
+        }
+    }
+    let five_at = five_at.unwrap();
+    assert!(five_at < r.moves, "{five_at} of {}", r.moves);
+    // Cut off at that move, the same episode is a timeout, not a success.
+    let short = course
+        .sim_config(SimConfig::builder().max_moves(five_at))
+        .unwrap();
+    let cut = run_episode(&course.world, rules.as_ref(), &short);
+    assert_eq!((cut.outcome, cut.moves), (Outcome::Timeout, five_at));
+    assert!(cut.com_dx >= 5.0 && cut.com_dx < 12.0, "{}", cut.com_dx);
+    // With the default goal the same start succeeds at that very move.
+    let five = StartWorld::named("five", course.world.clone()).unwrap();
+    let r5 = run_episode(
+        &five.world,
+        rules.as_ref(),
+        &five.sim_config(SimConfig::builder()).unwrap(),
+    );
+    assert_eq!((r5.outcome, r5.moves), (Outcome::Success, five_at));
+}
+
+/// Checks one demonstration text.
+fn check(text: &str) -> Result<usize, String> {
+    let source = lrc::Source::new("t.demo", text);
+    lrc::demo::check_source(&source, 0)
+        .map(|d| d[0].moves.len())
+        .map_err(|e| e.to_string())
+}
+
+#[test]
+fn an_obstacle_is_never_substrate_nor_pivot_in_a_replay() {
+    // Each pair: the move leaning on an obstacle (refused), and the same
+    // move leaning on a module in its place (legal), so the test fails if
+    // obstacles were taken for modules, or if the move were illegal anyway.
+    let cases = [
+        // Slide N along an obstacle column.
+        ("A N", ".#\nA#\no#\n==", ".o\nAo\noo\n==", "no substrate"),
+        // Slide E along the top of an obstacle row.
+        ("A E", "A..\n##.\n===", "A..\noo.\n===", "no substrate"),
+        // Swing NE over an obstacle's corner.
+        ("A NE", "..\nA#\n==", "..\nAo\n==", "no pivot"),
+        // Swing SE off an obstacle's east edge.
+        ("A SE", "A.\n#.\n==", "A.\no.\n==", "no pivot"),
+        // Swing SW round an obstacle to the west.
+        ("A SW", "#A\n..\n==", "oA\n..\n==", "no pivot"),
+        // Swing NW out of a corner round an obstacle above.
+        ("A NW", ".#\n.A\n==", ".o\n.A\n==", "no pivot"),
+    ];
+    for (mv, with_obstacle, with_module, why) in cases {
+        let mut held = String::new();
+        let mut refused = String::new();
+        for (out, pic) in [(&mut refused, with_obstacle), (&mut held, with_module)] {
+            let rows: Vec<String> = pic.lines().map(|r| format!("  {r}")).collect();
+            *out = format!("demo t\nstart\n{}\n{mv}\nend\n", rows.join("\n"));
+        }
+        let err = check(&refused).unwrap_err();
+        assert!(err.contains(why), "{mv} over {with_obstacle:?}: {err}");
+        assert_eq!(check(&held), Ok(1), "{mv} over {with_module:?}");
+    }
+}
