@@ -232,7 +232,7 @@ fn trace_along(
     outcome: Outcome,
 ) -> Trace {
     let worlds: Vec<World> = states.iter().map(|&s| ex.world(s)).collect();
-    let mut trace = Trace::start(&worlds[0]);
+    let mut trace = Trace::start(&worlds[0], ex.goal_dx);
     for (k, pair) in worlds.windows(2).enumerate() {
         let (from, to, dir) = step(&pair[0], &pair[1]);
         trace.moves.push(TraceMove {

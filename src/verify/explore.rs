@@ -184,6 +184,8 @@ pub struct Explored {
     pub too_wide: bool,
     /// The sum of x that counts as success.
     pub goal_sum: i64,
+    /// The goal distance it comes from.
+    pub goal_dx: u32,
 }
 
 impl Explored {
@@ -239,14 +241,14 @@ struct Expansion {
 pub fn explore(
     start: &World,
     decisions: &Decisions,
-    goal_dx: i64,
+    goal_dx: u32,
     max_states: usize,
     mut on_block: impl FnMut(usize),
 ) -> Result<Explored, TooWide> {
     let space = Space::of(start);
     let modules: Vec<Pos> = start.modules().iter().copied().collect();
     let first = Config::encode(&modules)?;
-    let goal_sum = first.sum_x() + goal_dx * modules.len() as i64;
+    let goal_sum = first.sum_x() + goal_dx as i64 * modules.len() as i64;
     let mut ex = Explored {
         space,
         states: vec![first],
@@ -258,6 +260,7 @@ pub fn explore(
         disconnections: Vec::new(),
         too_wide: false,
         goal_sum,
+        goal_dx,
     };
     let mut index: QuickMap<Config, u32> = QuickMap::default();
     index.insert(first, 0);

@@ -15,7 +15,8 @@
 //!
 //! A key design decision is the representation: configurations are
 //! absolute, and a configuration whose centre of mass has advanced by the
-//! goal distance is a success state, a sink. Taking configurations up to
+//! start's goal distance (`StartWorld::goal_dx`, 5 unless a world file sets
+//! another) is a success state, a sink. Taking configurations up to
 //! translation would merge the revisited shapes of a rolling gait, but
 //! success would then be a property of paths (the sum of the shifts along
 //! them), not of states, and with obstacles there is no translation symmetry
@@ -43,7 +44,7 @@ use rayon::prelude::*;
 
 use crate::diag::{Diagnostic, Error, Result};
 use crate::runtime::Controller;
-use crate::sim::{StartWorld, SUCCESS_DX};
+use crate::sim::StartWorld;
 
 pub use config::{Config, Space, MAX_MODULES};
 pub use counterexample::{Counterexample, Kind};
@@ -55,7 +56,6 @@ pub use properties::{properties, Properties, Trap, TrapKind};
 pub struct VerifySettings {
     max_states: usize,
     counterexamples: usize,
-    goal_dx: i64,
 }
 
 impl VerifySettings {
@@ -63,7 +63,6 @@ impl VerifySettings {
         VerifySettingsBuilder(VerifySettings {
             max_states: 2_000_000,
             counterexamples: 3,
-            goal_dx: SUCCESS_DX,
         })
     }
 
@@ -73,10 +72,6 @@ impl VerifySettings {
 
     pub fn counterexamples(&self) -> usize {
         self.counterexamples
-    }
-
-    pub fn goal_dx(&self) -> i64 {
-        self.goal_dx
     }
 }
 
@@ -108,20 +103,10 @@ impl VerifySettingsBuilder {
         self
     }
 
-    /// The advance of the centre of mass, in cells, that is success.
-    /// Default 5 (`MODEL.md`).
-    pub fn goal_dx(mut self, dx: i64) -> Self {
-        self.0.goal_dx = dx;
-        self
-    }
-
-    /// Validates: at least one state, a goal of at least one cell.
+    /// Validates: at least one state.
     pub fn build(self) -> Result<VerifySettings> {
         if self.0.max_states == 0 {
             return Err(Error::usage("--max-states must be at least 1"));
-        }
-        if self.0.goal_dx < 1 {
-            return Err(Error::usage("the goal distance must be at least 1"));
         }
         Ok(self.0)
     }
@@ -154,6 +139,9 @@ impl Verdict {
 pub struct StartReport {
     pub name: String,
     pub modules: usize,
+    /// The advance of the centre of mass that is success (the start
+    /// world's goal distance, 5 unless its file sets another).
+    pub goal_dx: u32,
     /// Configurations stored (the start, success states and the open
     /// frontier included).
     pub states: usize,
@@ -311,7 +299,7 @@ fn verify_start(
     let ex = explore(
         &start.world,
         decisions,
-        settings.goal_dx,
+        start.goal_dx,
         settings.max_states,
         |_| {},
     )
@@ -393,6 +381,7 @@ fn verify_start(
     StartReport {
         name: start.name.clone(),
         modules: start.world.modules().len(),
+        goal_dx: start.goal_dx,
         states: ex.states.len(),
         expanded: ex.expanded,
         edges: ex.targets.len(),

@@ -53,6 +53,7 @@ impl StartReport {
         json!({
             "start": self.name,
             "modules": self.modules,
+            "goal_dx": self.goal_dx,
             "states": self.states,
             "expanded": self.expanded,
             "edges": self.edges,
@@ -83,6 +84,24 @@ impl StartReport {
     }
 }
 
+/// The goal distances of the starts: `5`, or `5 (courses/a.world 12)`.
+fn goals(starts: &[StartReport]) -> String {
+    let other: Vec<String> = starts
+        .iter()
+        .filter(|s| s.goal_dx != crate::sim::DEFAULT_GOAL_DX)
+        .map(|s| format!("{} {}", s.name, s.goal_dx))
+        .collect();
+    if other.is_empty() {
+        crate::sim::DEFAULT_GOAL_DX.to_string()
+    } else {
+        format!(
+            "{} cells, except {}",
+            crate::sim::DEFAULT_GOAL_DX,
+            other.join(", ")
+        )
+    }
+}
+
 /// `1 deadlock`, `2 deadlocks`.
 fn plural(n: usize, word: &str) -> String {
     if n == 1 {
@@ -97,9 +116,9 @@ impl Report {
     /// `show` counterexamples drawn.
     pub fn to_text(&self, show: usize) -> String {
         let mut out = format!(
-            "{} starts; any module may take the next turn; success: centre of mass +{}; at most {} states per start\n",
+            "{} starts; any module may take the next turn; success: the centre of mass advanced by the goal distance ({}); at most {} states per start\n",
             self.starts.len(),
-            self.settings.goal_dx(),
+            goals(&self.starts),
             self.settings.max_states()
         );
         let width = self
@@ -206,7 +225,6 @@ impl Report {
     pub fn to_json(&self) -> String {
         let v = json!({
             "semantics": "interleaving",
-            "goal_dx": self.settings.goal_dx(),
             "max_states": self.settings.max_states(),
             "clean": self.is_clean(),
             "states": self.states(),
