@@ -27,7 +27,7 @@ fn table(path: &str) -> TableController {
 
 fn world(picture: &str) -> World {
     let source = lrc::Source::new("test.world", picture);
-    lrc::demo::load_world(&source).expect("a world")
+    lrc::demo::load_world(&source).expect("a world").world
 }
 
 fn plain_of(w: &World) -> Plain {
