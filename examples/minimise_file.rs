@@ -2,6 +2,10 @@
 //! writes them) and prints lrc's rule count per label, for comparison with
 //! `scripts/espresso_reference.py` on the same file.
 //!
+//! With `LRC_CUBES=1` it also prints every chosen cube (mask and value in
+//! hex), so that two builds of the minimiser can be diffed for identical
+//! output.
+//!
 //! ```sh
 //! cargo run --release --example minimise_file -- problems.json [orders] [seed_all_up_to]
 //! ```
@@ -35,5 +39,10 @@ fn main() {
             c.exact,
             t.elapsed()
         );
+        if std::env::var_os("LRC_CUBES").is_some() {
+            for cube in &c.cubes {
+                println!("  {:013x} {:013x}", cube.mask(), cube.value());
+            }
+        }
     }
 }

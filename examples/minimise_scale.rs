@@ -1,15 +1,19 @@
 //! Times the minimiser on many windows: every window of random connected
 //! blobs, labelled by a toy eastward controller.
 //!
+//! With a second argument it also writes the per-label problems there (as
+//! `lrc compile --problems` does), for `examples/minimise_file.rs` or
+//! `scripts/espresso_reference.py`.
+//!
 //! ```sh
-//! cargo run --release --example minimise_scale -- 20000
+//! cargo run --release --example minimise_scale -- 20000 [problems.json]
 //! ```
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
 use lrc::lattice::{check_local, Cell, Label, Pos, WindowKey, World};
-use lrc::minimise::{minimise, MinimiseConfig};
+use lrc::minimise::{minimise, problems_json, MinimiseConfig};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -53,6 +57,10 @@ fn main() {
             let k = w.window(p);
             map.insert(k, toy(k));
         }
+    }
+    if let Some(path) = std::env::args().nth(2) {
+        let json = problems_json(&map, &format!("minimise_scale {want}"));
+        std::fs::write(&path, json).expect("the problems file is written");
     }
     let t = Instant::now();
     let m = minimise(&map, &MinimiseConfig::default());

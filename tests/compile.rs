@@ -5,7 +5,8 @@
 //!
 //! The parameters are fixed (`--c`/`--gamma`/`--lambda`) and the start set
 //! is the rectangles 2..4 × 2..5 so the suite stays fast; the full default
-//! run is the README's main command.
+//! run is the README's main command, and one test pins its output on a
+//! frozen copy of the demonstrations byte for byte.
 
 use std::path::PathBuf;
 
@@ -16,12 +17,18 @@ use lrc::runtime::Controller;
 use lrc::sim::{run_episode, Scheduler, SimConfig};
 
 fn demos() -> lrc::demo::DemoSet {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("demos");
+    demos_in("demos")
+}
+
+/// The demonstrations of a folder of the repository, their paths as
+/// `lrc compile demos/` shows them.
+fn demos_in(folder: &str) -> lrc::demo::DemoSet {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(folder);
     let mut set = lrc::demo::load(&[dir]).expect("the committed demonstrations check");
     // Paths relative to the repository, as `lrc compile demos/` shows them.
     for f in &mut set.files {
-        if let Some(i) = f.path.find("demos/") {
-            f.path = f.path[i..].to_string();
+        if let Some(name) = f.path.rsplit('/').next() {
+            f.path = format!("demos/{name}");
         }
     }
     set
@@ -78,6 +85,26 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
     // The text is a table: it parses back to itself.
     let source = lrc::Source::new("compiled.lr", c.text.clone());
     assert_eq!(lrc::rules::parse(&source).unwrap(), c.table);
+}
+
+/// `lrc compile demos/ -o rules.lr` with every default, on the
+/// demonstrations as they stood when the minimiser and the pipeline were
+/// made faster (`tests/fixtures/compile/baseline/`), gives byte for byte the
+/// table the slower code wrote (`tests/fixtures/compile/baseline-rules.lr`).
+/// The parameters are the ones the default grid chooses there (C = 1000,
+/// γ = 0.01), fixed so that the test does not run the grid. A change meant
+/// to alter the output (labelling, the model, the minimiser's choices)
+/// writes the new table to that file and says why in its commit.
+#[test]
+fn the_default_run_is_byte_identical_to_the_baseline() {
+    let mut cfg = CompileConfig::new(ModelKind::Svm);
+    cfg.grid = config(ModelKind::Svm).grid;
+    let c = compile(&demos_in("tests/fixtures/compile/baseline"), &cfg).unwrap();
+    let expected = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/compile/baseline-rules.lr"),
+    )
+    .unwrap();
+    assert!(c.text == expected, "the table differs from the baseline");
 }
 
 #[test]

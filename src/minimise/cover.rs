@@ -50,9 +50,14 @@ impl Bits {
     }
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.0.iter().enumerate().flat_map(|(i, &w)| {
-            (0..64)
-                .filter(move |b| w & (1 << b) != 0)
-                .map(move |b| i * 64 + b)
+            let mut rest = w;
+            std::iter::from_fn(move || {
+                (rest != 0).then(|| {
+                    let b = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    i * 64 + b
+                })
+            })
         })
     }
 }
@@ -79,15 +84,30 @@ pub(crate) fn solve(n: usize, sets: &[Bits], cost: &[u32], node_limit: u64) -> C
             kept.push(i);
         }
     }
+    // The element to branch on is the uncovered one with the fewest
+    // candidates. A candidate holding an uncovered element always gains,
+    // so those candidates (and their number) do not change during the
+    // search: list them once per element, and rank the elements fewest
+    // candidates first, then by index.
+    let mut holders: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, &c) in kept.iter().enumerate() {
+        for e in sets[c].iter() {
+            holders[e].push(i);
+        }
+    }
+    let mut by_holders: Vec<usize> = (0..n).collect();
+    by_holders.sort_by_key(|&e| (holders[e].len(), e));
     let mut search = Search {
         sets,
         cands: kept,
+        holders,
+        by_holders,
         best: greedy.clone(),
         nodes: 0,
         limit: node_limit,
         chosen: Vec::new(),
     };
-    let complete = search.branch(Bits::full(n));
+    let complete = search.branch(Bits::full(n), n);
     Chosen {
         picks: search.best,
         exact: complete,
@@ -96,7 +116,11 @@ pub(crate) fn solve(n: usize, sets: &[Bits], cost: &[u32], node_limit: u64) -> C
 
 struct Search<'a> {
     sets: &'a [Bits],
+    /// The undominated candidates, largest first.
     cands: Vec<usize>,
+    /// Positions in `cands` of the candidates holding each element.
+    holders: Vec<Vec<usize>>,
+    by_holders: Vec<usize>,
     best: Vec<usize>,
     nodes: u64,
     limit: u64,
@@ -104,9 +128,10 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    /// Explores covers of `uncovered`; false when the node budget ran out.
-    fn branch(&mut self, uncovered: Bits) -> bool {
-        if uncovered.is_empty() {
+    /// Explores covers of `uncovered` (`left` elements); false when the
+    /// node budget ran out.
+    fn branch(&mut self, uncovered: Bits, left: usize) -> bool {
+        if left == 0 {
             if self.chosen.len() < self.best.len() {
                 self.best = self.chosen.clone();
             }
@@ -116,38 +141,37 @@ impl Search<'_> {
         if self.nodes > self.limit {
             return false;
         }
-        // Lower bound: the rest needs at least ceil(|uncovered| / largest).
-        let gains: Vec<(usize, usize)> = self
-            .cands
-            .iter()
-            .map(|&c| (c, self.sets[c].and_count(&uncovered)))
-            .filter(|&(_, g)| g > 0)
-            .collect();
-        let largest = gains.iter().map(|&(_, g)| g).max().unwrap_or(1);
-        let bound = self.chosen.len() + uncovered.len().div_ceil(largest);
-        if bound >= self.best.len() {
+        // Lower bound: the rest needs at least ceil(left / largest gain).
+        // Gains are counted element by element through the holder lists,
+        // which costs the uncovered elements' holders rather than every
+        // candidate's whole set.
+        let mut gains = vec![0usize; self.cands.len()];
+        for e in uncovered.iter() {
+            for &i in &self.holders[e] {
+                gains[i] += 1;
+            }
+        }
+        let largest = gains.iter().copied().max().unwrap_or(0).max(1);
+        if self.chosen.len() + left.div_ceil(largest) >= self.best.len() {
             return true;
         }
-        // Branch on the element with the fewest candidates.
-        let elem = uncovered
+        // Branch on the element with the fewest candidates, its candidates
+        // by gain (largest first), then index.
+        let elem = *self
+            .by_holders
             .iter()
-            .min_by_key(|&e| {
-                gains
-                    .iter()
-                    .filter(|&&(c, _)| self.sets[c].contains(e))
-                    .count()
-            })
+            .find(|&&e| uncovered.contains(e))
             .expect("uncovered is not empty");
-        let mut options: Vec<(usize, usize)> = gains
-            .into_iter()
-            .filter(|&(c, _)| self.sets[c].contains(elem))
+        let mut options: Vec<(usize, usize)> = self.holders[elem]
+            .iter()
+            .map(|&i| (self.cands[i], gains[i]))
             .collect();
         options.sort_by_key(|&(c, g)| (std::cmp::Reverse(g), c));
-        for (c, _) in options {
+        for (c, g) in options {
             let mut rest = uncovered.clone();
             rest.remove_all(&self.sets[c]);
             self.chosen.push(c);
-            let complete = self.branch(rest);
+            let complete = self.branch(rest, left - g);
             self.chosen.pop();
             if !complete {
                 return false;
@@ -197,6 +221,115 @@ pub(crate) fn remove_redundant(n: usize, sets: &[Bits], mut picks: Vec<usize>) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// The search as first written (every gain by a set intersection, the
+    /// branching element by a count over the candidates at every node): the
+    /// reference the faster search must follow node for node, so that both
+    /// stop at the same cover when the budget runs out.
+    fn solve_plainly(n: usize, sets: &[Bits], cost: &[u32], node_limit: u64) -> Chosen {
+        struct Plain<'a> {
+            sets: &'a [Bits],
+            cands: Vec<usize>,
+            best: Vec<usize>,
+            nodes: u64,
+            limit: u64,
+            chosen: Vec<usize>,
+        }
+        impl Plain<'_> {
+            fn branch(&mut self, uncovered: Bits) -> bool {
+                if uncovered.is_empty() {
+                    if self.chosen.len() < self.best.len() {
+                        self.best = self.chosen.clone();
+                    }
+                    return true;
+                }
+                self.nodes += 1;
+                if self.nodes > self.limit {
+                    return false;
+                }
+                let gains: Vec<(usize, usize)> = self
+                    .cands
+                    .iter()
+                    .map(|&c| (c, self.sets[c].and_count(&uncovered)))
+                    .filter(|&(_, g)| g > 0)
+                    .collect();
+                let largest = gains.iter().map(|&(_, g)| g).max().unwrap_or(1);
+                if self.chosen.len() + uncovered.len().div_ceil(largest) >= self.best.len() {
+                    return true;
+                }
+                let elem = uncovered
+                    .iter()
+                    .min_by_key(|&e| {
+                        gains
+                            .iter()
+                            .filter(|&&(c, _)| self.sets[c].contains(e))
+                            .count()
+                    })
+                    .unwrap();
+                let mut options: Vec<(usize, usize)> = gains
+                    .into_iter()
+                    .filter(|&(c, _)| self.sets[c].contains(elem))
+                    .collect();
+                options.sort_by_key(|&(c, g)| (std::cmp::Reverse(g), c));
+                for (c, _) in options {
+                    let mut rest = uncovered.clone();
+                    rest.remove_all(&self.sets[c]);
+                    self.chosen.push(c);
+                    let complete = self.branch(rest);
+                    self.chosen.pop();
+                    if !complete {
+                        return false;
+                    }
+                }
+                true
+            }
+        }
+        let mut alive: Vec<usize> = (0..sets.len()).collect();
+        alive.sort_by_key(|&i| (std::cmp::Reverse(sets[i].len()), cost[i], i));
+        let mut kept: Vec<usize> = Vec::new();
+        for i in alive {
+            if !kept.iter().any(|&j| sets[i].is_subset(&sets[j])) {
+                kept.push(i);
+            }
+        }
+        let mut search = Plain {
+            sets,
+            cands: kept,
+            best: greedy(n, sets, cost),
+            nodes: 0,
+            limit: node_limit,
+            chosen: Vec::new(),
+        };
+        let exact = search.branch(Bits::full(n));
+        Chosen {
+            picks: search.best,
+            exact,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        #[test]
+        fn the_search_follows_the_plain_one_node_for_node(
+            n in 1usize..90,
+            raw in proptest::collection::vec(proptest::collection::vec(0usize..90, 1..30), 1..40),
+            costs in proptest::collection::vec(0u32..4, 40),
+            limit in prop_oneof![Just(0u64), 1u64..40, Just(100_000)],
+        ) {
+            // Every element gets a singleton too, so that a cover exists.
+            let mut sets: Vec<Bits> = raw.iter().map(|s| {
+                let elems: Vec<usize> = s.iter().map(|&e| e % n).collect();
+                set(n, &elems)
+            }).collect();
+            sets.extend((0..n).map(|e| set(n, &[e])));
+            let cost: Vec<u32> = (0..sets.len()).map(|i| costs[i % costs.len()]).collect();
+            let fast = solve(n, &sets, &cost, limit);
+            let plain = solve_plainly(n, &sets, &cost, limit);
+            prop_assert_eq!(fast.picks, plain.picks);
+            prop_assert_eq!(fast.exact, plain.exact);
+        }
+    }
 
     fn set(n: usize, elems: &[usize]) -> Bits {
         let mut b = Bits::empty(n);

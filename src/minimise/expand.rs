@@ -26,20 +26,43 @@ pub(crate) struct Blocking {
 impl Blocking {
     /// Reduces the differences of `seed` to every window of `off`.
     pub fn new(seed: u64, off: &[u64]) -> Blocking {
-        let mut diffs: Vec<u64> = off.iter().map(|&q| (seed ^ q) & FREE_BITS).collect();
-        let must = diffs
-            .iter()
-            .filter(|d| d.count_ones() == 1)
-            .fold(0, |m, d| m | d);
-        diffs.retain(|d| d & must == 0);
-        diffs.sort_unstable_by_key(|d| (d.count_ones(), *d));
-        diffs.dedup();
+        let mut must = 0;
+        for &q in off {
+            let d = (seed ^ q) & FREE_BITS;
+            if d != 0 && d & (d - 1) == 0 {
+                must |= d;
+            }
+        }
+        // The differences `must` does not meet, smallest first by a counting
+        // sort on their size: a difference can only contain one of at most
+        // its own size, so one pass in this order keeps exactly the minimal
+        // ones (a duplicate contains the copy kept before it).
+        let mut by_size = [0usize; FREE_BITS.count_ones() as usize + 2];
+        let mut diffs: Vec<(u8, u64)> = Vec::with_capacity(off.len());
+        for &q in off {
+            let d = (seed ^ q) & FREE_BITS;
+            if d & must == 0 {
+                let n = d.count_ones() as u8;
+                by_size[n as usize + 1] += 1;
+                diffs.push((n, d));
+            }
+        }
+        for i in 1..by_size.len() {
+            by_size[i] += by_size[i - 1];
+        }
+        let mut sorted = vec![0u64; diffs.len()];
+        for &(n, d) in &diffs {
+            let slot = &mut by_size[n as usize];
+            sorted[*slot] = d;
+            *slot += 1;
+        }
         let mut rest: Vec<u64> = Vec::new();
-        for d in diffs {
+        for d in sorted {
             if !rest.iter().any(|&r| r & !d == 0) {
                 rest.push(d);
             }
         }
+        rest.sort_unstable_by_key(|d| (d.count_ones(), *d));
         Blocking { must, rest }
     }
 
@@ -53,27 +76,47 @@ impl Blocking {
 
 /// Cells from the window's rim inwards (then by index): literals are
 /// dropped in this order, so rules keep the cells closest to the mover.
-fn rim_first_cells() -> Vec<usize> {
-    let mut cells: Vec<usize> = (0..SIDE * SIDE).filter(|&k| k != CENTRE).collect();
-    let ring = |k: usize| {
-        let (c, r) = ((k / SIDE) as i32 - 2, (k % SIDE) as i32 - 2);
-        c.abs().max(r.abs()) * 10 + c.abs() + r.abs()
-    };
-    cells.sort_by_key(|&k| (std::cmp::Reverse(ring(k)), k));
+const RIM_FIRST_CELLS: [usize; SIDE * SIDE - 1] = rim_first_cells();
+
+const fn rim_first_cells() -> [usize; SIDE * SIDE - 1] {
+    // Ring (Chebyshev distance to the centre), then Manhattan distance,
+    // both descending, then index ascending: a const insertion sort.
+    const fn rank(k: usize) -> i64 {
+        let c = (k / SIDE) as i64 - 2;
+        let r = (k % SIDE) as i64 - 2;
+        let (c, r) = (c.abs(), r.abs());
+        let ring = if c > r { c } else { r };
+        -(ring * 10 + c + r) * 100 + k as i64
+    }
+    let mut cells = [0usize; SIDE * SIDE - 1];
+    let mut n = 0;
+    let mut k = 0;
+    while k < SIDE * SIDE {
+        if k != CENTRE {
+            let mut i = n;
+            while i > 0 && rank(cells[i - 1]) > rank(k) {
+                cells[i] = cells[i - 1];
+                i -= 1;
+            }
+            cells[i] = k;
+            n += 1;
+        }
+        k += 1;
+    }
     cells
 }
 
 /// Makes `mask` prime: drops whole cells, then single bits, while the cube
 /// stays valid.
 pub(crate) fn make_prime(blocking: &Blocking, mut mask: u64) -> u64 {
-    let cells = rim_first_cells();
-    for &k in &cells {
+    let cells = &RIM_FIRST_CELLS;
+    for &k in cells {
         let bits = 3u64 << (2 * k);
         if mask & bits != 0 && blocking.valid(mask & !bits) {
             mask &= !bits;
         }
     }
-    for &k in &cells {
+    for &k in cells {
         for bit in [1u64 << (2 * k), 2u64 << (2 * k)] {
             if mask & bit != 0 && blocking.valid(mask & !bit) {
                 mask &= !bit;
@@ -95,8 +138,15 @@ pub(crate) fn primes(
     rng_seed: u64,
 ) -> Vec<Cube> {
     let blocking = Blocking::new(seed, off);
-    let mut by_distance: Vec<u64> = on.iter().copied().filter(|&p| p != seed).collect();
-    by_distance.sort_by_key(|&p| (((p ^ seed) & FREE_BITS).count_ones(), p));
+    // Sorted by (distance, window): the windows are distinct, so the key is
+    // unique and an unstable sort gives the one order.
+    let mut keyed: Vec<(u32, u64)> = on
+        .iter()
+        .filter(|&&p| p != seed)
+        .map(|&p| (((p ^ seed) & FREE_BITS).count_ones(), p))
+        .collect();
+    keyed.sort_unstable();
+    let by_distance: Vec<u64> = keyed.into_iter().map(|(_, p)| p).collect();
     let mut rng = Pcg64::seed_from_u64(rng_seed ^ seed);
     let mut out = Vec::with_capacity(orders.max(1));
     for order in 0..orders.max(1) {
@@ -142,7 +192,7 @@ pub(crate) fn fewest_cells(points: &[u64], off: &[u64], fallback: Cube) -> Cube 
         return fallback;
     }
     let mut mask = blocking.must;
-    let cells = rim_first_cells();
+    let cells = &RIM_FIRST_CELLS;
     while !remaining.is_empty() {
         // The cell (its allowed bits) that meets the most differences; ties
         // go to the cell nearest the centre.
@@ -247,6 +297,65 @@ pub(crate) fn bit_of(dx: i32, dy: i32) -> u64 {
 mod tests {
     use super::*;
     use crate::runtime::{Cell, WindowKey};
+    use proptest::prelude::*;
+
+    /// The reduction as first written (sort every difference, then filter):
+    /// the reference the counting-sort pass must agree with.
+    fn blocking_by_sorting(seed: u64, off: &[u64]) -> Blocking {
+        let mut diffs: Vec<u64> = off.iter().map(|&q| (seed ^ q) & FREE_BITS).collect();
+        let must = diffs
+            .iter()
+            .filter(|d| d.count_ones() == 1)
+            .fold(0, |m, d| m | d);
+        diffs.retain(|d| d & must == 0);
+        diffs.sort_unstable_by_key(|d| (d.count_ones(), *d));
+        diffs.dedup();
+        let mut rest: Vec<u64> = Vec::new();
+        for d in diffs {
+            if !rest.iter().any(|&r| r & !d == 0) {
+                rest.push(d);
+            }
+        }
+        Blocking { must, rest }
+    }
+
+    /// Windows that differ from a base in a few random bits, so that
+    /// differences contain one another often.
+    fn near_windows() -> impl Strategy<Value = (u64, Vec<u64>)> {
+        let flips = proptest::collection::vec(0u32..48, 0..6);
+        (any::<u64>(), proptest::collection::vec(flips, 0..40)).prop_map(|(base, offs)| {
+            let base = base & FREE_BITS;
+            // Free bit b of 48: the centre's two bits (24, 25) are skipped.
+            let bit = |b: u32| 1u64 << if b < 24 { b } else { b + 2 };
+            let off = offs
+                .iter()
+                .map(|f| f.iter().fold(base, |w, &b| w ^ bit(b)))
+                .collect();
+            (base, off)
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        #[test]
+        fn the_counting_pass_keeps_the_minimal_differences((seed, off) in near_windows()) {
+            let fast = Blocking::new(seed, &off);
+            let reference = blocking_by_sorting(seed, &off);
+            prop_assert_eq!(fast.must, reference.must);
+            prop_assert_eq!(fast.rest, reference.rest);
+        }
+    }
+
+    #[test]
+    fn cells_are_dropped_from_the_rim_inwards() {
+        let mut cells: Vec<usize> = (0..SIDE * SIDE).filter(|&k| k != CENTRE).collect();
+        let ring = |k: usize| {
+            let (c, r) = ((k / SIDE) as i32 - 2, (k % SIDE) as i32 - 2);
+            c.abs().max(r.abs()) * 10 + c.abs() + r.abs()
+        };
+        cells.sort_by_key(|&k| (std::cmp::Reverse(ring(k)), k));
+        assert_eq!(RIM_FIRST_CELLS.to_vec(), cells);
+    }
 
     #[test]
     fn primes_avoid_the_off_set_and_cannot_grow() {

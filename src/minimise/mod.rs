@@ -175,13 +175,22 @@ pub fn cover_problem(problem: &Problem, cfg: &MinimiseConfig) -> LabelCover {
     let off: Vec<u64> = problem.off.iter().map(|k| k.bits()).collect();
     // Expand: every on window seeds primes when the on-set is small enough,
     // otherwise every one that no candidate covers yet.
-    let seed_all = on.len() <= cfg.seed_all_up_to;
-    let mut candidates: Vec<Cube> = Vec::new();
-    for &m in &on {
-        if seed_all || !candidates.iter().any(|c| c.contains(m)) {
-            candidates.extend(expand::primes(m, &on, &off, cfg.orders, cfg.seed));
+    // The seeds are independent when all of them grow primes, so they run
+    // in parallel; the sort below makes the order of their results moot.
+    let mut candidates: Vec<Cube> = if on.len() <= cfg.seed_all_up_to {
+        use rayon::prelude::*;
+        on.par_iter()
+            .flat_map_iter(|&m| expand::primes(m, &on, &off, cfg.orders, cfg.seed))
+            .collect()
+    } else {
+        let mut candidates = Vec::new();
+        for &m in &on {
+            if !candidates.iter().any(|c: &Cube| c.contains(m)) {
+                candidates.extend(expand::primes(m, &on, &off, cfg.orders, cfg.seed));
+            }
         }
-    }
+        candidates
+    };
     candidates.sort();
     candidates.dedup();
     // Cover: the fewest candidates, ties to fewer cells.
