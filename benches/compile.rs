@@ -11,12 +11,13 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lrc::compile::{compile, rectangles, CompileConfig};
+use lrc::compile::{compile, CompileConfig};
 use lrc::enumerate::{enumerate_orders, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
 use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
 use lrc::runtime::FnController;
+use lrc::sim::StartSet;
 
 fn eastward(key: WindowKey) -> Label {
     let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
@@ -54,7 +55,7 @@ fn end_to_end(c: &mut Criterion) {
 
 fn stages(c: &mut Criterion) {
     let controller = FnController(eastward);
-    let starts = rectangles((2, 8), (2, 8));
+    let starts = StartSet::default_rectangles();
     let cfg = EnumerateConfig::default();
     c.bench_function("enumerate/all-orders 2..8x2..8 (toy eastward)", |b| {
         b.iter(|| enumerate_orders(&starts, &controller, &[], &cfg))

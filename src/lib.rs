@@ -22,10 +22,13 @@
 //!   [`rules::print`]); generated Rust is not built yet.
 //! - **check**: dead rules, overlapping rules and disconnection hazards of a
 //!   table ([`check::check`]).
+//! - **diff**: how two controllers decide on the same windows, and how two
+//!   tables differ rule by rule ([`diff::semantic`], [`diff::structural`]).
 //!
 //! [`compile::compile`] runs learn → enumerate → minimise → emit for
-//! `lrc compile`; [`rules`] holds the `.lr` table, its execution and
-//! `lrc diff`.
+//! `lrc compile`; [`rules`] holds the `.lr` table and its execution.
+//! Every pass that runs many episodes takes one [`sim::RunMatrix`] (a
+//! [`sim::StartSet`] × schedulers × seeds).
 //!
 //! Beside the pipeline: [`runtime`] (keys, labels, the `Controller` trait,
 //! rule execution; its own dependency-free crate), [`lattice`] (the model of
@@ -46,11 +49,13 @@ pub mod controllers;
 pub mod dataset;
 pub mod demo;
 pub mod diag;
+pub mod diff;
 pub mod emit;
 pub mod enumerate;
 pub mod io;
 pub mod lattice;
 pub mod learn;
+pub mod memo;
 pub mod minimise;
 pub mod progress;
 pub mod rules;

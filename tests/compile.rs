@@ -9,11 +9,11 @@
 
 use std::path::PathBuf;
 
-use lrc::compile::{compile, rectangles, CompileConfig, Compiled};
+use lrc::compile::{compile, CompileConfig, Compiled};
 use lrc::enumerate::EnumerateConfig;
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
 use lrc::runtime::Controller;
-use lrc::sim::{run_episode, Scheduler, SimConfig};
+use lrc::sim::{run_episode, RunMatrix, Scheduler, SimConfig, StartSet};
 
 fn demos() -> lrc::demo::DemoSet {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("demos");
@@ -27,6 +27,15 @@ fn demos() -> lrc::demo::DemoSet {
     set
 }
 
+/// The rectangles `rects` under the sequential scheduler and the random one
+/// with seeds `0..seeds`.
+fn matrix(rects: &str, seeds: u64) -> RunMatrix {
+    RunMatrix::builder(StartSet::rectangles(rects.parse().unwrap()).unwrap())
+        .sequential_and_random(seeds)
+        .build()
+        .unwrap()
+}
+
 fn config(kind: ModelKind) -> CompileConfig {
     let grid = match kind {
         ModelKind::Svm => GridSettings::builder(kind)
@@ -38,11 +47,11 @@ fn config(kind: ModelKind) -> CompileConfig {
     };
     let mut cfg = CompileConfig::new(kind);
     cfg.grid = grid.build();
-    cfg.starts = rectangles((2, 4), (2, 5));
-    cfg.enumerate = EnumerateConfig::default()
-        .seeds(2)
+    cfg.matrix = matrix("2..4x2..5", 2);
+    cfg.enumerate = EnumerateConfig::builder()
         .state_bound(300)
-        .orders_max_modules(9);
+        .orders_max_modules(9)
+        .build();
     cfg.name = format!("{}-test", kind.name());
     cfg
 }
@@ -58,7 +67,7 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
     // Every episode of the start set: the same trace, move for move.
     assert!(c.report.agreement.differing.is_empty());
-    for s in &cfg.starts {
+    for s in cfg.matrix.starts().iter() {
         for (scheduler, seed) in [
             (Scheduler::Sequential, 0),
             (Scheduler::Random, 0),
@@ -109,10 +118,12 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
         .build();
     cfg.select = lrc::compile::Select::Gait;
-    cfg.starts = rectangles((3, 4), (3, 4));
-    cfg.enumerate = EnumerateConfig::default().seeds(1).orders_max_modules(0);
+    cfg.matrix = matrix("3..4x3..4", 1);
+    cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
     let c = compile(&demos(), &cfg).unwrap();
-    let eval_cfg = lrc::sim::EvalConfig::builder().build().unwrap();
+    let sequential = RunMatrix::builder(cfg.matrix.starts().clone())
+        .build()
+        .unwrap();
     let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
         .samples
         .iter()
@@ -125,7 +136,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .iter()
         .map(|p| {
             let m = lrc::learn::fit_model(&data, p).unwrap();
-            lrc::sim::eval(&cfg.starts, &m, &eval_cfg).success
+            lrc::sim::eval(&sequential, &m).success
         })
         .collect();
     assert_eq!(successes.len(), 2);

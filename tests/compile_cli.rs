@@ -37,9 +37,12 @@ fn bad_input_exits_2_and_writes_nothing() {
     let err = refused(&["compile", empty.to_str().unwrap(), "-o", o], &out);
     assert!(err.contains("no .demo files"), "{err}");
     let err = refused(&["compile", "demos/", "-o", o, "--rect", "3by4"], &out);
-    assert!(err.contains("--rect \"3by4\": expected ROWSxCOLS"), "{err}");
+    assert!(
+        err.contains("for '--rect <ROWSxCOLS>': `3by4` is not a rectangle: expected ROWSxCOLS"),
+        "{err}"
+    );
     let err = refused(&["compile", "demos/", "-o", o, "--rect", "0..3x2"], &out);
-    assert!(err.contains("expected ROWSxCOLS"), "{err}");
+    assert!(err.contains("each side needs 1 ≤ A ≤ B"), "{err}");
     let missing = dir.path().join("nope").join("rules.lr");
     let err = refused(
         &["compile", "demos/", "-o", missing.to_str().unwrap()],

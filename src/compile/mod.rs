@@ -21,14 +21,14 @@ use std::time::{Duration, Instant};
 
 use crate::dataset::TrainingSet;
 use crate::demo::DemoSet;
-use crate::diag::{Error, Result};
+use crate::diag::Result;
 use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
-use crate::sim::{self, EvalConfig, EvalReport, Scheduler, StartWorld};
+use crate::sim::{self, EvalReport, RunMatrix, StartSet};
 
 /// How the model's parameters are chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,8 +56,10 @@ pub struct CompileConfig {
     pub grid: GridSettings,
     /// Default: [`Select::Loocv`].
     pub select: Select,
-    /// The start set. Default: rectangles 2..8 × 2..8 on a floor.
-    pub starts: Vec<StartWorld>,
+    /// The episodes of enumeration and of the agreement check (and the
+    /// start set of `Select::Gait`). Default: rectangles 2..8 × 2..8 on a
+    /// floor, the sequential scheduler and the random one with seeds 0..8.
+    pub matrix: RunMatrix,
     /// Default: [`EnumerateConfig::default`].
     pub enumerate: EnumerateConfig,
     /// Default: [`MinimiseConfig::default`].
@@ -72,7 +74,7 @@ impl CompileConfig {
         CompileConfig {
             grid: GridSettings::builder(kind).build(),
             select: Select::Loocv,
-            starts: default_starts(),
+            matrix: default_matrix(),
             enumerate: EnumerateConfig::default(),
             minimise: MinimiseConfig::default(),
             name: "compiled".to_string(),
@@ -80,16 +82,13 @@ impl CompileConfig {
     }
 }
 
-/// Rectangles rows × cols on a floor for every size in the two ranges.
-pub fn rectangles(rows: (u32, u32), cols: (u32, u32)) -> Vec<StartWorld> {
-    (rows.0..=rows.1)
-        .flat_map(|r| (cols.0..=cols.1).map(move |c| StartWorld::rectangle(r, c)))
-        .collect()
-}
-
-/// The default start set: rectangles 2..8 × 2..8.
-pub fn default_starts() -> Vec<StartWorld> {
-    rectangles((2, 8), (2, 8))
+/// The default episodes: rectangles 2..8 × 2..8, the sequential scheduler
+/// and the random one with seeds 0..8.
+pub fn default_matrix() -> RunMatrix {
+    RunMatrix::builder(StartSet::default_rectangles())
+        .sequential_and_random(8)
+        .build()
+        .expect("the default matrix is valid")
 }
 
 /// The time one stage took.
@@ -145,9 +144,6 @@ pub struct Compiled {
 
 /// Runs the pipeline on checked demonstrations.
 pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
-    if cfg.starts.is_empty() {
-        return Err(Error::usage("the start set is empty"));
-    }
     let mut stages = Vec::new();
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<Stage>| {
@@ -164,7 +160,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     lap("train", &mut stages);
 
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.starts, &model, &training, &cfg.enumerate);
+    let enumeration = enumerate::enumerate(&cfg.matrix, &model, &training, &cfg.enumerate);
     lap("enumerate", &mut stages);
 
     let decisions = enumerate::label_all(&enumeration.windows, &model);
@@ -192,7 +188,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let agreement = agree(&cfg.starts, &table, &model, &cfg.enumerate)?;
+    let agreement = agree(&cfg.matrix, &table, &model);
     lap("evaluate", &mut stages);
 
     let report = CompileReport {
@@ -238,12 +234,12 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             Ok((grid, chosen, model))
         }
         Select::Gait => {
-            let eval_cfg = EvalConfig::builder().build()?;
+            let sequential = RunMatrix::builder(cfg.matrix.starts().clone()).build()?;
             let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = sim::eval(&cfg.starts, &model, &eval_cfg).success;
+                let success = sim::eval(&sequential, &model).success;
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -265,29 +261,12 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
     }
 }
 
-/// Evaluates the table and the model on the start set under the sequential
-/// scheduler and the random one for the enumeration's seeds, and lists the
-/// episodes where they differ.
-fn agree(
-    starts: &[StartWorld],
-    table: &Table,
-    model: &dyn Controller,
-    cfg: &EnumerateConfig,
-) -> Result<Agreement> {
-    // Exactly the enumeration's episodes: the random scheduler only when it
-    // ran with some seed.
-    let schedulers: &[Scheduler] = if cfg.get_seeds() == 0 {
-        &[Scheduler::Sequential]
-    } else {
-        &[Scheduler::Sequential, Scheduler::Random]
-    };
-    let eval_cfg = EvalConfig::builder()
-        .schedulers(schedulers)
-        .seeds(cfg.get_seeds().max(1))
-        .build()?;
+/// Evaluates the table and the model on the matrix (the enumeration's own
+/// episodes) and lists the episodes where they differ.
+fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement {
     let controller = table.controller();
-    let t = sim::eval(starts, &controller, &eval_cfg);
-    let m = sim::eval(starts, model, &eval_cfg);
+    let t = sim::eval(matrix, &controller);
+    let m = sim::eval(matrix, model);
     let differing = t
         .results
         .iter()
@@ -295,9 +274,9 @@ fn agree(
         .filter(|(a, b)| (a.outcome, a.moves, a.rounds) != (b.outcome, b.moves, b.rounds))
         .map(|(a, _)| format!("{} {} seed {}", a.world, a.scheduler.name(), a.seed))
         .collect();
-    Ok(Agreement {
+    Agreement {
         table: t,
         model: m,
         differing,
-    })
+    }
 }

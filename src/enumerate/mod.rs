@@ -3,75 +3,81 @@
 //!
 //! Three sources, all deterministic and gathered into one sorted set:
 //! - the training windows;
-//! - every window a module reads in the controller's episodes from each
-//!   start world under the sequential scheduler and under the random one for
-//!   seeds `0..seeds` (the simulator's observer, so the episode rules are
-//!   the simulator's own);
+//! - every window a module reads in the controller's episodes of a
+//!   [`RunMatrix`] (start worlds × schedulers × seeds; the simulator's
+//!   observer, so the episode rules are the simulator's own);
 //! - where the start world is small enough, a breadth-first search over
 //!   every scheduling order ([`explore_orders`]), with a state bound and a
 //!   report of the worlds where it was hit.
 //!
 //! A key design decision is that decisions are memoised per window
-//! ([`Memo`]): a learned model costs a kernel sum per decision, and the
+//! ([`Memoized`]): a learned model costs a kernel sum per decision, and the
 //! episodes and the search ask about the same windows again and again.
 
 mod orders;
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
-use std::sync::RwLock;
+use std::collections::{BTreeMap, BTreeSet};
 
 pub use orders::{explore_orders, OrdersReport};
 
+use crate::memo::Memoized;
 use crate::runtime::{Controller, Label, WindowKey};
-use crate::sim::{run_episode_observed, Scheduler, SimConfig, StartWorld};
+use crate::sim::{run_episode_observed, Run, RunMatrix, Start};
 
-/// What enumeration explores. Build with [`EnumerateConfig::default`] and
-/// the setters.
+/// What the all-orders search explores (the episodes are the
+/// [`RunMatrix`]'s). Build with [`EnumerateConfig::builder`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct EnumerateConfig {
-    seeds: u64,
     state_bound: usize,
     orders_max_modules: usize,
 }
 
 impl Default for EnumerateConfig {
     fn default() -> Self {
-        EnumerateConfig {
-            seeds: 8,
-            state_bound: 2_000,
-            orders_max_modules: 12,
-        }
+        EnumerateConfig::builder().build()
     }
 }
 
 impl EnumerateConfig {
-    /// Seeds of the random scheduler: episodes run for seeds `0..seeds`.
-    /// Default 8.
-    pub fn seeds(mut self, seeds: u64) -> Self {
-        self.seeds = seeds;
-        self
+    /// A builder with every setting at its default.
+    pub fn builder() -> EnumerateConfigBuilder {
+        EnumerateConfigBuilder(EnumerateConfig {
+            state_bound: 2_000,
+            orders_max_modules: 12,
+        })
     }
 
+    pub fn state_bound(&self) -> usize {
+        self.state_bound
+    }
+
+    pub fn orders_max_modules(&self) -> usize {
+        self.orders_max_modules
+    }
+}
+
+/// Builds an [`EnumerateConfig`]; each setting documents its default.
+#[derive(Clone, Debug)]
+pub struct EnumerateConfigBuilder(EnumerateConfig);
+
+impl EnumerateConfigBuilder {
     /// States the all-orders search explores per start world before it
     /// stops. Default 2 000.
     pub fn state_bound(mut self, bound: usize) -> Self {
-        self.state_bound = bound;
+        self.0.state_bound = bound;
         self
     }
 
     /// Start worlds with at most this many modules get the all-orders
     /// search (0: none). Default 12 (a 3×4 rectangle).
     pub fn orders_max_modules(mut self, n: usize) -> Self {
-        self.orders_max_modules = n;
+        self.0.orders_max_modules = n;
         self
     }
 
-    pub fn get_seeds(&self) -> u64 {
-        self.seeds
-    }
-
-    pub fn get_state_bound(&self) -> usize {
-        self.state_bound
+    /// Every value is valid (a bound of 0 stops each search at once).
+    pub fn build(self) -> EnumerateConfig {
+        self.0
     }
 }
 
@@ -111,35 +117,38 @@ impl Enumeration {
     }
 }
 
-/// Every window of every episode of `controller` from each start, under the
-/// sequential scheduler and the random one for seeds `0..cfg.seeds`, plus
-/// the all-orders search on small starts and the training windows.
+/// Every window of every episode of `controller` in the matrix, plus the
+/// all-orders search on small starts and the training windows.
 pub fn enumerate(
-    starts: &[StartWorld],
+    matrix: &RunMatrix,
     controller: &dyn Controller,
     training: &[WindowKey],
     cfg: &EnumerateConfig,
 ) -> Enumeration {
+    let memo = Memoized::new(controller);
+    let seen = episode_windows(matrix, &[&memo]);
+    let mut out = enumerate_orders(matrix.starts(), &memo, training, cfg);
+    out.windows.extend(seen);
+    out.episodes = matrix.runs().len();
+    out
+}
+
+/// Every window a module reads in its turn, in the matrix's episodes of
+/// each controller (through the simulator's observer, so the episode rules
+/// are the simulator's own). `diff` and `check` collect their windows here.
+pub fn episode_windows(matrix: &RunMatrix, controllers: &[&dyn Controller]) -> BTreeSet<WindowKey> {
     use rayon::prelude::*;
-    let memo = Memo::new(controller);
-    let mut jobs: Vec<(usize, Scheduler, u64)> = Vec::new();
-    for i in 0..starts.len() {
-        jobs.push((i, Scheduler::Sequential, 0));
-        for seed in 0..cfg.seeds {
-            jobs.push((i, Scheduler::Random, seed));
-        }
-    }
+    let runs = matrix.runs();
+    let jobs: Vec<(&Run<'_>, &dyn Controller)> = runs
+        .iter()
+        .flat_map(|run| controllers.iter().map(move |&c| (run, c)))
+        .collect();
     let bar = crate::progress::bar(jobs.len() as u64, "episodes");
     let seen: Vec<BTreeSet<WindowKey>> = jobs
         .par_iter()
-        .map(|&(i, scheduler, seed)| {
-            let sim = SimConfig::builder()
-                .scheduler(scheduler)
-                .seed(seed)
-                .build()
-                .expect("the default budget is valid");
+        .map(|&(run, controller)| {
             let mut windows = BTreeSet::new();
-            run_episode_observed(&starts[i].world, &memo, &sim, |_, _, key, _| {
+            run_episode_observed(&run.start.world, controller, &run.sim, |_, _, key, _| {
                 windows.insert(key);
             });
             bar.inc(1);
@@ -147,24 +156,19 @@ pub fn enumerate(
         })
         .collect();
     bar.finish_and_clear();
-    let mut out = enumerate_orders(starts, &memo, training, cfg);
-    for w in seen {
-        out.windows.extend(w);
-    }
-    out.episodes = jobs.len();
-    out
+    seen.into_iter().flatten().collect()
 }
 
 /// The all-orders part of enumeration: searches every small enough start
 /// and adds the training windows.
 pub fn enumerate_orders(
-    starts: &[StartWorld],
+    starts: &[Start],
     controller: &dyn Controller,
     training: &[WindowKey],
     cfg: &EnumerateConfig,
 ) -> Enumeration {
     use rayon::prelude::*;
-    let memo = Memo::new(controller);
+    let memo = Memoized::new(controller);
     let searched: Vec<(OrdersRun, BTreeSet<WindowKey>)> = starts
         .par_iter()
         .filter(|s| s.world.modules().len() <= cfg.orders_max_modules)
@@ -204,46 +208,12 @@ pub fn label_all(
     keys.into_iter().zip(labels).collect()
 }
 
-/// A controller that remembers its answers: the same decisions, each asked
-/// of the inner controller once.
-pub struct Memo<'a> {
-    inner: &'a dyn Controller,
-    cache: RwLock<HashMap<WindowKey, Label>>,
-}
-
-impl<'a> Memo<'a> {
-    pub fn new(inner: &'a dyn Controller) -> Memo<'a> {
-        Memo {
-            inner,
-            cache: RwLock::new(HashMap::new()),
-        }
-    }
-}
-
-impl Controller for Memo<'_> {
-    fn decide(&self, key: WindowKey) -> Label {
-        if let Some(&l) = self
-            .cache
-            .read()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(&key)
-        {
-            return l;
-        }
-        let l = self.inner.decide(key);
-        self.cache
-            .write()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(key, l);
-        l
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::lattice::{check_local, Cell};
     use crate::runtime::FnController;
+    use crate::sim::{Scheduler, SimConfig, StartSet};
 
     fn eastward(key: WindowKey) -> Label {
         let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
@@ -258,12 +228,11 @@ mod tests {
     #[test]
     fn orders_search_small_starts_and_reports_the_bound() {
         let c = FnController(eastward);
-        let starts: Vec<StartWorld> = (2..=3)
-            .flat_map(|r| (2..=5).map(move |c| StartWorld::rectangle(r, c)))
-            .collect();
-        let cfg = EnumerateConfig::default()
+        let starts = StartSet::rectangles("2..3x2..5".parse().unwrap()).unwrap();
+        let cfg = EnumerateConfig::builder()
             .orders_max_modules(9)
-            .state_bound(50);
+            .state_bound(50)
+            .build();
         let e = enumerate_orders(&starts, &c, &[WindowKey::LONE], &cfg);
         let searched: Vec<&str> = e.orders.iter().map(|o| o.start.as_str()).collect();
         assert_eq!(searched, ["2x2", "2x3", "2x4", "3x2", "3x3"]);
@@ -279,21 +248,27 @@ mod tests {
             enumerate_orders(&starts, &c, &[WindowKey::LONE], &cfg),
             "deterministic"
         );
-        let labels = label_all(&e.windows, &Memo::new(&c));
+        let labels = label_all(&e.windows, &Memoized::new(&c));
         assert!(labels.iter().all(|(&k, &l)| eastward(k) == l));
     }
 
     #[test]
     fn episodes_add_the_windows_of_every_schedule() {
         let c = FnController(eastward);
-        let starts = [StartWorld::rectangle(2, 5), StartWorld::rectangle(4, 4)];
-        let cfg = EnumerateConfig::default().seeds(3).orders_max_modules(0);
-        let e = enumerate(&starts, &c, &[], &cfg);
+        let mut starts = StartSet::new();
+        starts.push(Start::rectangle(2, 5));
+        starts.push(Start::rectangle(4, 4));
+        let matrix = RunMatrix::builder(starts.clone())
+            .sequential_and_random(3)
+            .build()
+            .unwrap();
+        let cfg = EnumerateConfig::builder().orders_max_modules(0).build();
+        let e = enumerate(&matrix, &c, &[], &cfg);
         assert_eq!(e.episodes, 2 * (1 + 3));
         assert!(e.orders.is_empty());
         // The first turn of the sequential order is the south-west corner's,
         // in the start world.
-        for s in &starts {
+        for s in starts.iter() {
             let corner = crate::lattice::Pos::new(0, 0);
             assert!(e.windows.contains(&s.world.window(corner)));
         }
@@ -306,6 +281,6 @@ mod tests {
         run_episode_observed(&starts[1].world, &c, &sim, |_, _, k, _| {
             assert!(e.windows.contains(&k));
         });
-        assert_eq!(e, enumerate(&starts, &c, &[], &cfg), "deterministic");
+        assert_eq!(e, enumerate(&matrix, &c, &[], &cfg), "deterministic");
     }
 }

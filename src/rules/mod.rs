@@ -14,7 +14,6 @@
 //! [`TableController`] decides by the header's combining rule.
 
 mod compile;
-pub mod diff;
 mod print;
 
 use std::collections::BTreeSet;

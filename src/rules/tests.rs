@@ -1,5 +1,5 @@
 //! Unit tests and laws of rule tables: round trip, stable printing,
-//! compilation to (mask, value), matching, overlap, structural diff.
+//! compilation to (mask, value), matching, overlap.
 
 use proptest::prelude::*;
 
@@ -120,33 +120,6 @@ fn overlap_is_exactly_a_common_window() {
     assert!(!n_obstacle.overlaps(&n_not_obstacle));
     // `x` and `+` together leave only empty.
     assert!(n_not_module.overlaps(&n_not_obstacle));
-}
-
-#[test]
-fn structural_diff_of_one_changed_rule() {
-    let a = eastward();
-    let b_text = include_str!("../../tests/rules/eastward_one_rule_changed.lr");
-    let b = parse(&Source::new("b.lr", b_text)).unwrap();
-    assert!(diff::structural(&a, &a).is_same());
-    let d = diff::structural(&a, &b);
-    assert!(d.only_a.is_empty() && d.only_b.is_empty(), "{d:?}");
-    assert_eq!(
-        d.other_action,
-        [(
-            "travel_top".to_string(),
-            "travel_top".to_string(),
-            "E".to_string(),
-            "NE".to_string()
-        )]
-    );
-    // Reversing the rules keeps the set, not the order.
-    let reversed = Table::new(
-        a.header().clone(),
-        a.rules().iter().rev().cloned().collect(),
-    )
-    .unwrap();
-    let d = diff::structural(&a, &reversed);
-    assert!(d.reordered && d.only_a.is_empty() && d.other_action.is_empty());
 }
 
 fn cell_pattern() -> impl Strategy<Value = CellPattern> {

@@ -15,7 +15,7 @@ use crate::runtime::{Controller, Label, WindowKey};
 use super::grid::Grid;
 use super::scheduler::TurnOrder;
 use super::trace::{Trace, TraceMove};
-use super::{SimConfig, SUCCESS_DX};
+use super::SimConfig;
 
 /// How an episode ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,7 +126,7 @@ pub fn run_episode_observed(
                     disconnects: false,
                 });
             }
-            if grid.sum_x() - start_sum >= SUCCESS_DX * n as i64 {
+            if grid.sum_x() - start_sum >= cfg.goal_dx() * n as i64 {
                 break 'episode Outcome::Success;
             }
             if moves >= budget {

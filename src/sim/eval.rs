@@ -1,10 +1,10 @@
 //! Evaluation: every start world × scheduler × seed, in parallel, as the
 //! seed paper tests a controller on every rectangle (section IV).
 //!
-//! A key design decision is that the job list is built first, in a fixed
-//! order (worlds as given, then schedulers, then seeds), and rayon only maps
-//! it: `collect` keeps the order, and each episode depends on its own seed
-//! alone, so the report is the same whatever the thread count.
+//! A key design decision is that the job list is the [`RunMatrix`]'s, in its
+//! fixed order (starts as given, then schedulers, then seeds), and rayon
+//! only maps it: `collect` keeps the order, and each episode depends on its
+//! own seed alone, so the report is the same whatever the thread count.
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -12,136 +12,9 @@ use std::fmt::Write;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::lattice::World;
 use crate::runtime::Controller;
 
-use super::{run_episode, EpisodeReport, Outcome, Scheduler, SimConfig};
-
-/// A start world of an evaluation, with the name results are reported by.
-#[derive(Clone, Debug)]
-pub struct StartWorld {
-    /// `ROWSxCOLS` for a rectangle, else the file it came from.
-    pub name: String,
-    /// The rectangle's size, if it is one.
-    pub rect: Option<(u32, u32)>,
-    pub world: World,
-}
-
-impl StartWorld {
-    /// The `rows × cols` rectangle on a floor, named `ROWSxCOLS`.
-    pub fn rectangle(rows: u32, cols: u32) -> StartWorld {
-        StartWorld {
-            name: format!("{rows}x{cols}"),
-            rect: Some((rows, cols)),
-            world: World::rectangle(rows, cols),
-        }
-    }
-
-    /// A named world (from a file). Refuses a world whose bounding box
-    /// holds more than [`MAX_BOX_CELLS`] cells: the simulator lays its grid
-    /// over that box.
-    pub fn named(name: impl Into<String>, world: World) -> crate::Result<StartWorld> {
-        let name = name.into();
-        if let Some((lo, hi)) = world.bounds() {
-            let cells = (hi.x as i64 - lo.x as i64 + 1) * (hi.y as i64 - lo.y as i64 + 1);
-            if cells > MAX_BOX_CELLS {
-                return Err(crate::Diagnostic::file(
-                    &name,
-                    format!(
-                        "the world spans {}..{} × {}..{}: more than {MAX_BOX_CELLS} cells",
-                        lo.x, hi.x, lo.y, hi.y
-                    ),
-                )
-                .into());
-            }
-        }
-        Ok(StartWorld {
-            name,
-            rect: None,
-            world,
-        })
-    }
-}
-
-/// The settings of an evaluation. Build with [`EvalConfig::builder`].
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct EvalConfig {
-    schedulers: Vec<Scheduler>,
-    seeds: u64,
-    max_moves: Option<u64>,
-}
-
-impl EvalConfig {
-    pub fn builder() -> EvalConfigBuilder {
-        EvalConfigBuilder(EvalConfig {
-            schedulers: vec![Scheduler::Sequential],
-            seeds: 1,
-            max_moves: None,
-        })
-    }
-
-    pub fn schedulers(&self) -> &[Scheduler] {
-        &self.schedulers
-    }
-
-    /// The seeds one scheduler runs with: `0..seeds` for the random one,
-    /// `0` alone for the sequential one (it does not use the seed).
-    fn seeds_for(&self, scheduler: Scheduler) -> std::ops::Range<u64> {
-        match scheduler {
-            Scheduler::Sequential => 0..1,
-            Scheduler::Random => 0..self.seeds,
-        }
-    }
-}
-
-/// Builds an [`EvalConfig`]; each setting documents its default.
-#[derive(Clone, Debug)]
-pub struct EvalConfigBuilder(EvalConfig);
-
-impl EvalConfigBuilder {
-    /// The schedulers to run, in this order (duplicates are dropped).
-    /// Default: sequential alone.
-    pub fn schedulers(mut self, schedulers: &[Scheduler]) -> Self {
-        let mut list = Vec::new();
-        for &s in schedulers {
-            if !list.contains(&s) {
-                list.push(s);
-            }
-        }
-        self.0.schedulers = list;
-        self
-    }
-
-    /// How many seeds (0..N, at most [`MAX_SEEDS`]) the random scheduler
-    /// runs. Default: 1.
-    pub fn seeds(mut self, seeds: u64) -> Self {
-        self.0.seeds = seeds;
-        self
-    }
-
-    /// The move budget of every episode. Default: that of
-    /// [`SimConfig::move_budget`].
-    pub fn max_moves(mut self, max_moves: u64) -> Self {
-        self.0.max_moves = Some(max_moves);
-        self
-    }
-
-    /// Validates: at least one scheduler, one seed and one move.
-    pub fn build(self) -> crate::Result<EvalConfig> {
-        if self.0.schedulers.is_empty() {
-            return Err(crate::Error::usage("give at least one scheduler"));
-        }
-        if self.0.seeds == 0 || self.0.seeds > MAX_SEEDS {
-            return Err(crate::Error::usage(format!(
-                "--seeds must be between 1 and {MAX_SEEDS}"
-            )));
-        }
-        if self.0.max_moves == Some(0) {
-            return Err(crate::Error::usage("the move budget must be at least 1"));
-        }
-        Ok(self.0)
-    }
-}
+use super::{run_episode, EpisodeReport, Outcome, RunMatrix, Scheduler, SimConfig, Start};
 
 /// One episode of an evaluation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -162,7 +35,7 @@ pub struct EvalResult {
 
 impl EvalResult {
     /// The result line of one episode of `world` under `cfg`.
-    pub fn new(world: &StartWorld, cfg: &SimConfig, report: &EpisodeReport) -> EvalResult {
+    pub fn new(world: &Start, cfg: &SimConfig, report: &EpisodeReport) -> EvalResult {
         EvalResult {
             rows: world.rect.map(|r| r.0),
             cols: world.rect.map(|r| r.1),
@@ -229,28 +102,16 @@ pub struct EvalReport {
     pub total: usize,
 }
 
-/// Runs every start world under every configured scheduler and seed.
-pub fn eval(worlds: &[StartWorld], controller: &dyn Controller, cfg: &EvalConfig) -> EvalReport {
-    let mut jobs = Vec::new();
-    for w in worlds {
-        for &s in &cfg.schedulers {
-            for seed in cfg.seeds_for(s) {
-                jobs.push((w, s, seed));
-            }
-        }
-    }
-    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
-    let results: Vec<EvalResult> = jobs
+/// Runs every episode of the matrix.
+pub fn eval(matrix: &RunMatrix, controller: &dyn Controller) -> EvalReport {
+    let runs = matrix.runs();
+    let bar = crate::progress::bar(runs.len() as u64, "episodes");
+    let results: Vec<EvalResult> = runs
         .par_iter()
-        .map(|&(w, scheduler, seed)| {
-            let mut b = SimConfig::builder().scheduler(scheduler).seed(seed);
-            if let Some(m) = cfg.max_moves {
-                b = b.max_moves(m);
-            }
-            let sim = b.build().expect("validated by EvalConfigBuilder::build");
-            let r = run_episode(&w.world, controller, &sim);
+        .map(|run| {
+            let r = run_episode(&run.start.world, controller, &run.sim);
             bar.inc(1);
-            EvalResult::new(w, &sim, &r)
+            EvalResult::new(run.start, &run.sim, &r)
         })
         .collect();
     bar.finish_and_clear();
@@ -366,77 +227,19 @@ impl EvalReport {
     }
 }
 
-/// The most seeds an evaluation runs per world.
-pub const MAX_SEEDS: u64 = 100_000;
-
-/// The largest bounding box (in cells) of a start world from a file.
-pub const MAX_BOX_CELLS: i64 = 20_000_000;
-
-/// The largest robot a `--rect` may ask for (a million modules).
-pub const MAX_MODULES: u64 = 1_000_000;
-
-/// Parses `ROWSxCOLS` (both at least 1, at most [`MAX_MODULES`] modules).
-pub fn parse_rect(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a size: expected ROWSxCOLS such as 8x8");
-    let (r, c) = s.split_once('x').ok_or_else(bad)?;
-    let rows: u32 = r.trim().parse().map_err(|_| bad())?;
-    let cols: u32 = c.trim().parse().map_err(|_| bad())?;
-    if rows == 0 || cols == 0 {
-        return Err(format!("`{s}`: rows and columns must be at least 1"));
-    }
-    if rows as u64 * cols as u64 > MAX_MODULES {
-        return Err(format!("`{s}`: at most {MAX_MODULES} modules"));
-    }
-    Ok((rows, cols))
-}
-
-/// Parses an inclusive range `A..B` (or a single number `A`), 1 ≤ A ≤ B ≤ 1000.
-pub fn parse_range(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a range: expected A..B such as 2..8, or one number");
-    let (a, b) = match s.split_once("..") {
-        Some((a, b)) => (a, b),
-        None => (s, s),
-    };
-    let a: u32 = a.trim().parse().map_err(|_| bad())?;
-    let b: u32 = b.trim().parse().map_err(|_| bad())?;
-    if a == 0 || a > b || b > 1000 {
-        return Err(format!("`{s}`: expected 1 ≤ A ≤ B ≤ 1000"));
-    }
-    Ok((a, b))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::Pos;
     use crate::runtime::{FnController, Label};
 
     #[test]
-    fn sizes_and_ranges_are_checked() {
-        assert_eq!(parse_rect("8x8"), Ok((8, 8)));
-        assert_eq!(parse_rect("2x30"), Ok((2, 30)));
-        assert!(parse_rect("0x3").unwrap_err().contains("at least 1"));
-        assert!(parse_rect("8by8").unwrap_err().contains("ROWSxCOLS"));
-        assert!(parse_rect("2000x2000").unwrap_err().contains("at most"));
-        assert_eq!(parse_range("2..8"), Ok((2, 8)));
-        assert_eq!(parse_range("4"), Ok((4, 4)));
-        assert!(parse_range("8..2").is_err());
-        assert!(parse_range("a..b").is_err());
-        let far = World::new(true, [Pos::new(0, 0), Pos::new(1_000_000, 100)], []).unwrap();
-        let err = StartWorld::named("far.world", far).unwrap_err().to_string();
-        assert!(err.contains("far.world: error: the world spans"), "{err}");
-    }
-
-    #[test]
     fn results_do_not_depend_on_the_thread_count() {
-        let worlds: Vec<_> = (1..4)
-            .flat_map(|r| (1..4).map(move |c| StartWorld::rectangle(r, c)))
-            .collect();
+        let worlds = super::super::StartSet::rectangles("1..3x1..3".parse().unwrap()).unwrap();
         let busy = FnController(|k: crate::runtime::WindowKey| {
             let h = k.bits().wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 59;
             Label::from_index((h % 9) as u8).unwrap()
         });
-        let cfg = EvalConfig::builder()
+        let cfg = RunMatrix::builder(worlds)
             .schedulers(&Scheduler::ALL)
             .seeds(3)
             .max_moves(300)
@@ -447,7 +250,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| eval(&worlds, &busy, &cfg))
+            pool.install(|| eval(&cfg, &busy))
         };
         let one = run(1);
         assert_eq!(one.total, 9 * 4);

@@ -5,8 +5,11 @@
 //! - [`run_episode`] / [`run_episode_observed`]: one episode, returning an
 //!   [`EpisodeReport`] whose [`Outcome`] is a value (a failed gait is not
 //!   an error).
-//! - [`eval`]: many episodes in parallel (rayon), results in a fixed order
-//!   whatever the thread count.
+//! - [`StartSet`], [`RunMatrix`]: the start worlds (rectangles such as
+//!   `2..8x2..8`, world files) × schedulers × seeds every multi-episode
+//!   pass runs, parsed and limited in one place.
+//! - [`eval`]: a run matrix's episodes in parallel (rayon), results in a
+//!   fixed order whatever the thread count.
 //! - [`Trace`]: the JSON Lines record outside tools replay.
 //! - [`gait_svg`], [`matrix_svg`]: the pictures.
 //!
@@ -20,19 +23,22 @@ mod eval;
 mod grid;
 mod picture;
 mod scheduler;
+mod starts;
 mod trace;
 
 pub use episode::{run_episode, run_episode_observed, EpisodeReport, Outcome};
-pub use eval::{
-    eval, parse_range, parse_rect, EvalConfig, EvalConfigBuilder, EvalReport, EvalResult,
-    StartWorld, MAX_MODULES,
-};
+pub use eval::{eval, EvalReport, EvalResult};
 pub use grid::{Grid, ModuleId};
 pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;
+pub use starts::{
+    Rects, Run, RunMatrix, RunMatrixBuilder, Span, Start, StartSet, MAX_BOX_CELLS, MAX_MODULES,
+    MAX_SEEDS, MAX_SET_MODULES,
+};
 pub use trace::{Trace, TraceMove};
 
-/// How far (in cells) the centre of mass must advance in x for `success`.
+/// How far (in cells) the centre of mass must advance in x for `success`,
+/// unless a start says otherwise ([`Start::goal_dx`]).
 pub const SUCCESS_DX: i64 = 5;
 
 /// The settings of one episode. Build with [`SimConfig::builder`].
@@ -42,6 +48,7 @@ pub struct SimConfig {
     seed: u64,
     max_moves: Option<u64>,
     record_trace: bool,
+    goal_dx: i64,
 }
 
 impl Default for SimConfig {
@@ -51,6 +58,7 @@ impl Default for SimConfig {
             seed: 0,
             max_moves: None,
             record_trace: false,
+            goal_dx: SUCCESS_DX,
         }
     }
 }
@@ -71,6 +79,12 @@ impl SimConfig {
 
     pub fn record_trace(&self) -> bool {
         self.record_trace
+    }
+
+    /// How far (in cells) the centre of mass must advance in x for
+    /// `success`.
+    pub fn goal_dx(&self) -> i64 {
+        self.goal_dx
     }
 
     /// The move budget for a world of `modules` modules: the configured
@@ -114,10 +128,20 @@ impl SimConfigBuilder {
         self
     }
 
-    /// Validates the settings: a move budget must be at least 1.
+    /// How far (in cells) the centre of mass must advance in x for
+    /// `success`. Default: [`SUCCESS_DX`].
+    pub fn goal_dx(mut self, goal_dx: i64) -> Self {
+        self.0.goal_dx = goal_dx;
+        self
+    }
+
+    /// Validates the settings: a move budget and a goal of at least 1.
     pub fn build(self) -> crate::Result<SimConfig> {
         if self.0.max_moves == Some(0) {
             return Err(crate::Error::usage("the move budget must be at least 1"));
+        }
+        if self.0.goal_dx < 1 {
+            return Err(crate::Error::usage("the goal distance must be at least 1"));
         }
         Ok(self.0)
     }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::rules::diff::{self, DiffConfig};
+use lrc::sim::{Rects, RunMatrix, StartSet};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -12,8 +12,8 @@ pub struct Args {
     pub rules: PathBuf,
     /// The rectangles whose episodes give the windows: ROWSxCOLS, each side
     /// a number or an inclusive range.
-    #[arg(long, value_parser = diff::parse_rect_range, default_value = "2..8x2..8")]
-    pub rect: ((u32, u32), (u32, u32)),
+    #[arg(long, default_value = "2..8x2..8")]
+    pub rect: Rects,
     /// Also the random scheduler with seeds 0..N (0: sequential only).
     #[arg(long, default_value_t = 0)]
     pub seeds: u64,
@@ -25,14 +25,10 @@ pub struct Args {
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let table = lrc::rules::parse(&lrc::io::read_source(&args.rules)?)?;
     let controller = table.controller();
-    let windows = diff::episode_windows(
-        &[&controller],
-        &DiffConfig {
-            rows: args.rect.0,
-            cols: args.rect.1,
-            seeds: args.seeds,
-        },
-    )?;
+    let matrix = RunMatrix::builder(StartSet::rectangles(args.rect)?)
+        .sequential_and_random(args.seeds)
+        .build()?;
+    let windows = lrc::enumerate::episode_windows(&matrix, &[&controller]);
     let report = lrc::check::check(&table, &windows);
     print!("{}", report.to_text(args.show));
     Ok(if report.is_clean() {

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use lrc::compile::{CompileConfig, Select};
 use lrc::enumerate::EnumerateConfig;
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
-use lrc::sim::StartWorld;
+use lrc::sim::{Rects, RunMatrix, StartSet};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum Kind {
@@ -53,7 +53,7 @@ pub struct Args {
     /// (`2..8x2..8`, `3x4`); repeatable. Default 2..8x2..8 unless --worlds
     /// is given alone.
     #[arg(long, value_name = "ROWSxCOLS")]
-    rect: Vec<String>,
+    rect: Vec<Rects>,
     /// Also every start world (`.world` file) in this folder.
     #[arg(long)]
     worlds: Option<PathBuf>,
@@ -74,33 +74,6 @@ pub struct Args {
     /// here as JSON, the input of `scripts/espresso_reference.py`.
     #[arg(long, value_name = "FILE")]
     problems: Option<PathBuf>,
-}
-
-/// Parses `2..8x2..8`, `3x4`, `3x2..5`.
-fn parse_rect(text: &str) -> lrc::Result<((u32, u32), (u32, u32))> {
-    let bad = || {
-        lrc::Error::usage(format!(
-            "--rect {text:?}: expected ROWSxCOLS, each a number or an inclusive range LO..HI, e.g. 2..8x2..8"
-        ))
-    };
-    let range = |s: &str| -> lrc::Result<(u32, u32)> {
-        let (lo, hi) = match s.split_once("..") {
-            Some((a, b)) => (
-                a.trim().parse().map_err(|_| bad())?,
-                b.trim().parse().map_err(|_| bad())?,
-            ),
-            None => {
-                let v = s.trim().parse().map_err(|_| bad())?;
-                (v, v)
-            }
-        };
-        if lo == 0 || lo > hi || hi > 64 {
-            return Err(bad());
-        }
-        Ok((lo, hi))
-    };
-    let (r, c) = text.split_once('x').ok_or_else(bad)?;
-    Ok((range(r)?, range(c)?))
 }
 
 fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
@@ -137,28 +110,26 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = fixed(args.lambda, Spacing::Geometric, "lambda")? {
         grid = grid.lambda(g);
     }
-    let mut starts: Vec<StartWorld> = Vec::new();
+    let mut starts = StartSet::new();
     let rects = if args.rect.is_empty() && args.worlds.is_none() {
-        vec!["2..8x2..8".to_string()]
+        vec!["2..8x2..8".parse().expect("a valid rectangle set")]
     } else {
         args.rect.clone()
     };
-    for r in &rects {
-        let (rows, cols) = parse_rect(r)?;
-        starts.extend(lrc::compile::rectangles(rows, cols));
+    for r in rects {
+        starts.add_rects(r)?;
     }
     if let Some(dir) = &args.worlds {
-        let files = lrc::io::collect_files(std::slice::from_ref(dir), "world")?;
-        if files.is_empty() {
+        if crate::add_world_files(&mut starts, dir)? == 0 {
             return Err(lrc::Error::usage(format!(
                 "no .world files in {}",
                 dir.display()
             )));
         }
-        for path in files {
-            starts.push(crate::world_file(&path)?);
-        }
     }
+    let matrix = RunMatrix::builder(starts)
+        .sequential_and_random(args.seeds)
+        .build()?;
     for out in args.output.iter().chain(&args.problems) {
         lrc::io::check_output_folder(out)?;
     }
@@ -169,11 +140,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         SelectArg::Loocv => Select::Loocv,
         SelectArg::Gait => Select::Gait,
     };
-    cfg.starts = starts;
-    cfg.enumerate = EnumerateConfig::default()
-        .seeds(args.seeds)
+    cfg.matrix = matrix;
+    cfg.enumerate = EnumerateConfig::builder()
         .state_bound(args.state_bound)
-        .orders_max_modules(args.orders_max_modules);
+        .orders_max_modules(args.orders_max_modules)
+        .build();
     let compiled = lrc::compile::compile(&demos, &cfg)?;
     if let Some(path) = &args.problems {
         let source = format!(

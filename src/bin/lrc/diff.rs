@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::rules::diff::{self, DiffConfig};
+use lrc::diff;
+use lrc::sim::{Rects, RunMatrix, StartSet};
 
 /// Compare two controllers (rule files, trained models or builtin:NAME) on
 /// the windows met in episodes of either on a matrix of rectangles; for two
@@ -18,8 +19,8 @@ pub struct Args {
     pub b: String,
     /// The rectangles whose episodes give the windows: ROWSxCOLS, each side
     /// a number or an inclusive range.
-    #[arg(long, value_parser = diff::parse_rect_range, default_value = "2..8x2..8")]
-    pub rect: ((u32, u32), (u32, u32)),
+    #[arg(long, default_value = "2..8x2..8")]
+    pub rect: Rects,
     /// Also the random scheduler with seeds 0..N (0: sequential only).
     #[arg(long, default_value_t = 0)]
     pub seeds: u64,
@@ -37,14 +38,10 @@ pub struct Args {
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let a = lrc::controllers::load(&args.a)?;
     let b = lrc::controllers::load(&args.b)?;
-    let mut windows = diff::episode_windows(
-        &[&a, &b],
-        &DiffConfig {
-            rows: args.rect.0,
-            cols: args.rect.1,
-            seeds: args.seeds,
-        },
-    )?;
+    let matrix = RunMatrix::builder(StartSet::rectangles(args.rect)?)
+        .sequential_and_random(args.seeds)
+        .build()?;
+    let mut windows = lrc::enumerate::episode_windows(&matrix, &[&a, &b]);
     if let Some(dir) = &args.demos {
         let files = lrc::io::collect_files(std::slice::from_ref(dir), "demo")?;
         let set = lrc::demo::load(&files)?;

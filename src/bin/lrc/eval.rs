@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::sim::{self, EvalConfig, Scheduler, StartWorld};
+use lrc::sim::{self, Rects, RunMatrix, Scheduler, Span, StartSet};
 
 /// Run every configuration and print a rows × cols table of outcomes and
 /// the totals (exit 0 when all succeed, 1 otherwise).
@@ -14,11 +14,11 @@ pub struct Args {
     /// builtin:NAME (stay, east, roll, caterpillar).
     pub controller: String,
     /// The rows of the rectangles, an inclusive range.
-    #[arg(long, value_parser = sim::parse_range, default_value = "2..8")]
-    pub rows: (u32, u32),
+    #[arg(long, default_value = "2..8")]
+    pub rows: Span,
     /// The columns of the rectangles, an inclusive range.
-    #[arg(long, value_parser = sim::parse_range, default_value = "2..8")]
-    pub cols: (u32, u32),
+    #[arg(long, default_value = "2..8")]
+    pub cols: Span,
     /// Also every start world (`.world` file) in this folder.
     #[arg(long)]
     pub worlds: Option<PathBuf>,
@@ -41,51 +41,18 @@ pub struct Args {
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let controller = lrc::controllers::load(&args.controller)?;
-    let total: u64 = (args.rows.0..=args.rows.1)
-        .map(|r| {
-            (args.cols.0..=args.cols.1)
-                .map(|c| r as u64 * c as u64)
-                .sum::<u64>()
-        })
-        .sum();
-    if total > sim::MAX_MODULES * 10 {
-        return Err(lrc::Error::usage(format!(
-            "the rectangles of --rows {}..{} --cols {}..{} hold {total} modules in all; at most {}",
-            args.rows.0,
-            args.rows.1,
-            args.cols.0,
-            args.cols.1,
-            sim::MAX_MODULES * 10
-        )));
-    }
-    let mut worlds: Vec<StartWorld> = Vec::new();
-    for rows in args.rows.0..=args.rows.1 {
-        for cols in args.cols.0..=args.cols.1 {
-            worlds.push(StartWorld::rectangle(rows, cols));
-        }
-    }
+    let mut starts = StartSet::rectangles(Rects::new(args.rows, args.cols))?;
     if let Some(dir) = &args.worlds {
-        // Every bad file is reported, not only the first.
-        let mut bad = Vec::new();
-        for path in lrc::io::collect_files(std::slice::from_ref(dir), "world")? {
-            match crate::world_file(&path) {
-                Ok(world) => worlds.push(world),
-                Err(lrc::Error::Input(diagnostics)) => bad.extend(diagnostics),
-                Err(other) => return Err(other),
-            }
-        }
-        if !bad.is_empty() {
-            return Err(lrc::Error::Input(bad));
-        }
+        crate::add_world_files(&mut starts, dir)?;
     }
-    let mut b = EvalConfig::builder()
+    let mut b = RunMatrix::builder(starts)
         .schedulers(&args.scheduler)
         .seeds(args.seeds);
     if let Some(m) = args.max_moves {
         b = b.max_moves(m);
     }
-    let cfg = b.build()?;
-    let report = sim::eval(&worlds, &controller, &cfg);
+    let matrix = b.build()?;
+    let report = sim::eval(&matrix, &controller);
     if let Some(path) = &args.svg {
         lrc::io::write_atomic(path, sim::matrix_svg(&report).as_bytes())?;
     }

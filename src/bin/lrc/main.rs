@@ -77,10 +77,29 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
 
 /// Reads a start world file: the demonstration language's picture
 /// notation (or a demonstration file, whose first start world is used).
-fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
+fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::Start> {
     let source = lrc::io::read_source(path)?;
     let world = lrc::demo::load_world(&source)?;
-    lrc::sim::StartWorld::named(path.display().to_string(), world)
+    lrc::sim::Start::named(path.display().to_string(), world)
+}
+
+/// Adds every start world (`.world` file) in `dir` to `starts`, in path
+/// order, and says how many. Every bad file is reported, not only the
+/// first.
+fn add_world_files(starts: &mut lrc::sim::StartSet, dir: &std::path::Path) -> lrc::Result<usize> {
+    let mut bad = Vec::new();
+    let files = lrc::io::collect_files(&[dir.to_path_buf()], "world")?;
+    for path in &files {
+        match world_file(path) {
+            Ok(start) => starts.push(start),
+            Err(lrc::Error::Input(diagnostics)) => bad.extend(diagnostics),
+            Err(other) => return Err(other),
+        }
+    }
+    if !bad.is_empty() {
+        return Err(lrc::Error::Input(bad));
+    }
+    Ok(files.len())
 }
 
 fn main() -> ExitCode {

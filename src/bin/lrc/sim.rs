@@ -14,7 +14,7 @@ pub struct Args {
     /// builtin:NAME (stay, east, roll, caterpillar).
     pub controller: String,
     /// A ROWSxCOLS rectangle on a floor, its south-west corner at (0, 0).
-    #[arg(long, value_parser = sim::parse_rect)]
+    #[arg(long, value_parser = one_rect)]
     pub rect: Option<(u32, u32)>,
     /// A start world in the demonstration language's picture notation.
     #[arg(long)]
@@ -51,7 +51,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let controller = lrc::controllers::load(&args.controller)?;
     let start = match (&args.world, args.rect) {
         (Some(path), _) => crate::world_file(path)?,
-        (None, Some((rows, cols))) => sim::StartWorld::rectangle(rows, cols),
+        (None, Some((rows, cols))) => sim::Start::rectangle(rows, cols),
         (None, None) => return Err(lrc::Error::usage("give --rect ROWSxCOLS or --world FILE")),
     };
     let mut b = SimConfig::builder()
@@ -99,4 +99,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// One `ROWSxCOLS` rectangle, parsed as every rectangle set is.
+fn one_rect(text: &str) -> Result<(u32, u32), String> {
+    let rects: sim::Rects = text.parse()?;
+    rects
+        .single()
+        .ok_or_else(|| format!("`{text}`: expected one size ROWSxCOLS such as 8x8"))
 }

@@ -5,8 +5,11 @@
 //! finite, explicit set of windows (those seen in episodes of either
 //! controller and in demonstrations), not over all 2^48 windows: that set
 //! is what the robots meet, and it is small enough to list. Collecting it
-//! needs the simulator; comparing on it does not, so this module takes the
-//! set as a value and stays a pure function.
+//! needs the simulator ([`crate::enumerate::episode_windows`] over a
+//! [`crate::sim::RunMatrix`]); comparing on it does not, so this pass takes
+//! the set as a value and stays a pure function. It is its own pass, not
+//! part of [`crate::rules`], so the values behind `.lr` do not depend on
+//! the simulator.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
@@ -15,7 +18,7 @@ use serde::Serialize;
 
 use crate::runtime::{Controller, Label, WindowKey};
 
-use super::{Pattern, Table};
+use crate::rules::{Pattern, Table};
 
 /// How two controllers decide on a set of windows.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -273,92 +276,9 @@ impl Report {
     }
 }
 
-/// Where `lrc diff` collects its windows: the episodes of every compared
-/// controller on the rectangles `rows × cols` (inclusive ranges).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct DiffConfig {
-    /// Default (CLI): 2..=8.
-    pub rows: (u32, u32),
-    /// Default (CLI): 2..=8.
-    pub cols: (u32, u32),
-    /// Random-scheduler seeds 0..seeds besides the sequential scheduler.
-    /// Default (CLI): 0, sequential only.
-    pub seeds: u64,
-}
-
-/// Every window a module reads in its turn, in the episodes of each
-/// controller on each rectangle of `cfg` (through the simulator's observer).
-pub fn episode_windows(
-    controllers: &[&dyn Controller],
-    cfg: &DiffConfig,
-) -> crate::Result<BTreeSet<WindowKey>> {
-    use crate::sim::{run_episode_observed, Scheduler, SimConfig};
-    let mut sims = vec![SimConfig::builder().build()?];
-    for seed in 0..cfg.seeds {
-        sims.push(
-            SimConfig::builder()
-                .scheduler(Scheduler::Random)
-                .seed(seed)
-                .build()?,
-        );
-    }
-    let rects: Vec<(u32, u32)> = (cfg.rows.0..=cfg.rows.1)
-        .flat_map(|r| (cfg.cols.0..=cfg.cols.1).map(move |c| (r, c)))
-        .collect();
-    let total = (rects.len() * sims.len() * controllers.len()) as u64;
-    let bar = crate::progress::bar(total, "episodes");
-    let mut windows = BTreeSet::new();
-    for &(rows, cols) in &rects {
-        let world = crate::lattice::World::rectangle(rows, cols);
-        for sim in &sims {
-            for c in controllers {
-                run_episode_observed(&world, *c, sim, |_, _, key, _| {
-                    windows.insert(key);
-                });
-                bar.inc(1);
-            }
-        }
-    }
-    bar.finish_and_clear();
-    Ok(windows)
-}
-
-/// Inclusive ranges of rows and of columns.
-pub type RectRange = ((u32, u32), (u32, u32));
-
-/// Parses `ROWSxCOLS` where each side is `N` or an inclusive range `A..B`
-/// (1 ≤ A ≤ B ≤ 64), as in `--rect 2..8x2..8`.
-pub fn parse_rect_range(s: &str) -> Result<RectRange, String> {
-    let bad =
-        || format!("`{s}` is not a rectangle range: expected ROWSxCOLS such as 2..8x2..8 or 4x4");
-    let (r, c) = s.split_once('x').ok_or_else(bad)?;
-    let side = |t: &str| -> Result<(u32, u32), String> {
-        let (lo, hi) = match t.split_once("..") {
-            Some((a, b)) => (a.trim().parse::<u32>(), b.trim().parse::<u32>()),
-            None => (t.trim().parse::<u32>(), t.trim().parse::<u32>()),
-        };
-        match (lo, hi) {
-            (Ok(lo), Ok(hi)) if 1 <= lo && lo <= hi && hi <= 64 => Ok((lo, hi)),
-            (Ok(_), Ok(_)) => Err(format!("`{s}`: each side needs 1 <= A <= B <= 64")),
-            _ => Err(bad()),
-        }
-    };
-    Ok((side(r)?, side(c)?))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn rect_ranges() {
-        assert_eq!(parse_rect_range("2..8x2..8"), Ok(((2, 8), (2, 8))));
-        assert_eq!(parse_rect_range("4x3..5"), Ok(((4, 4), (3, 5))));
-        assert!(parse_rect_range("8..2x2").is_err());
-        assert!(parse_rect_range("0x2").is_err());
-        assert!(parse_rect_range("2..8").is_err());
-        assert!(parse_rect_range("axb").is_err());
-    }
 
     #[test]
     fn semantic_counts_every_pair() {
@@ -382,5 +302,36 @@ mod tests {
         assert_eq!(d.differing, [(other, Label::E, Label::N)]);
         assert!(!d.is_same());
         assert!(semantic(&a, &a, &windows).is_same());
+    }
+
+    #[test]
+    fn structural_diff_of_one_changed_rule() {
+        let a = crate::rules::parse(&crate::Source::new(
+            "rules/eastward.lr",
+            include_str!("../rules/eastward.lr"),
+        ))
+        .unwrap();
+        let b_text = include_str!("../tests/rules/eastward_one_rule_changed.lr");
+        let b = crate::rules::parse(&crate::Source::new("b.lr", b_text)).unwrap();
+        assert!(structural(&a, &a).is_same());
+        let d = structural(&a, &b);
+        assert!(d.only_a.is_empty() && d.only_b.is_empty(), "{d:?}");
+        assert_eq!(
+            d.other_action,
+            [(
+                "travel_top".to_string(),
+                "travel_top".to_string(),
+                "E".to_string(),
+                "NE".to_string()
+            )]
+        );
+        // Reversing the rules keeps the set, not the order.
+        let reversed = Table::new(
+            a.header().clone(),
+            a.rules().iter().rev().cloned().collect(),
+        )
+        .unwrap();
+        let d = structural(&a, &reversed);
+        assert!(d.reordered && d.only_a.is_empty() && d.other_action.is_empty());
     }
 }

@@ -1,0 +1,474 @@
+//! The start set and the run matrix: which episodes a pass runs.
+//!
+//! Every pass that runs a controller on many start worlds (`eval`,
+//! enumeration, `diff`, `check`, `compile`) takes one [`RunMatrix`]: a
+//! [`StartSet`] (rectangles such as `2..8x2..8`, world files) × schedulers ×
+//! seeds, with one move budget. [`RunMatrix::runs`] lists the episodes.
+//!
+//! A key design decision is that rectangles are parsed, and the start set
+//! limited, in one place ([`Rects`], [`StartSet`]), so every command accepts
+//! the same `ROWSxCOLS` text and refuses it with the same words; and that a
+//! [`Start`] is a value carrying what an episode needs about its world
+//! besides the cells (today its name, its rectangle and its goal distance),
+//! so per-start data has one home. The simulator reads no files: the
+//! binary reads world files and [`StartSet::push`]es them. The runs come out in a fixed order
+//! (starts as given, then schedulers, then seeds), so a pass that maps them
+//! in parallel and keeps the order reports the same whatever the thread
+//! count.
+
+use std::str::FromStr;
+
+use crate::diag::{Diagnostic, Error, Result};
+use crate::lattice::World;
+
+use super::{Scheduler, SimConfig, SUCCESS_DX};
+
+/// The largest robot one rectangle may hold (a million modules).
+pub const MAX_MODULES: u64 = 1_000_000;
+
+/// The most modules all the rectangles of a start set may hold together.
+pub const MAX_SET_MODULES: u64 = 10 * MAX_MODULES;
+
+/// The largest bounding box (in cells) of a start world from a file: the
+/// simulator lays its grid over that box.
+pub const MAX_BOX_CELLS: i64 = 20_000_000;
+
+/// The most seeds a run matrix runs the random scheduler with.
+pub const MAX_SEEDS: u64 = 100_000;
+
+/// One start world of a pass, with the name its results are reported by.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Start {
+    /// `ROWSxCOLS` for a rectangle, else the file it came from.
+    pub name: String,
+    /// The rectangle's size (rows, cols), if it is one.
+    pub rect: Option<(u32, u32)>,
+    pub world: World,
+    /// How far (in cells) the centre of mass must advance in x for the
+    /// episode to succeed. Default [`SUCCESS_DX`].
+    pub goal_dx: i64,
+}
+
+impl Start {
+    /// The `rows × cols` rectangle on a floor, named `ROWSxCOLS`.
+    pub fn rectangle(rows: u32, cols: u32) -> Start {
+        Start {
+            name: format!("{rows}x{cols}"),
+            rect: Some((rows, cols)),
+            world: World::rectangle(rows, cols),
+            goal_dx: SUCCESS_DX,
+        }
+    }
+
+    /// A named world (from a file). Refuses a world whose bounding box
+    /// holds more than [`MAX_BOX_CELLS`] cells.
+    pub fn named(name: impl Into<String>, world: World) -> Result<Start> {
+        let name = name.into();
+        if let Some((lo, hi)) = world.bounds() {
+            let cells = (hi.x as i64 - lo.x as i64 + 1) * (hi.y as i64 - lo.y as i64 + 1);
+            if cells > MAX_BOX_CELLS {
+                return Err(Diagnostic::file(
+                    &name,
+                    format!(
+                        "the world spans {}..{} × {}..{}: more than {MAX_BOX_CELLS} cells",
+                        lo.x, hi.x, lo.y, hi.y
+                    ),
+                )
+                .into());
+            }
+        }
+        Ok(Start {
+            name,
+            rect: None,
+            world,
+            goal_dx: SUCCESS_DX,
+        })
+    }
+}
+
+/// An inclusive range of sizes, `A..B` or one number `A` (1 ≤ A ≤ B).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Span {
+    pub lo: u32,
+    pub hi: u32,
+}
+
+impl Span {
+    fn sizes(self) -> std::ops::RangeInclusive<u32> {
+        self.lo..=self.hi
+    }
+
+    fn sum(self) -> u64 {
+        self.sizes().map(u64::from).sum()
+    }
+}
+
+impl FromStr for Span {
+    type Err = String;
+
+    /// Parses `A..B` or `A`, 1 ≤ A ≤ B.
+    fn from_str(s: &str) -> std::result::Result<Span, String> {
+        let bad = || format!("`{s}` is not a range: expected A..B such as 2..8, or one number");
+        let (a, b) = s.split_once("..").unwrap_or((s, s));
+        let lo: u32 = a.trim().parse().map_err(|_| bad())?;
+        let hi: u32 = b.trim().parse().map_err(|_| bad())?;
+        if lo == 0 || lo > hi {
+            return Err(format!("`{s}`: expected 1 ≤ A ≤ B"));
+        }
+        Ok(Span { lo, hi })
+    }
+}
+
+/// Every rectangle `rows × cols` for rows and cols in two spans, written
+/// `ROWSxCOLS` with each side a number or a span: `8x8`, `2..8x2..8`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rects {
+    pub rows: Span,
+    pub cols: Span,
+}
+
+impl Rects {
+    /// The rectangles rows × cols for every size in the two spans.
+    pub fn new(rows: Span, cols: Span) -> Rects {
+        Rects { rows, cols }
+    }
+
+    /// The one rectangle, if the spans are single sizes.
+    pub fn single(&self) -> Option<(u32, u32)> {
+        (self.rows.lo == self.rows.hi && self.cols.lo == self.cols.hi)
+            .then_some((self.rows.lo, self.cols.lo))
+    }
+
+    /// Refuses a largest rectangle of more than [`MAX_MODULES`] modules.
+    fn check_largest(&self) -> std::result::Result<(), String> {
+        if self.rows.hi as u64 * self.cols.hi as u64 > MAX_MODULES {
+            return Err(format!(
+                "`{self}`: a rectangle holds at most {MAX_MODULES} modules"
+            ));
+        }
+        Ok(())
+    }
+
+    /// Modules in all the rectangles together.
+    pub fn modules(&self) -> u64 {
+        self.rows.sum() * self.cols.sum()
+    }
+}
+
+impl std::fmt::Display for Rects {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let side = |s: Span| {
+            if s.lo == s.hi {
+                s.lo.to_string()
+            } else {
+                format!("{}..{}", s.lo, s.hi)
+            }
+        };
+        write!(f, "{}x{}", side(self.rows), side(self.cols))
+    }
+}
+
+impl FromStr for Rects {
+    type Err = String;
+
+    /// Parses `ROWSxCOLS`, each side a number or a span `A..B`; refuses a
+    /// rectangle of more than [`MAX_MODULES`] modules.
+    fn from_str(s: &str) -> std::result::Result<Rects, String> {
+        let bad = || {
+            format!(
+                "`{s}` is not a rectangle: expected ROWSxCOLS, each side a number or an \
+                 inclusive range A..B, such as 8x8 or 2..8x2..8"
+            )
+        };
+        let (r, c) = s.split_once('x').ok_or_else(bad)?;
+        let numbers = |t: &str| {
+            let (a, b) = t.split_once("..").unwrap_or((t, t));
+            a.trim().parse::<u32>().is_ok() && b.trim().parse::<u32>().is_ok()
+        };
+        if !(numbers(r) && numbers(c)) {
+            return Err(bad());
+        }
+        let (rows, cols) = match (r.parse::<Span>(), c.parse::<Span>()) {
+            (Ok(rows), Ok(cols)) => (rows, cols),
+            _ => return Err(format!("`{s}`: each side needs 1 ≤ A ≤ B")),
+        };
+        let rects = Rects { rows, cols };
+        rects.check_largest()?;
+        Ok(rects)
+    }
+}
+
+/// The start worlds of a pass, in the order given.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct StartSet {
+    starts: Vec<Start>,
+    /// Modules in the rectangles so far (bounded by [`MAX_SET_MODULES`]).
+    rect_modules: u64,
+}
+
+impl StartSet {
+    /// The empty set.
+    pub fn new() -> StartSet {
+        StartSet::default()
+    }
+
+    /// The rectangles of `rects`, rows first.
+    pub fn rectangles(rects: Rects) -> Result<StartSet> {
+        let mut set = StartSet::new();
+        set.add_rects(rects)?;
+        Ok(set)
+    }
+
+    /// The default start set of compile, diff and check: rectangles
+    /// 2..8 × 2..8 on a floor.
+    pub fn default_rectangles() -> StartSet {
+        let span = Span { lo: 2, hi: 8 };
+        StartSet::rectangles(Rects::new(span, span)).expect("49 small rectangles")
+    }
+
+    /// Adds every rectangle of `rects` (rows first, then cols). Refuses a
+    /// rectangle of more than [`MAX_MODULES`] modules, and rectangles that
+    /// would hold more than [`MAX_SET_MODULES`] modules together.
+    pub fn add_rects(&mut self, rects: Rects) -> Result<()> {
+        rects.check_largest().map_err(Error::usage)?;
+        let total = self.rect_modules.saturating_add(rects.modules());
+        if total > MAX_SET_MODULES {
+            return Err(Error::usage(format!(
+                "the rectangles {rects} hold {} modules in all; at most {MAX_SET_MODULES}",
+                rects.modules()
+            )));
+        }
+        self.rect_modules = total;
+        for rows in rects.rows.sizes() {
+            for cols in rects.cols.sizes() {
+                self.starts.push(Start::rectangle(rows, cols));
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds one start.
+    pub fn push(&mut self, start: Start) {
+        self.starts.push(start);
+    }
+}
+
+impl std::ops::Deref for StartSet {
+    type Target = [Start];
+
+    fn deref(&self) -> &[Start] {
+        &self.starts
+    }
+}
+
+/// The episodes of a pass: every start × scheduler × seed, with one move
+/// budget. Build with [`RunMatrix::builder`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunMatrix {
+    starts: StartSet,
+    schedulers: Vec<Scheduler>,
+    seeds: u64,
+    max_moves: Option<u64>,
+}
+
+/// One episode of a run matrix: a start and the episode's settings.
+#[derive(Clone, Debug)]
+pub struct Run<'a> {
+    pub start: &'a Start,
+    pub sim: SimConfig,
+}
+
+impl RunMatrix {
+    /// A builder over `starts` with every other setting at its default.
+    pub fn builder(starts: StartSet) -> RunMatrixBuilder {
+        RunMatrixBuilder(RunMatrix {
+            starts,
+            schedulers: vec![Scheduler::Sequential],
+            seeds: 1,
+            max_moves: None,
+        })
+    }
+
+    pub fn starts(&self) -> &StartSet {
+        &self.starts
+    }
+
+    pub fn schedulers(&self) -> &[Scheduler] {
+        &self.schedulers
+    }
+
+    /// Seeds `0..seeds` of the random scheduler.
+    pub fn seeds(&self) -> u64 {
+        self.seeds
+    }
+
+    /// The seeds one scheduler runs with: `0..seeds` for the random one,
+    /// `0` alone for the sequential one (it does not use the seed).
+    fn seeds_for(&self, scheduler: Scheduler) -> std::ops::Range<u64> {
+        match scheduler {
+            Scheduler::Sequential => 0..1,
+            Scheduler::Random => 0..self.seeds,
+        }
+    }
+
+    /// Every episode, starts first, then schedulers, then seeds.
+    pub fn runs(&self) -> Vec<Run<'_>> {
+        let mut out = Vec::new();
+        for start in self.starts.iter() {
+            for &scheduler in &self.schedulers {
+                for seed in self.seeds_for(scheduler) {
+                    let mut b = SimConfig::builder()
+                        .scheduler(scheduler)
+                        .seed(seed)
+                        .goal_dx(start.goal_dx);
+                    if let Some(m) = self.max_moves {
+                        b = b.max_moves(m);
+                    }
+                    let sim = b.build().expect("validated by RunMatrixBuilder::build");
+                    out.push(Run { start, sim });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Builds a [`RunMatrix`]; each setting documents its default.
+#[derive(Clone, Debug)]
+pub struct RunMatrixBuilder(RunMatrix);
+
+impl RunMatrixBuilder {
+    /// The schedulers to run, in this order (duplicates are dropped).
+    /// Default: sequential alone.
+    pub fn schedulers(mut self, schedulers: &[Scheduler]) -> Self {
+        let mut list = Vec::new();
+        for &s in schedulers {
+            if !list.contains(&s) {
+                list.push(s);
+            }
+        }
+        self.0.schedulers = list;
+        self
+    }
+
+    /// How many seeds (0..N, 1 ≤ N ≤ [`MAX_SEEDS`]) the random scheduler
+    /// runs. Default: 1.
+    pub fn seeds(mut self, seeds: u64) -> Self {
+        self.0.seeds = seeds;
+        self
+    }
+
+    /// The sequential scheduler, and the random one with seeds `0..seeds`
+    /// when `seeds` is not 0: the episodes enumeration, `diff` and `check`
+    /// run.
+    pub fn sequential_and_random(self, seeds: u64) -> Self {
+        if seeds == 0 {
+            self.schedulers(&[Scheduler::Sequential])
+        } else {
+            self.schedulers(&[Scheduler::Sequential, Scheduler::Random])
+                .seeds(seeds)
+        }
+    }
+
+    /// The move budget of every episode. Default: that of
+    /// [`SimConfig::move_budget`].
+    pub fn max_moves(mut self, max_moves: u64) -> Self {
+        self.0.max_moves = Some(max_moves);
+        self
+    }
+
+    /// Validates: at least one start, one scheduler, one seed and one move.
+    pub fn build(self) -> Result<RunMatrix> {
+        if self.0.starts.is_empty() {
+            return Err(Error::usage("the start set is empty"));
+        }
+        if self.0.schedulers.is_empty() {
+            return Err(Error::usage("give at least one scheduler"));
+        }
+        if self.0.seeds == 0 || self.0.seeds > MAX_SEEDS {
+            return Err(Error::usage(format!(
+                "the random scheduler runs 1 to {MAX_SEEDS} seeds, not {}",
+                self.0.seeds
+            )));
+        }
+        if self.0.max_moves == Some(0) {
+            return Err(Error::usage("the move budget must be at least 1"));
+        }
+        Ok(self.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::Pos;
+
+    #[test]
+    fn rectangles_are_parsed_and_limited_in_one_place() {
+        let r: Rects = "2..8x2..8".parse().unwrap();
+        assert_eq!(r.to_string(), "2..8x2..8");
+        assert_eq!(r.single(), None);
+        assert_eq!("4x3".parse::<Rects>().unwrap().single(), Some((4, 3)));
+        assert_eq!("4x3..5".parse::<Rects>().unwrap().to_string(), "4x3..5");
+        for bad in ["8by8", "2..8", "axb", "-1x2"] {
+            let err = bad.parse::<Rects>().unwrap_err();
+            assert!(err.contains("expected ROWSxCOLS"), "{bad}: {err}");
+        }
+        for bad in ["0x2", "8..2x2"] {
+            let err = bad.parse::<Rects>().unwrap_err();
+            assert!(err.contains("each side needs 1 ≤ A ≤ B"), "{bad}: {err}");
+        }
+        assert!("2000x2000"
+            .parse::<Rects>()
+            .unwrap_err()
+            .contains("at most"));
+        assert_eq!("4".parse::<Span>(), Ok(Span { lo: 4, hi: 4 }));
+        assert!("8..2".parse::<Span>().unwrap_err().contains("1 ≤ A ≤ B"));
+        let big: Rects = "1..1000x1..1000".parse().unwrap();
+        let err = StartSet::rectangles(big).unwrap_err().to_string();
+        assert!(
+            err.contains("1..1000x1..1000 hold 250500250000 modules"),
+            "{err}"
+        );
+        let far = World::new(true, [Pos::new(0, 0), Pos::new(1_000_000, 100)], []).unwrap();
+        let err = Start::named("far.world", far).unwrap_err().to_string();
+        assert!(err.contains("far.world: error: the world spans"), "{err}");
+    }
+
+    #[test]
+    fn runs_come_starts_first_then_schedulers_then_seeds() {
+        let starts = StartSet::rectangles("2x2..3".parse().unwrap()).unwrap();
+        let m = RunMatrix::builder(starts)
+            .sequential_and_random(2)
+            .build()
+            .unwrap();
+        let runs: Vec<(String, Scheduler, u64)> = m
+            .runs()
+            .iter()
+            .map(|r| (r.start.name.clone(), r.sim.scheduler(), r.sim.seed()))
+            .collect();
+        use Scheduler::{Random, Sequential};
+        let want = [
+            ("2x2", Sequential, 0),
+            ("2x2", Random, 0),
+            ("2x2", Random, 1),
+            ("2x3", Sequential, 0),
+            ("2x3", Random, 0),
+            ("2x3", Random, 1),
+        ]
+        .map(|(n, s, seed)| (n.to_string(), s, seed));
+        assert_eq!(runs, want);
+        let seq = RunMatrix::builder(StartSet::default_rectangles())
+            .sequential_and_random(0)
+            .build()
+            .unwrap();
+        assert_eq!(seq.runs().len(), 49);
+        assert!(RunMatrix::builder(StartSet::new()).build().is_err());
+        let err = RunMatrix::builder(StartSet::default_rectangles())
+            .seeds(0)
+            .build()
+            .unwrap_err()
+            .to_string();
+        assert!(!err.contains("--"), "library errors name no flags: {err}");
+    }
+}
