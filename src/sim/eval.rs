@@ -14,7 +14,9 @@ use serde::Serialize;
 
 use crate::runtime::Controller;
 
-use super::{run_episode, EpisodeReport, Outcome, RunMatrix, Scheduler, SimConfig, Start};
+use super::{
+    run_episode, EpisodeReport, Outcome, RunMatrix, Scheduler, SimConfig, Start, DEFAULT_GOAL_DX,
+};
 
 /// One episode of an evaluation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -31,6 +33,13 @@ pub struct EvalResult {
     pub rounds: u64,
     pub blocked: u64,
     pub com_dx: f64,
+    /// The goal distance, in the JSON only when it is not 5.
+    #[serde(skip_serializing_if = "is_default_goal")]
+    pub goal_dx: u32,
+}
+
+fn is_default_goal(goal_dx: &u32) -> bool {
+    *goal_dx == DEFAULT_GOAL_DX
 }
 
 impl EvalResult {
@@ -47,6 +56,7 @@ impl EvalResult {
             rounds: report.rounds,
             blocked: report.blocked,
             com_dx: report.com_dx,
+            goal_dx: cfg.goal_dx(),
         }
     }
 
@@ -82,6 +92,9 @@ impl EvalResult {
         let _ = writeln!(out, "rounds: {}", self.rounds);
         let _ = writeln!(out, "blocked: {}", self.blocked);
         let _ = writeln!(out, "com_dx: {:.2}", self.com_dx);
+        if !is_default_goal(&self.goal_dx) {
+            let _ = writeln!(out, "goal_dx: {}", self.goal_dx);
+        }
         out
     }
 }

@@ -21,7 +21,7 @@ use std::str::FromStr;
 use crate::diag::{Diagnostic, Error, Result};
 use crate::lattice::World;
 
-use super::{Scheduler, SimConfig, SUCCESS_DX};
+use super::{Scheduler, SimConfig, DEFAULT_GOAL_DX};
 
 /// The largest robot one rectangle may hold (a million modules).
 pub const MAX_MODULES: u64 = 1_000_000;
@@ -45,8 +45,9 @@ pub struct Start {
     pub rect: Option<(u32, u32)>,
     pub world: World,
     /// How far (in cells) the centre of mass must advance in x for the
-    /// episode to succeed. Default [`SUCCESS_DX`].
-    pub goal_dx: i64,
+    /// episode to succeed: [`DEFAULT_GOAL_DX`] unless the world file sets a
+    /// `goal` ([`Start::with_goal_dx`]).
+    pub goal_dx: u32,
 }
 
 impl Start {
@@ -56,8 +57,21 @@ impl Start {
             name: format!("{rows}x{cols}"),
             rect: Some((rows, cols)),
             world: World::rectangle(rows, cols),
-            goal_dx: SUCCESS_DX,
+            goal_dx: DEFAULT_GOAL_DX,
         }
+    }
+
+    /// The same start with another goal distance (at least 1 cell; a world
+    /// file's `goal` line is checked when it is read).
+    pub fn with_goal_dx(mut self, goal_dx: u32) -> Start {
+        self.goal_dx = goal_dx;
+        self
+    }
+
+    /// The settings of one episode from this start: `base` with the start's
+    /// goal distance.
+    pub fn sim_config(&self, base: super::SimConfigBuilder) -> Result<SimConfig> {
+        base.goal_dx(self.goal_dx).build()
     }
 
     /// A named world (from a file). Refuses a world whose bounding box
@@ -81,7 +95,7 @@ impl Start {
             name,
             rect: None,
             world,
-            goal_dx: SUCCESS_DX,
+            goal_dx: DEFAULT_GOAL_DX,
         })
     }
 }
@@ -317,14 +331,13 @@ impl RunMatrix {
         for start in self.starts.iter() {
             for &scheduler in &self.schedulers {
                 for seed in self.seeds_for(scheduler) {
-                    let mut b = SimConfig::builder()
-                        .scheduler(scheduler)
-                        .seed(seed)
-                        .goal_dx(start.goal_dx);
+                    let mut b = SimConfig::builder().scheduler(scheduler).seed(seed);
                     if let Some(m) = self.max_moves {
                         b = b.max_moves(m);
                     }
-                    let sim = b.build().expect("validated by RunMatrixBuilder::build");
+                    let sim = start
+                        .sim_config(b)
+                        .expect("validated by RunMatrixBuilder::build and the world file");
                     out.push(Run { start, sim });
                 }
             }
