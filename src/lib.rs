@@ -25,10 +25,13 @@
 //! - **verify**: every configuration reachable under every turn order from
 //!   small starts, with verdicts on safety and progress and the shortest
 //!   counterexamples ([`verify::verify`]).
+//! - **diff**: how two controllers decide on the same windows, and how two
+//!   tables differ rule by rule ([`diff::semantic`], [`diff::structural`]).
 //!
 //! [`compile::compile`] runs learn → enumerate → minimise → emit for
-//! `lrc compile`; [`rules`] holds the `.lr` table, its execution and
-//! `lrc diff`.
+//! `lrc compile`; [`rules`] holds the `.lr` table and its execution.
+//! Every pass that runs many episodes takes one [`sim::RunMatrix`] (a
+//! [`sim::StartSet`] × schedulers × seeds).
 //!
 //! Beside the pipeline: [`runtime`] (keys, labels, the `Controller` trait,
 //! rule execution; its own dependency-free crate), [`lattice`] (the model of
@@ -49,11 +52,13 @@ pub mod controllers;
 pub mod dataset;
 pub mod demo;
 pub mod diag;
+pub mod diff;
 pub mod emit;
 pub mod enumerate;
 pub mod io;
 pub mod lattice;
 pub mod learn;
+pub mod memo;
 pub mod minimise;
 pub mod progress;
 pub mod rules;

@@ -15,7 +15,7 @@ use std::collections::{BTreeSet, HashMap, VecDeque};
 use lrc::lattice::{Pos, World};
 use lrc::rules::TableController;
 use lrc::runtime::{Controller, WindowKey};
-use lrc::sim::StartWorld;
+use lrc::sim::Start;
 use lrc::verify::{self, Counterexample, Kind, Verdict, VerifySettings};
 use plain::{Plain, DELTAS, NAMES, P};
 use serde_json::Value;
@@ -148,7 +148,7 @@ fn replays(c: &dyn Controller, ce: &Counterexample) {
     assert_eq!(at, history[ce.depth], "{}", ce.stem());
 }
 
-fn run(c: &dyn Controller, starts: &[StartWorld]) -> verify::Report {
+fn run(c: &dyn Controller, starts: &[Start]) -> verify::Report {
     verify::verify(c, starts, &VerifySettings::default()).expect("verifies")
 }
 
@@ -162,7 +162,7 @@ fn first(report: &verify::Report, kind: Kind) -> &Counterexample {
 #[test]
 fn a_planted_disconnection_is_found_at_the_least_depth() {
     let c = table("tests/verify/disconnection.lr");
-    let start = StartWorld::rectangle(1, 4);
+    let start = Start::rectangle(1, 4);
     let report = run(&c, std::slice::from_ref(&start));
     let s = &report.starts[0];
     assert!(s.complete);
@@ -183,7 +183,7 @@ fn a_planted_disconnection_is_found_at_the_least_depth() {
 #[test]
 fn a_planted_deadlock_is_found_at_the_least_depth() {
     let c = table("tests/verify/deadlock.lr");
-    let start = StartWorld::rectangle(2, 2);
+    let start = Start::rectangle(2, 2);
     let report = run(&c, std::slice::from_ref(&start));
     let s = &report.starts[0];
     assert!(s.complete);
@@ -201,7 +201,7 @@ fn a_planted_deadlock_is_found_at_the_least_depth() {
 fn a_planted_livelock_is_found_with_its_cycle() {
     let c = table("tests/verify/livelock.lr");
     let w = world(".oo\nooo\n===\n");
-    let start = StartWorld::named("steps", w).unwrap();
+    let start = Start::named("steps", w).unwrap();
     let report = run(&c, std::slice::from_ref(&start));
     let s = &report.starts[0];
     assert!(s.complete);
@@ -221,7 +221,7 @@ fn a_planted_livelock_is_found_with_its_cycle() {
 #[test]
 fn a_clean_gait_is_proved_and_an_incomplete_search_proves_nothing() {
     let roll = lrc::controllers::builtin("roll").unwrap();
-    let starts = [StartWorld::rectangle(1, 2)];
+    let starts = [Start::rectangle(1, 2)];
     let report = run(&roll, &starts);
     assert!(report.is_clean(), "{}", report.to_text(3));
     assert_eq!(report.starts[0].states, 11);
@@ -236,9 +236,9 @@ fn a_clean_gait_is_proved_and_an_incomplete_search_proves_nothing() {
 #[test]
 fn eastward_counterexamples_replay_and_are_the_shortest() {
     let c = table("rules/eastward.lr");
-    let starts: Vec<StartWorld> = [(2, 4), (3, 3), (4, 2)]
+    let starts: Vec<Start> = [(2, 4), (3, 3), (4, 2)]
         .iter()
-        .map(|&(r, k)| StartWorld::rectangle(r, k))
+        .map(|&(r, k)| Start::rectangle(r, k))
         .collect();
     let report = run(&c, &starts);
     for (s, start) in report.starts.iter().zip(&starts) {
@@ -265,7 +265,7 @@ fn eastward_counterexamples_replay_and_are_the_shortest() {
 #[test]
 fn the_demo_stub_is_a_valid_demonstration() {
     let c = table("tests/verify/disconnection.lr");
-    let report = run(&c, &[StartWorld::rectangle(1, 4)]);
+    let report = run(&c, &[Start::rectangle(1, 4)]);
     let ce = first(&report, Kind::Disconnection);
     let stub = ce.demo_stub();
     let source = lrc::Source::new("stub.demo", stub.clone());
@@ -352,4 +352,66 @@ fn bad_input_exits_2() {
         assert!(stdout.is_empty(), "{args:?}");
         assert!(stderr.contains(want), "{args:?}: {stderr}");
     }
+}
+
+/// The compiled table of the default `lrc compile demos/` run (pinned in
+/// `tests/fixtures/compile/`): every disconnection its random-scheduler
+/// episodes end in is one the verifier found, and the verifier's own
+/// counterexamples replay to `disconnected`.
+#[test]
+fn the_compiled_tables_disconnections_include_every_episodes() {
+    use lrc::sim::{run_episode, Outcome, Scheduler, SimConfig};
+    let c = table("tests/fixtures/compile/baseline-rules.lr");
+    let mut seen_in_episodes = 0;
+    for (rows, cols) in [(2, 4), (3, 4), (4, 3)] {
+        let start = Start::rectangle(rows, cols);
+        let ex = verify::explore(
+            &start.world,
+            &verify::Decisions::new(&c),
+            5,
+            usize::MAX,
+            |_| {},
+        )
+        .unwrap();
+        assert!(ex.complete());
+        let found: BTreeSet<(Vec<Pos>, Pos, lrc::runtime::Label)> = ex
+            .disconnections
+            .iter()
+            .map(|d| {
+                (
+                    ex.world(d.state).modules().iter().copied().collect(),
+                    d.from,
+                    d.dir,
+                )
+            })
+            .collect();
+        for seed in 0..8 {
+            let cfg = SimConfig::builder()
+                .scheduler(Scheduler::Random)
+                .seed(seed)
+                .record_trace(true)
+                .build()
+                .unwrap();
+            let report = run_episode(&start.world, &c, &cfg);
+            let Outcome::Disconnected { from, dir } = report.outcome else {
+                continue;
+            };
+            seen_in_episodes += 1;
+            let mut w = start.world.clone();
+            for m in report.trace.as_ref().unwrap().executed() {
+                w.make_move(m.from, m.dir).unwrap();
+            }
+            let at: Vec<Pos> = w.modules().iter().copied().collect();
+            assert!(
+                found.contains(&(at, from, dir)),
+                "{rows}x{cols} seed {seed}: the episode's disconnection is not among the verifier's"
+            );
+        }
+        let report = run(&c, std::slice::from_ref(&start));
+        assert_eq!(report.starts[0].safety, Verdict::Fails);
+        for ce in report.counterexamples() {
+            replays(&c, ce);
+        }
+    }
+    assert!(seen_in_episodes > 0, "some random episode disconnects");
 }

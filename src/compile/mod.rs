@@ -21,14 +21,14 @@ use std::time::{Duration, Instant};
 
 use crate::dataset::TrainingSet;
 use crate::demo::DemoSet;
-use crate::diag::{Error, Result};
+use crate::diag::Result;
 use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
-use crate::sim::{self, EvalConfig, EvalReport, Scheduler, StartWorld};
+use crate::sim::{self, EvalReport, RunMatrix, StartSet};
 
 /// How the model's parameters are chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,15 +56,27 @@ pub struct CompileConfig {
     pub grid: GridSettings,
     /// Default: [`Select::Loocv`].
     pub select: Select,
-    /// The start set. Default: rectangles 2..8 × 2..8 on a floor.
-    pub starts: Vec<StartWorld>,
+    /// The episodes of enumeration and of the agreement check (and the
+    /// start set of `Select::Gait`). Default: rectangles 2..8 × 2..8 on a
+    /// floor, the sequential scheduler and the random one with seeds 0..8.
+    pub matrix: RunMatrix,
     /// Default: [`EnumerateConfig::default`].
     pub enumerate: EnumerateConfig,
     /// Default: [`MinimiseConfig::default`].
     pub minimise: MinimiseConfig,
     /// The table's name in its header. Default `compiled`.
     pub name: String,
+    /// Verify the compiled table (`lrc verify`) on the starts with at most
+    /// [`VERIFY_MAX_MODULES`] modules. Default: `None` (not verified).
+    pub verify: Option<crate::verify::VerifySettings>,
+    /// Compare the table with the model on episodes the enumeration did not
+    /// run (other seeds, larger rectangles). Default: true.
+    pub held_out: bool,
 }
+
+/// The largest start `--verify` verifies: every start up to 3 × 4 searches
+/// completely in well under a second for the compiled tables.
+pub const VERIFY_MAX_MODULES: usize = 12;
 
 impl CompileConfig {
     /// The defaults for a model kind.
@@ -72,24 +84,23 @@ impl CompileConfig {
         CompileConfig {
             grid: GridSettings::builder(kind).build(),
             select: Select::Loocv,
-            starts: default_starts(),
+            matrix: default_matrix(),
             enumerate: EnumerateConfig::default(),
             minimise: MinimiseConfig::default(),
             name: "compiled".to_string(),
+            verify: None,
+            held_out: true,
         }
     }
 }
 
-/// Rectangles rows × cols on a floor for every size in the two ranges.
-pub fn rectangles(rows: (u32, u32), cols: (u32, u32)) -> Vec<StartWorld> {
-    (rows.0..=rows.1)
-        .flat_map(|r| (cols.0..=cols.1).map(move |c| StartWorld::rectangle(r, c)))
-        .collect()
-}
-
-/// The default start set: rectangles 2..8 × 2..8.
-pub fn default_starts() -> Vec<StartWorld> {
-    rectangles((2, 8), (2, 8))
+/// The default episodes: rectangles 2..8 × 2..8, the sequential scheduler
+/// and the random one with seeds 0..8.
+pub fn default_matrix() -> RunMatrix {
+    RunMatrix::builder(StartSet::default_rectangles())
+        .sequential_and_random(8)
+        .build()
+        .expect("the default matrix is valid")
 }
 
 /// The time one stage took.
@@ -108,6 +119,24 @@ pub struct Agreement {
     pub model: EvalReport,
     /// Episodes whose outcome, moves and rounds differ.
     pub differing: Vec<String>,
+    /// The same comparison on episodes the enumeration never ran.
+    pub held_out: Option<HeldOut>,
+}
+
+/// The table against the model on episodes the enumeration did not run:
+/// the random scheduler with seeds `seeds..2·seeds` on the start set, and
+/// both schedulers on the rectangles one row and one column larger than
+/// the start set's largest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeldOut {
+    /// What was run, in words.
+    pub what: String,
+    pub episodes: usize,
+    /// Episodes the table wins / the model wins.
+    pub table_success: usize,
+    pub model_success: usize,
+    /// Episodes whose outcome, moves or rounds differ.
+    pub differing: Vec<String>,
 }
 
 /// What a compile run did.
@@ -122,6 +151,8 @@ pub struct CompileReport {
     pub enumeration: Enumeration,
     pub minimised: Minimised,
     pub agreement: Agreement,
+    /// The verifier's verdicts on the small starts, with `--verify`.
+    pub verification: Option<crate::verify::Report>,
     pub stages: Vec<Stage>,
 }
 
@@ -145,9 +176,6 @@ pub struct Compiled {
 
 /// Runs the pipeline on checked demonstrations.
 pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
-    if cfg.starts.is_empty() {
-        return Err(Error::usage("the start set is empty"));
-    }
     let mut stages = Vec::new();
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<Stage>| {
@@ -164,7 +192,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     lap("train", &mut stages);
 
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.starts, &model, &training, &cfg.enumerate);
+    let enumeration = enumerate::enumerate(&cfg.matrix, &model, &training, &cfg.enumerate);
     lap("enumerate", &mut stages);
 
     let decisions = enumerate::label_all(&enumeration.windows, &model);
@@ -192,8 +220,36 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let agreement = agree(&cfg.starts, &table, &model, &cfg.enumerate)?;
+    let mut agreement = agree(&cfg.matrix, &table, &model);
+    if cfg.held_out {
+        agreement.held_out = Some(held_out(&cfg.matrix, &table, &model)?);
+    }
     lap("evaluate", &mut stages);
+
+    let verification = match &cfg.verify {
+        Some(settings) => {
+            let small: Vec<sim::Start> = cfg
+                .matrix
+                .starts()
+                .iter()
+                .filter(|s| s.world.modules().len() <= VERIFY_MAX_MODULES)
+                .cloned()
+                .collect();
+            if small.is_empty() {
+                None
+            } else {
+                Some(crate::verify::verify(
+                    &table.controller(),
+                    &small,
+                    settings,
+                )?)
+            }
+        }
+        None => None,
+    };
+    if cfg.verify.is_some() {
+        lap("verify", &mut stages);
+    }
 
     let report = CompileReport {
         samples: data.len(),
@@ -204,6 +260,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
         enumeration,
         minimised,
         agreement,
+        verification,
         stages,
     };
     Ok(Compiled {
@@ -238,12 +295,12 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             Ok((grid, chosen, model))
         }
         Select::Gait => {
-            let eval_cfg = EvalConfig::builder().build()?;
+            let sequential = RunMatrix::builder(cfg.matrix.starts().clone()).build()?;
             let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = sim::eval(&cfg.starts, &model, &eval_cfg).success;
+                let success = sim::eval(&sequential, &model).success;
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -265,29 +322,12 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
     }
 }
 
-/// Evaluates the table and the model on the start set under the sequential
-/// scheduler and the random one for the enumeration's seeds, and lists the
-/// episodes where they differ.
-fn agree(
-    starts: &[StartWorld],
-    table: &Table,
-    model: &dyn Controller,
-    cfg: &EnumerateConfig,
-) -> Result<Agreement> {
-    // Exactly the enumeration's episodes: the random scheduler only when it
-    // ran with some seed.
-    let schedulers: &[Scheduler] = if cfg.get_seeds() == 0 {
-        &[Scheduler::Sequential]
-    } else {
-        &[Scheduler::Sequential, Scheduler::Random]
-    };
-    let eval_cfg = EvalConfig::builder()
-        .schedulers(schedulers)
-        .seeds(cfg.get_seeds().max(1))
-        .build()?;
+/// Evaluates the table and the model on the matrix (the enumeration's own
+/// episodes) and lists the episodes where they differ.
+fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement {
     let controller = table.controller();
-    let t = sim::eval(starts, &controller, &eval_cfg);
-    let m = sim::eval(starts, model, &eval_cfg);
+    let t = sim::eval(matrix, &controller);
+    let m = sim::eval(matrix, model);
     let differing = t
         .results
         .iter()
@@ -295,9 +335,83 @@ fn agree(
         .filter(|(a, b)| (a.outcome, a.moves, a.rounds) != (b.outcome, b.moves, b.rounds))
         .map(|(a, _)| format!("{} {} seed {}", a.world, a.scheduler.name(), a.seed))
         .collect();
-    Ok(Agreement {
+    Agreement {
         table: t,
         model: m,
         differing,
+        held_out: None,
+    }
+}
+
+/// The table against the model on held-out episodes ([`HeldOut`]).
+fn held_out(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Result<HeldOut> {
+    use crate::sim::Scheduler;
+    use rayon::prelude::*;
+    let starts: &[sim::Start] = matrix.starts();
+    let seeds = if matrix.schedulers().contains(&Scheduler::Random) {
+        matrix.seeds()
+    } else {
+        0
+    };
+    let mut jobs: Vec<(sim::Start, Scheduler, u64)> = Vec::new();
+    for s in starts {
+        for seed in seeds..2 * seeds {
+            jobs.push((s.clone(), Scheduler::Random, seed));
+        }
+    }
+    let rects: Vec<(u32, u32)> = starts.iter().filter_map(|s| s.rect).collect();
+    let mut larger = Vec::new();
+    if let (Some(r_max), Some(c_max)) = (
+        rects.iter().map(|r| r.0).max(),
+        rects.iter().map(|r| r.1).max(),
+    ) {
+        let r_min = rects.iter().map(|r| r.0).min().unwrap_or(r_max);
+        let c_min = rects.iter().map(|r| r.1).min().unwrap_or(c_max);
+        for c in c_min..=c_max + 1 {
+            larger.push((r_max + 1, c));
+        }
+        for r in r_min..=r_max {
+            larger.push((r, c_max + 1));
+        }
+    }
+    for &(r, c) in &larger {
+        let s = sim::Start::rectangle(r, c);
+        jobs.push((s.clone(), Scheduler::Sequential, 0));
+        for seed in 0..seeds {
+            jobs.push((s.clone(), Scheduler::Random, seed));
+        }
+    }
+    let controller = table.controller();
+    let runs: Vec<(String, bool, bool, bool)> = jobs
+        .par_iter()
+        .map(|(start, scheduler, seed)| {
+            let sim_cfg =
+                start.sim_config(sim::SimConfig::builder().scheduler(*scheduler).seed(*seed))?;
+            let a = sim::run_episode(&start.world, &controller, &sim_cfg);
+            let b = sim::run_episode(&start.world, model, &sim_cfg);
+            let same = (a.outcome, a.moves, a.rounds) == (b.outcome, b.moves, b.rounds);
+            let name = format!("{} {} seed {}", start.name, scheduler.name(), seed);
+            Ok((name, same, a.outcome.is_success(), b.outcome.is_success()))
+        })
+        .collect::<Result<_>>()?;
+    let what = format!(
+        "random seeds {}..{} on the start set{}",
+        seeds,
+        2 * seeds,
+        if larger.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", and {} larger rectangles (one more row or column) under both schedulers",
+                larger.len()
+            )
+        }
+    );
+    Ok(HeldOut {
+        what,
+        episodes: runs.len(),
+        table_success: runs.iter().filter(|r| r.2).count(),
+        model_success: runs.iter().filter(|r| r.3).count(),
+        differing: runs.into_iter().filter(|r| !r.1).map(|r| r.0).collect(),
     })
 }

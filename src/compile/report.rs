@@ -65,7 +65,9 @@ impl CompileReport {
             a.table.success, a.table.total, a.model.success, a.model.total
         ));
         if a.differing.is_empty() {
-            out.push_str("the same moves as the model in every episode\n");
+            out.push_str(
+                "the same moves as the model in every episode (true by construction: every window they read was collected)\n",
+            );
         } else {
             out.push_str(&format!(
                 "{} episodes differ from the model's: {}\n",
@@ -73,7 +75,42 @@ impl CompileReport {
                 a.differing.join(", ")
             ));
         }
+        if let Some(h) = &a.held_out {
+            out.push_str(&format!(
+                "held out   {} episodes the enumeration never ran ({}): {} differ from the model's; table {} succeed, model {}\n",
+                h.episodes,
+                h.what,
+                h.differing.len(),
+                h.table_success,
+                h.model_success
+            ));
+            if !h.differing.is_empty() {
+                let shown: Vec<&str> = h.differing.iter().take(8).map(String::as_str).collect();
+                out.push_str(&format!(
+                    "           differing: {}{}\n",
+                    shown.join(", "),
+                    if h.differing.len() > 8 { ", …" } else { "" }
+                ));
+            }
+        }
         out.push_str(&failures(&a.table));
+        if let Some(v) = &self.verification {
+            out.push_str(&format!(
+                "verify     every turn order from {} small starts ({} states):\n",
+                v.starts.len(),
+                v.states()
+            ));
+            for s in &v.starts {
+                out.push_str(&format!(
+                    "           {} {} states{}: safety {}, progress {}\n",
+                    s.name,
+                    s.states,
+                    if s.complete { "" } else { " (incomplete)" },
+                    s.safety.name(),
+                    s.progress.name()
+                ));
+            }
+        }
         out
     }
 
@@ -107,11 +144,18 @@ impl CompileReport {
             "stages": self.stages.iter().map(|s| serde_json::json!({
                 "stage": s.name, "seconds": s.time.as_secs_f64(),
             })).collect::<Vec<_>>(),
+            "verify": self.verification.as_ref().map(|v| {
+                serde_json::from_str::<serde_json::Value>(&v.to_json()).unwrap_or_default()
+            }),
             "evaluation": {
                 "table_success": a.table.success,
                 "model_success": a.model.success,
                 "total": a.table.total,
                 "differing": a.differing,
+                "held_out": a.held_out.as_ref().map(|h| serde_json::json!({
+                    "what": h.what, "episodes": h.episodes, "differing": h.differing,
+                    "table_success": h.table_success, "model_success": h.model_success,
+                })),
                 "results": serde_json::from_str::<serde_json::Value>(&a.table.to_json()).unwrap_or_default(),
             },
         });

@@ -16,7 +16,6 @@
 //! [`TableController`] decides by the header's combining rule.
 
 mod compile;
-pub mod diff;
 mod print;
 mod read;
 

@@ -15,7 +15,7 @@
 //!
 //! A key design decision is the representation: configurations are
 //! absolute, and a configuration whose centre of mass has advanced by the
-//! start's goal distance (`StartWorld::goal_dx`, 5 unless a world file sets
+//! start's goal distance (`Start::goal_dx`, 5 unless a world file sets
 //! another) is a success state, a sink. Taking configurations up to
 //! translation would merge the revisited shapes of a rolling gait, but
 //! success would then be a property of paths (the sum of the shifts along
@@ -44,7 +44,7 @@ use rayon::prelude::*;
 
 use crate::diag::{Diagnostic, Error, Result};
 use crate::runtime::Controller;
-use crate::sim::StartWorld;
+use crate::sim::Start;
 
 pub use config::{Config, Space, MAX_MODULES};
 pub use counterexample::{Counterexample, Kind};
@@ -212,7 +212,7 @@ impl Report {
 
 /// Checks that every start can be verified: connected, at most
 /// [`MAX_MODULES`] modules, encodable.
-pub fn check_starts(starts: &[StartWorld]) -> Result<()> {
+pub fn check_starts(starts: &[Start]) -> Result<()> {
     if starts.is_empty() {
         return Err(Error::usage("the start set is empty"));
     }
@@ -251,7 +251,7 @@ pub fn check_starts(starts: &[StartWorld]) -> Result<()> {
 /// start order).
 pub fn verify(
     controller: &dyn Controller,
-    starts: &[StartWorld],
+    starts: &[Start],
     settings: &VerifySettings,
 ) -> Result<Report> {
     verify_with_progress(
@@ -266,7 +266,7 @@ pub fn verify(
 /// a visible bar; the library draws none).
 pub fn verify_with_progress(
     controller: &dyn Controller,
-    starts: &[StartWorld],
+    starts: &[Start],
     settings: &VerifySettings,
     bar: &indicatif::ProgressBar,
 ) -> Result<Report> {
@@ -290,11 +290,7 @@ pub fn verify_with_progress(
 }
 
 /// The search, the properties and the counterexamples of one start.
-fn verify_start(
-    decisions: &Decisions,
-    start: &StartWorld,
-    settings: &VerifySettings,
-) -> StartReport {
+fn verify_start(decisions: &Decisions, start: &Start, settings: &VerifySettings) -> StartReport {
     let clock = Instant::now();
     let ex = explore(
         &start.world,

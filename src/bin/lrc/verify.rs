@@ -5,8 +5,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::rules::diff;
-use lrc::sim::StartWorld;
+use lrc::sim::{Rects, StartSet};
 use lrc::verify::{self, VerifySettings};
 
 #[derive(clap::Args)]
@@ -16,8 +15,8 @@ pub struct Args {
     pub controller: String,
     /// Rectangles on a floor, ROWSxCOLS with each side a number or an
     /// inclusive range; repeat for more (e.g. --rect 2..4x2..4 --rect 2x5..8).
-    #[arg(long, value_parser = diff::parse_rect_range, default_value = "2..4x2..4")]
-    pub rect: Vec<((u32, u32), (u32, u32))>,
+    #[arg(long, default_value = "2..4x2..4")]
+    pub rect: Vec<Rects>,
     /// Also every start world (`.world` file) in this folder.
     #[arg(long)]
     pub worlds: Option<PathBuf>,
@@ -45,18 +44,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .max_states(args.max_states)
         .counterexamples(args.keep)
         .build()?;
-    let mut starts: Vec<StartWorld> = Vec::new();
-    for &(rows, cols) in &args.rect {
-        for r in rows.0..=rows.1 {
-            for c in cols.0..=cols.1 {
-                if !starts.iter().any(|s| s.rect == Some((r, c))) {
-                    starts.push(StartWorld::rectangle(r, c));
-                }
-            }
-        }
+    let mut starts = StartSet::new();
+    for &rects in &args.rect {
+        starts.add_rects(rects)?;
     }
     if let Some(dir) = &args.worlds {
-        starts.extend(crate::world_files(dir)?);
+        crate::add_world_files(&mut starts, dir)?;
     }
     verify::check_starts(&starts)?;
     let controller = lrc::controllers::load(&args.controller)?;
