@@ -218,13 +218,13 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
 /// The parameters of a grid point as (name, value) text, in a fixed order.
 fn params(p: &GridPoint) -> Vec<(String, String)> {
     let mut out = Vec::new();
-    if let Some(c) = p.c {
+    if let Some(c) = p.c() {
         out.push(("c".to_string(), c.to_string()));
     }
-    if let Some(l) = p.lambda {
+    if let Some(l) = p.lambda() {
         out.push(("lambda".to_string(), l.to_string()));
     }
-    out.push(("gamma".to_string(), p.gamma.to_string()));
+    out.push(("gamma".to_string(), p.gamma().to_string()));
     out
 }
 

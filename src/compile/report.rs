@@ -87,7 +87,7 @@ impl CompileReport {
             "samples": self.samples,
             "model": {
                 "summary": self.model_summary.trim_end(),
-                "c": p.c, "gamma": p.gamma, "lambda": p.lambda,
+                "c": p.c(), "gamma": p.gamma(), "lambda": p.lambda(),
                 "select": self.select.name(),
                 "loocv_errors": p.loocv_errors, "loocv_n": p.n,
             },
@@ -164,12 +164,12 @@ fn failures(report: &crate::sim::EvalReport) -> String {
 
 fn param_text(p: &crate::learn::GridPoint) -> String {
     let mut parts = Vec::new();
-    if let Some(c) = p.c {
+    if let Some(c) = p.c() {
         parts.push(format!("C = {c}"));
     }
-    if let Some(l) = p.lambda {
+    if let Some(l) = p.lambda() {
         parts.push(format!("lambda = {l}"));
     }
-    parts.push(format!("gamma = {}", p.gamma));
+    parts.push(format!("gamma = {}", p.gamma()));
     parts.join(", ")
 }

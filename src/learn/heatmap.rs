@@ -113,14 +113,13 @@ pub fn heatmap_svg(report: &GridReport) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::learn::loocv::GridPoint;
+    use crate::learn::loocv::{GridPoint, PointParams};
+    use crate::learn::SvmParams;
 
     #[test]
     fn the_chosen_point_is_marked_and_axes_labelled() {
         let point = |c: f64, gamma: f64, e| GridPoint {
-            c: Some(c),
-            gamma,
-            lambda: None,
+            params: PointParams::Svm(SvmParams::builder().c(c).gamma(gamma).build().unwrap()),
             loocv_errors: e,
             n: 20,
         };

@@ -40,6 +40,12 @@ impl RbfTable {
         self.gamma
     }
 
+    /// `exp(−γ d)` for a squared distance `d` in 0..=50.
+    #[inline]
+    pub fn at_distance(&self, d: u32) -> f64 {
+        self.values[d as usize]
+    }
+
     /// `exp(−γ ‖a − b‖²)`.
     #[inline]
     pub fn eval(&self, a: WindowKey, b: WindowKey) -> f64 {

@@ -1,34 +1,38 @@
-//! Leave-one-out cross-validation (seed eq. 1, zero-one loss) over a grid
-//! of parameters, and the choice of the best point.
+//! Cross-validation (seed eq. 1, zero-one loss) over a grid of
+//! parameters, and the choice of the best point: leave-one-out by default,
+//! k-fold on request ([`Validation`]).
 //!
 //! A key design decision is that every shortcut is exact, not approximate:
-//! - SVM: removing a sample that is not a support vector of any binary
-//!   problem of its class leaves every dual's optimum unchanged, so only
-//!   the problems where it is a support vector are re-solved, on exactly
-//!   the data a full refit would see, by a working set that starts from the
-//!   full problem's support vectors and grows until every point of the pair
-//!   meets its optimality condition. A sample whose class has one sample
-//!   only is an error without a solve: the refit cannot know its class.
-//!   Repeated (window, label) samples share one computation. Across the C
-//!   grid, each dual is first answered from a guess verified by its KKT
-//!   conditions (the last C's solution when no α is at its bound, else
-//!   the last C's or the full problem's active sets, see
-//!   [`super::svm::solve_on_active_sets`]); clarabel only solves when a
-//!   guess fails.
-//! - RLS: the closed form of [`super::rls`], one eigen-decomposition per γ.
+//! - SVM: a fold removes copies of some merged points. Removing points that
+//!   are not support vectors of a binary problem leaves its optimum
+//!   unchanged, so only the problems where a removed point is a support
+//!   vector are re-solved, on exactly the data a refit would see. Each is
+//!   first answered by warm starts ([`WarmStart`]: the full solution as it
+//!   is, the last C's fold solution as it is or on its active sets, the
+//!   full solution's active sets), each accepted only when the fold's
+//!   optimality conditions hold ([`BinaryDual::kkt_holds`]), and otherwise
+//!   by the decomposition solver seeded with the full solution's α. A fold
+//!   that leaves a class without samples drops that class's pairs, as a
+//!   model trained on the rest would not have them. In leave-one-out,
+//!   repeated (window, label) samples share one fold. The C values of a γ
+//!   are solved in increasing order, each dual (full and per fold) warm
+//!   started from its solution at the previous C.
+//! - RLS: the closed form of [`super::rls`], one eigen-decomposition per γ,
+//!   up to [`super::rls::LOO_LIMIT`] samples.
 //!
 //! The slow references ([`svm_loocv_errors_by_refit`],
 //! [`rls_loocv_errors_by_refit`]) refit for every sample; tests check both
-//! give the same counts. Grid points run in parallel with rayon, and
-//! results are collected in grid order, so reports are deterministic.
+//! give the same counts. One driver runs the γ columns of either model in
+//! parallel with rayon, and results are collected in grid order, so
+//! reports are deterministic.
 
 use rayon::prelude::*;
 
-use super::kernel::{merge, RbfTable};
+use super::kernel::{merge, Point, RbfTable};
 use super::rls::{fit_with_alpha, LooBasis, RlsParams};
 use super::svm::{
-    check_training_set, class_pairs, fit_pair, fit_svm, reuse_at_larger_c, solve_on_active_sets,
-    solve_pair_from, vote, BinarySolution, SvmParams,
+    check_training_set, class_pairs, fit_svm, vote, BinaryDual, BinarySolution,
+    DecompositionSettings, SvmParams, WarmStart,
 };
 use super::{fit_model, Model, ModelKind};
 use crate::diag::{Error, Result};
@@ -129,6 +133,28 @@ pub struct GridSettings {
     c: Grid,
     gamma: Grid,
     lambda: Grid,
+    validation: Validation,
+}
+
+/// How a grid point's error is counted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Validation {
+    /// Every sample left out in turn (the seed's eq. 1; the default).
+    LeaveOneOut,
+    /// K folds of consecutive samples (the first `n mod K` one sample
+    /// longer, as scikit-learn's `KFold` without shuffling), each left out
+    /// in turn. SVM only.
+    KFold(usize),
+}
+
+impl Validation {
+    /// `leave-one-out` or `K-fold`, as the model file's provenance says it.
+    pub fn name(self) -> String {
+        match self {
+            Validation::LeaveOneOut => "leave-one-out".to_string(),
+            Validation::KFold(k) => format!("{k}-fold"),
+        }
+    }
 }
 
 /// Builder for [`GridSettings`]; grids are validated when made.
@@ -147,12 +173,17 @@ impl GridSettings {
                 c: Grid::new(1000.0, 60000.0, 10, Spacing::Geometric).expect("valid"),
                 gamma: Grid::new(0.01, 0.2, 10, Spacing::Linear).expect("valid"),
                 lambda: Grid::new(1e-5, 0.1, 10, Spacing::Geometric).expect("valid"),
+                validation: Validation::LeaveOneOut,
             },
         }
     }
 
     pub fn kind(&self) -> ModelKind {
         self.kind
+    }
+
+    pub fn validation(&self) -> Validation {
+        self.validation
     }
 }
 
@@ -175,41 +206,75 @@ impl GridSettingsBuilder {
         self
     }
 
+    /// Leave-one-out (the default) or k-fold.
+    pub fn validation(mut self, validation: Validation) -> Self {
+        self.settings.validation = validation;
+        self
+    }
+
+    /// The settings; the validation is checked against the data by
+    /// [`loocv_grid`] (K ≥ 2, K ≤ the samples, SVM only).
     pub fn build(self) -> GridSettings {
         self.settings
     }
 }
 
-/// One grid point and its leave-one-out error count.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+/// The parameters of one grid point: an SVM's or an RLS's, never half of
+/// each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PointParams {
+    Svm(SvmParams),
+    Rls(RlsParams),
+}
+
+/// One grid point and its cross-validation error count.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GridPoint {
-    /// C, for an SVM point.
-    pub c: Option<f64>,
-    pub gamma: f64,
-    /// λ, for an RLS point.
-    pub lambda: Option<f64>,
-    /// Misclassified left-out samples.
+    pub params: PointParams,
+    /// Misclassified left-out samples (leave-one-out or k-fold, as the
+    /// grid's [`Validation`] says).
     pub loocv_errors: usize,
     /// Number of samples (the LOOCV of eq. 1 is `loocv_errors / n`).
     pub n: usize,
 }
 
 impl GridPoint {
-    /// The parameters of this point as a fit would take them.
-    pub fn svm_params(&self) -> Option<SvmParams> {
-        SvmParams::builder()
-            .c(self.c?)
-            .gamma(self.gamma)
-            .build()
-            .ok()
+    pub fn gamma(&self) -> f64 {
+        match self.params {
+            PointParams::Svm(p) => p.gamma(),
+            PointParams::Rls(p) => p.gamma(),
+        }
     }
 
-    pub fn rls_params(&self) -> Option<RlsParams> {
-        RlsParams::builder()
-            .lambda(self.lambda?)
-            .gamma(self.gamma)
-            .build()
-            .ok()
+    /// C, for an SVM point.
+    pub fn c(&self) -> Option<f64> {
+        match self.params {
+            PointParams::Svm(p) => Some(p.c()),
+            PointParams::Rls(_) => None,
+        }
+    }
+
+    /// λ, for an RLS point.
+    pub fn lambda(&self) -> Option<f64> {
+        match self.params {
+            PointParams::Svm(_) => None,
+            PointParams::Rls(p) => Some(p.lambda()),
+        }
+    }
+}
+
+/// `{"c": C or null, "gamma", "lambda": λ or null, "loocv_errors", "n"}`,
+/// the report's JSON since the first version.
+impl serde::Serialize for GridPoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("GridPoint", 5)?;
+        st.serialize_field("c", &self.c())?;
+        st.serialize_field("gamma", &self.gamma())?;
+        st.serialize_field("lambda", &self.lambda())?;
+        st.serialize_field("loocv_errors", &self.loocv_errors)?;
+        st.serialize_field("n", &self.n)?;
+        st.end()
     }
 }
 
@@ -273,15 +338,14 @@ impl GridReport {
             out.push('\n');
         }
         let c = self.chosen();
-        let param = match (c.c, c.lambda) {
-            (Some(cv), _) => format!("C = {}", format_value(cv)),
-            (_, Some(l)) => format!("lambda = {}", format_value(l)),
-            _ => String::new(),
+        let param = match c.params {
+            PointParams::Svm(p) => format!("C = {}", format_value(p.c())),
+            PointParams::Rls(p) => format!("lambda = {}", format_value(p.lambda())),
         };
         let _ = writeln!(
             out,
             "chosen: {param}, gamma = {}: {} errors (LOOCV {:.4})",
-            format_value(c.gamma),
+            format_value(c.gamma()),
             c.loocv_errors,
             c.loocv_errors as f64 / c.n.max(1) as f64
         );
@@ -306,9 +370,9 @@ fn choose(points: &[GridPoint]) -> usize {
     let key = |p: &GridPoint| {
         (
             p.loocv_errors,
-            p.gamma,
-            p.c.unwrap_or(0.0),
-            -p.lambda.unwrap_or(0.0),
+            p.gamma(),
+            p.c().unwrap_or(0.0),
+            -p.lambda().unwrap_or(0.0),
         )
     };
     let mut best = 0;
@@ -320,7 +384,8 @@ fn choose(points: &[GridPoint]) -> usize {
     best
 }
 
-/// Runs LOOCV at every grid point, with a progress bar on a terminal.
+/// Runs cross-validation at every grid point, with a progress bar on a
+/// terminal.
 pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Result<GridReport> {
     let classes = check_training_set(data)?;
     let n = data.len();
@@ -331,62 +396,38 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
     };
     let points = match settings.kind {
         ModelKind::Svm => {
-            // One job per γ: its C column is solved in increasing C so the
-            // duals can be reused (see [`svm_loocv_errors_over_c`]).
-            let bar = crate::progress::bar(gamma_values.len() as u64, "LOOCV svm");
-            let per_gamma = gamma_values
-                .par_iter()
-                .map(|&gamma| {
-                    let errors = svm_loocv_errors_over_c(data, &c_values, gamma)?;
-                    bar.inc(1);
-                    Ok(errors)
-                })
-                .collect::<Result<Vec<_>>>()?;
-            bar.finish_and_clear();
-            let mut pts = Vec::new();
-            for (ci, &c) in c_values.iter().enumerate() {
-                for (gi, &gamma) in gamma_values.iter().enumerate() {
-                    pts.push(GridPoint {
-                        c: Some(c),
-                        gamma,
-                        lambda: None,
-                        loocv_errors: per_gamma[gi][ci],
-                        n,
-                    });
-                }
-            }
-            pts
+            let folds = folds(data, settings.validation)?;
+            let solver = DecompositionSettings::default();
+            grid_points(&c_values, &gamma_values, n, "svm", |gamma| {
+                let errors = svm_cv_errors_over_c(data, &folds, &c_values, gamma, &solver)?;
+                c_values
+                    .iter()
+                    .zip(errors)
+                    .map(|(&c, e)| {
+                        let p = SvmParams::builder().c(c).gamma(gamma).build()?;
+                        Ok((PointParams::Svm(p), e))
+                    })
+                    .collect()
+            })?
         }
         ModelKind::Rls => {
-            let bar = crate::progress::bar(gamma_values.len() as u64, "LOOCV rls");
-            let per_gamma = gamma_values
-                .par_iter()
-                .map(|&gamma| {
-                    let basis = LooBasis::new(data, &classes, gamma)?;
-                    let errors: Vec<usize> = lambda_values
-                        .iter()
-                        .map(|&lambda| {
-                            loo_errors(data, &classes, &basis.predictions(lambda * n as f64))
-                        })
-                        .collect();
-                    bar.inc(1);
-                    Ok(errors)
-                })
-                .collect::<Result<Vec<_>>>()?;
-            bar.finish_and_clear();
-            let mut pts = Vec::new();
-            for (li, &lambda) in lambda_values.iter().enumerate() {
-                for (gi, &gamma) in gamma_values.iter().enumerate() {
-                    pts.push(GridPoint {
-                        c: None,
-                        gamma,
-                        lambda: Some(lambda),
-                        loocv_errors: per_gamma[gi][li],
-                        n,
-                    });
-                }
+            if let Validation::KFold(_) = settings.validation {
+                return Err(Error::usage(
+                    "k-fold cross-validation is for the SVM; RLS uses its closed-form leave-one-out",
+                ));
             }
-            pts
+            super::rls::check_loo_size(n)?;
+            grid_points(&lambda_values, &gamma_values, n, "rls", |gamma| {
+                let basis = LooBasis::new(data, &classes, gamma)?;
+                lambda_values
+                    .iter()
+                    .map(|&lambda| {
+                        let p = RlsParams::builder().lambda(lambda).gamma(gamma).build()?;
+                        let predicted = basis.predictions(lambda * n as f64);
+                        Ok((PointParams::Rls(p), loo_errors(data, &classes, &predicted)))
+                    })
+                    .collect()
+            })?
         }
     };
     let chosen = choose(&points);
@@ -398,6 +439,40 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
         points,
         chosen,
     })
+}
+
+/// The one driver of both models: `column(γ)` gives the points of one γ
+/// along the outer axis (C or λ) with their error counts; the columns run
+/// in parallel and come back as the report's row-major points.
+fn grid_points(
+    outer: &[f64],
+    gamma_values: &[f64],
+    n: usize,
+    what: &str,
+    column: impl Fn(f64) -> Result<Vec<(PointParams, usize)>> + Sync,
+) -> Result<Vec<GridPoint>> {
+    let bar = crate::progress::bar(gamma_values.len() as u64, &format!("LOOCV {what}"));
+    let columns = gamma_values
+        .par_iter()
+        .map(|&gamma| {
+            let col = column(gamma)?;
+            bar.inc(1);
+            Ok(col)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    bar.finish_and_clear();
+    let mut points = Vec::with_capacity(outer.len() * gamma_values.len());
+    for oi in 0..outer.len() {
+        for col in &columns {
+            let (params, loocv_errors) = col[oi];
+            points.push(GridPoint {
+                params,
+                loocv_errors,
+                n,
+            });
+        }
+    }
+    Ok(points)
 }
 
 /// Runs the grid and fits the chosen point.
@@ -421,134 +496,215 @@ pub fn svm_loocv_errors(data: &[(WindowKey, Label)], params: &SvmParams) -> Resu
     Ok(errors[0])
 }
 
-/// A solved dual and a C at which it is known optimal (for reuse at a
-/// larger C, see [`reuse_at_larger_c`]).
-type Solved = (f64, BinarySolution);
-
 /// The SVM's leave-one-out error counts at every C of `c_values` (any
 /// order; the counts come back in that order) for one γ.
-///
-/// The C values are solved in increasing order and every dual (the full
-/// problem's and each fold's) remembers its last solution: at the next C
-/// it is reused when [`reuse_at_larger_c`] proves it still optimal (no α
-/// at its upper bound, KKT re-checked), and solved afresh otherwise. On
-/// separable data most duals have no bounded α, so most of a C column
-/// costs no solve; every count equals a full refit's.
 pub fn svm_loocv_errors_over_c(
     data: &[(WindowKey, Label)],
     c_values: &[f64],
     gamma: f64,
+) -> Result<Vec<usize>> {
+    let folds = folds(data, Validation::LeaveOneOut)?;
+    svm_cv_errors_over_c(
+        data,
+        &folds,
+        c_values,
+        gamma,
+        &DecompositionSettings::default(),
+    )
+}
+
+/// The SVM's k-fold error counts at every C of `c_values` for one γ.
+pub fn svm_kfold_errors_over_c(
+    data: &[(WindowKey, Label)],
+    k: usize,
+    c_values: &[f64],
+    gamma: f64,
+) -> Result<Vec<usize>> {
+    let folds = folds(data, Validation::KFold(k))?;
+    svm_cv_errors_over_c(
+        data,
+        &folds,
+        c_values,
+        gamma,
+        &DecompositionSettings::default(),
+    )
+}
+
+/// One fold: the copies it removes of each merged point, and how many
+/// identical folds it stands for (the copies of a repeated sample in
+/// leave-one-out).
+#[derive(Clone, Debug)]
+struct Fold {
+    removed: Vec<(usize, u32)>,
+    repeats: usize,
+}
+
+/// The folds of `validation` over the merged points of `data` (in
+/// [`merge`]'s order). `Err` for more folds than samples.
+fn folds(data: &[(WindowKey, Label)], validation: Validation) -> Result<Vec<Fold>> {
+    let points = merge(data);
+    match validation {
+        Validation::LeaveOneOut => Ok(points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Fold {
+                removed: vec![(i, 1)],
+                repeats: p.weight as usize,
+            })
+            .collect()),
+        Validation::KFold(k) => {
+            let n = data.len();
+            if k < 2 {
+                return Err(Error::usage(format!(
+                    "k-fold cross-validation needs 2 folds at least, not {k}"
+                )));
+            }
+            if k > n {
+                return Err(Error::usage(format!(
+                    "{k}-fold cross-validation needs at least {k} samples; the training set has {n}"
+                )));
+            }
+            let index = |key: WindowKey, label: Label| {
+                points
+                    .binary_search_by(|p| (p.key, p.label).cmp(&(key, label)))
+                    .expect("every sample is a merged point")
+            };
+            let mut start = 0;
+            Ok((0..k)
+                .map(|f| {
+                    let len = n / k + usize::from(f < n % k);
+                    let mut removed: Vec<(usize, u32)> = Vec::new();
+                    let mut idx: Vec<usize> = data[start..start + len]
+                        .iter()
+                        .map(|&(key, label)| index(key, label))
+                        .collect();
+                    start += len;
+                    idx.sort_unstable();
+                    for i in idx {
+                        match removed.last_mut() {
+                            Some((j, c)) if *j == i => *c += 1,
+                            _ => removed.push((i, 1)),
+                        }
+                    }
+                    Fold {
+                        removed,
+                        repeats: 1,
+                    }
+                })
+                .collect())
+        }
+    }
+}
+
+/// The error counts of `folds` at every C of `c_values` for one γ: see
+/// the module text for the shortcuts.
+fn svm_cv_errors_over_c(
+    data: &[(WindowKey, Label)],
+    folds: &[Fold],
+    c_values: &[f64],
+    gamma: f64,
+    solver: &DecompositionSettings,
 ) -> Result<Vec<usize>> {
     let classes = check_training_set(data)?;
     let points = merge(data);
     let weights: Vec<u32> = points.iter().map(|p| p.weight).collect();
     let table = RbfTable::new(gamma);
     let pairs = class_pairs(&classes);
-    let mut class_count = [0usize; 9];
-    for &(_, l) in data {
-        class_count[l.index() as usize] += 1;
+    let mut class_count = [0u32; 9];
+    for p in &points {
+        class_count[p.label.index() as usize] += p.weight;
     }
     let mut order: Vec<usize> = (0..c_values.len()).collect();
     order.sort_by(|&a, &b| c_values[a].total_cmp(&c_values[b]));
     let mut errors = vec![0usize; c_values.len()];
-    let mut full: Vec<Option<Solved>> = vec![None; pairs.len()];
-    // folds[pi][k]: the last solution of pair k without one copy of point pi.
-    let mut folds: Vec<Vec<Option<Solved>>> = vec![vec![None; pairs.len()]; points.len()];
+    let mut full: Vec<Option<BinarySolution>> = vec![None; pairs.len()];
+    // cache[f][k]: the last solution of pair k in fold f, when re-solved.
+    let mut cache: Vec<Vec<Option<BinarySolution>>> = vec![vec![None; pairs.len()]; folds.len()];
     for &ci in &order {
         let c = c_values[ci];
-        let params = SvmParams::builder().c(c).gamma(gamma).build()?;
-        for (k, &(a, b)) in pairs.iter().enumerate() {
-            let reused = full[k].as_ref().and_then(|(c1, s)| {
-                reuse_at_larger_c(s, &points, &weights, *c1, c, &table).or_else(|| {
-                    solve_on_active_sets(s, &weights, *c1, &points, &weights, c, &table)
-                })
-            });
-            let sol = match reused {
-                Some(s) => s,
-                None => fit_pair(&points, &weights, a, b, params, &table)?,
-            };
-            full[k] = Some((c, sol));
-        }
-        let full_now: Vec<&BinarySolution> = full.iter().flatten().map(|(_, s)| s).collect();
-        let per_point = folds
-            .par_iter_mut()
-            .enumerate()
-            .map(|(pi, cache)| {
-                let p = points[pi];
-                if class_count[p.label.index() as usize] == 1 {
-                    return Ok(p.weight as usize);
+        SvmParams::builder().c(c).gamma(gamma).build()?;
+        full = pairs
+            .par_iter()
+            .zip(full)
+            .map(|(&pair, last)| {
+                let dual = BinaryDual::new(&points, &weights, pair, c, &table);
+                match &last {
+                    Some(s) => dual.solve_from(
+                        &[WarmStart::Unchanged(s), WarmStart::ActiveSets(s)],
+                        Some(s),
+                        solver,
+                    ),
+                    None => dual.solve(None, solver),
                 }
+                .map(Some)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let full_now: Vec<&BinarySolution> = full.iter().flatten().collect();
+        let fold_errors = folds
+            .par_iter()
+            .zip(cache.par_iter_mut())
+            .map(|(fold, fold_cache)| {
                 let mut fold_weights = weights.clone();
-                fold_weights[pi] -= 1;
+                let mut count = class_count;
+                for &(i, k) in &fold.removed {
+                    fold_weights[i] -= k;
+                    count[points[i].label.index() as usize] -= k;
+                }
+                let present: Vec<Label> = classes
+                    .iter()
+                    .copied()
+                    .filter(|l| count[l.index() as usize] > 0)
+                    .collect();
                 for (k, s) in full_now.iter().enumerate() {
-                    let involved = s.positive == p.label || s.negative == p.label;
-                    if !(involved && s.is_support(pi)) {
+                    let both = present.contains(&s.positive) && present.contains(&s.negative);
+                    let touched = fold.removed.iter().any(|&(i, _)| s.is_support(i));
+                    if !both || !touched {
                         continue;
                     }
-                    // The full solution itself when the removed copy's
-                    // box is inactive (αᵢ < C·(wᵢ − 1)): the fold's dual
-                    // differs from the full one only in that bound, so the
-                    // argument of [`reuse_at_larger_c`] (with C₂ = C₁)
-                    // makes it the fold's optimum too.
-                    // Failing that, the last C's fold solution, as it is
-                    // or on its active sets, then the full solution's
-                    // active sets without this copy.
-                    let from_cache = |(c1, f): &Solved| {
-                        reuse_at_larger_c(f, &points, &fold_weights, *c1, c, &table).or_else(|| {
-                            solve_on_active_sets(
-                                f,
-                                &fold_weights,
-                                *c1,
-                                &points,
-                                &fold_weights,
-                                c,
-                                &table,
-                            )
-                        })
-                    };
-                    let reused = reuse_at_larger_c(s, &points, &fold_weights, c, c, &table)
-                        .or_else(|| cache[k].as_ref().and_then(from_cache))
-                        .or_else(|| {
-                            solve_on_active_sets(s, &weights, c, &points, &fold_weights, c, &table)
-                        });
-                    let sol = match reused {
-                        Some(f) => f,
-                        None => {
-                            let initial: Vec<usize> = s.coef.iter().map(|&(i, _)| i).collect();
-                            solve_pair_from(
-                                &points,
-                                &fold_weights,
-                                s.positive,
-                                s.negative,
-                                params,
-                                &table,
-                                &initial,
-                            )?
-                        }
-                    };
-                    cache[k] = Some((c, sol));
+                    let dual = BinaryDual::new(
+                        &points,
+                        &fold_weights,
+                        (s.positive, s.negative),
+                        c,
+                        &table,
+                    );
+                    let last = fold_cache[k].take();
+                    let mut starts = vec![WarmStart::Unchanged(s)];
+                    if let Some(f) = &last {
+                        starts.push(WarmStart::Unchanged(f));
+                        starts.push(WarmStart::ActiveSets(f));
+                    }
+                    starts.push(WarmStart::ActiveSets(s));
+                    fold_cache[k] = Some(dual.solve_from(&starts, Some(s), solver)?);
                 }
-                let refs: Vec<&BinarySolution> = full_now
+                let refs: Vec<Option<&BinarySolution>> = full_now
                     .iter()
                     .enumerate()
                     .map(|(k, s)| {
-                        let involved = s.positive == p.label || s.negative == p.label;
-                        if involved && s.is_support(pi) {
-                            cache[k].as_ref().map_or(*s, |(_, f)| f)
-                        } else {
-                            *s
+                        let both = present.contains(&s.positive) && present.contains(&s.negative);
+                        let touched = fold.removed.iter().any(|&(i, _)| s.is_support(i));
+                        match (both, touched) {
+                            (false, _) => None,
+                            (true, false) => Some(*s),
+                            (true, true) => fold_cache[k].as_ref(),
                         }
                     })
                     .collect();
-                let predicted = vote(&classes, &refs, &points, &table, p.key);
-                Ok(if predicted == p.label {
-                    0
-                } else {
-                    p.weight as usize
-                })
+                let mut wrong = 0usize;
+                for &(i, copies) in &fold.removed {
+                    let p: Point = points[i];
+                    let predicted = match present.as_slice() {
+                        [only] => *only,
+                        _ => vote(&present, &refs, &points, &table, p.key),
+                    };
+                    if predicted != p.label {
+                        wrong += copies as usize;
+                    }
+                }
+                Ok(wrong * fold.repeats)
             })
             .collect::<Result<Vec<usize>>>()?;
-        errors[ci] = per_point.iter().sum();
+        errors[ci] = fold_errors.iter().sum();
     }
     Ok(errors)
 }
@@ -576,6 +732,7 @@ pub fn svm_loocv_errors_by_refit(data: &[(WindowKey, Label)], params: &SvmParams
 /// The RLS leave-one-out error count at `params` (closed form).
 pub fn rls_loocv_errors(data: &[(WindowKey, Label)], params: &RlsParams) -> Result<usize> {
     let classes = check_training_set(data)?;
+    super::rls::check_loo_size(data.len())?;
     let basis = LooBasis::new(data, &classes, params.gamma())?;
     let alpha = params.lambda() * data.len() as f64;
     Ok(loo_errors(data, &classes, &basis.predictions(alpha)))
@@ -668,9 +825,7 @@ mod tests {
     #[test]
     fn choice_prefers_fewest_errors_then_the_smoother_model() {
         let p = |c, gamma, e| GridPoint {
-            c: Some(c),
-            gamma,
-            lambda: None,
+            params: PointParams::Svm(SvmParams::builder().c(c).gamma(gamma).build().unwrap()),
             loocv_errors: e,
             n: 10,
         };
@@ -682,9 +837,13 @@ mod tests {
         ];
         assert_eq!(choose(&pts), 2);
         let r = |lambda, gamma, e| GridPoint {
-            c: None,
-            gamma,
-            lambda: Some(lambda),
+            params: PointParams::Rls(
+                RlsParams::builder()
+                    .lambda(lambda)
+                    .gamma(gamma)
+                    .build()
+                    .unwrap(),
+            ),
             loocv_errors: e,
             n: 10,
         };

@@ -22,16 +22,19 @@ pub mod svs;
 
 pub use heatmap::heatmap_svg;
 pub use loocv::{
-    loocv_grid, rls_loocv_errors, rls_loocv_errors_by_refit, svm_loocv_errors,
-    svm_loocv_errors_by_refit, svm_loocv_errors_over_c, train, Grid, GridPoint, GridReport,
-    GridSettings, GridSettingsBuilder, Spacing,
+    loocv_grid, rls_loocv_errors, rls_loocv_errors_by_refit, svm_kfold_errors_over_c,
+    svm_loocv_errors, svm_loocv_errors_by_refit, svm_loocv_errors_over_c, train, Grid, GridPoint,
+    GridReport, GridSettings, GridSettingsBuilder, PointParams, Spacing, Validation,
 };
 pub use model::{load_model, InputHash, Provenance, FORMAT_VERSION};
 pub use rls::{fit_rls, RlsModel, RlsParams, RlsParamsBuilder};
-pub use svm::{fit_svm, SupportVector, SvmModel, SvmPair, SvmParams, SvmParamsBuilder};
+pub use svm::{
+    fit_svm, fit_svm_reference, fit_svm_with, DecompositionSettings, SupportVector, SvmModel,
+    SvmPair, SvmParams, SvmParamsBuilder,
+};
 pub use svs::{superpose, svs_svg, ClassCells};
 
-use crate::diag::{Error, Result};
+use crate::diag::Result;
 use crate::runtime::{Controller, Label, WindowKey};
 
 /// Which classifier.
@@ -141,15 +144,10 @@ impl Controller for Model {
     }
 }
 
-/// Fits the model of one grid point (SVM when it has C, RLS when λ).
+/// Fits the model of one grid point.
 pub fn fit_model(data: &[(WindowKey, Label)], point: &GridPoint) -> Result<Model> {
-    if let Some(p) = point.svm_params() {
-        return Ok(Model::new(Classifier::Svm(fit_svm(data, &p)?)));
-    }
-    if let Some(p) = point.rls_params() {
-        return Ok(Model::new(Classifier::Rls(fit_rls(data, &p)?)));
-    }
-    Err(Error::usage(
-        "a grid point needs C or lambda, and a positive gamma",
-    ))
+    Ok(Model::new(match &point.params {
+        PointParams::Svm(p) => Classifier::Svm(fit_svm(data, p)?),
+        PointParams::Rls(p) => Classifier::Rls(fit_rls(data, p)?),
+    }))
 }

@@ -221,10 +221,37 @@ pub(crate) fn fit_with_alpha(
     Ok(RlsModel::from_parts(params, classes.to_vec(), points, coef))
 }
 
+/// The most samples the closed-form leave-one-out takes: one dense
+/// eigen-decomposition of the n × n Gram matrix per γ (O(n³) time, 3n²
+/// doubles of memory). Measured on the 2-core machine of the README.
+pub const LOO_LIMIT: usize = 4000;
+
+/// The most samples an RLS fit takes: one dense Cholesky solve of the
+/// n × n system (O(n³) time, n² doubles).
+pub const FIT_LIMIT: usize = 12000;
+
+/// `Err` (bad input, exit 2) naming the size and the alternative when `n`
+/// samples are beyond [`LOO_LIMIT`].
+pub(crate) fn check_loo_size(n: usize) -> Result<()> {
+    if n > LOO_LIMIT {
+        return Err(Error::usage(format!(
+            "the training set has {n} samples: the RLS leave-one-out (one dense eigen-decomposition of the {n} x {n} kernel matrix per gamma) is limited to {LOO_LIMIT}; use the SVM instead (--model svm, with --folds K for k-fold cross-validation on large sets)"
+        )));
+    }
+    Ok(())
+}
+
 /// Fits one-versus-all kernel RLS to `data`. `Err` for an empty or
-/// single-class training set.
+/// single-class training set, or one beyond [`FIT_LIMIT`] samples.
 pub fn fit_rls(data: &[(WindowKey, Label)], params: &RlsParams) -> Result<RlsModel> {
     let classes = check_training_set(data)?;
+    if data.len() > FIT_LIMIT {
+        return Err(Error::usage(format!(
+            "the training set has {} samples: an RLS fit (a dense {n} x {n} solve) is limited to {FIT_LIMIT}; use the SVM (--model svm)",
+            data.len(),
+            n = data.len()
+        )));
+    }
     fit_with_alpha(data, &classes, *params, params.lambda * data.len() as f64)
 }
 
