@@ -134,6 +134,79 @@ fn svm_trains_at_a_fixed_point_and_shows_its_support_vectors() {
         .contains("Superposed support vectors"));
 }
 
+#[test]
+fn k_fold_training_is_recorded_in_the_provenance() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = path(&dir, "svm.json");
+    let o = lrc(&[
+        "train",
+        "tests/fixtures/learn/train.libsvm",
+        "--model",
+        "svm",
+        "--c-grid",
+        "1000..60000:3",
+        "--gamma-grid",
+        "0.01..0.2:3",
+        "--folds",
+        "5",
+        "-o",
+        &model,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).starts_with("5-fold CV errors of 166 samples, svm"),
+        "{}",
+        stdout(&o)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(json["provenance"]["validation"], "5-fold");
+    // Leave-one-out, the default, writes no such field.
+    let o = lrc(&[
+        "train",
+        "tests/fixtures/learn/train.libsvm",
+        "--model",
+        "svm",
+        "--c",
+        "1000",
+        "--gamma",
+        "0.05",
+        "-o",
+        &model,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!std::fs::read_to_string(&model)
+        .unwrap()
+        .contains("validation"));
+}
+
+#[test]
+fn episode_windows_make_a_training_set_that_trains() {
+    let dir = tempfile::tempdir().unwrap();
+    let (set, model) = (path(&dir, "big.libsvm"), path(&dir, "m.json"));
+    let o = lrc(&[
+        "samples",
+        "--episodes",
+        "rules/eastward.lr",
+        "--count",
+        "400",
+        "-o",
+        &set,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&set).unwrap();
+    assert_eq!(text.lines().count(), 400);
+    let o = lrc(&[
+        "train", &set, "--model", "svm", "--c", "1000", "--gamma", "0.05", "--folds", "4", "-o",
+        &model,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    refused(
+        &["samples", "--episodes", "builtin:stay", "--count", "400"],
+        "distinct windows in its episodes",
+    );
+}
+
 /// Runs lrc expecting exit 2 and a message containing `want`.
 fn refused(args: &[&str], want: &str) {
     let o = lrc(args);
@@ -185,6 +258,18 @@ fn bad_parameters_and_grids_are_refused() {
     run(
         &["--model", "svm", "--lambda", "1"],
         "--lambda and --lambda-grid are for --model rls",
+    );
+    run(
+        &["--model", "svm", "--folds", "167"],
+        "167-fold cross-validation needs at least 167 samples; the training set has 166",
+    );
+    run(
+        &["--model", "svm", "--folds", "1"],
+        "k-fold cross-validation needs 2 folds at least, not 1",
+    );
+    run(
+        &["--model", "rls", "--folds", "5"],
+        "k-fold cross-validation is for the SVM",
     );
     assert!(!Path::new(&out).exists());
 }

@@ -16,10 +16,15 @@ use super::TrainingSet;
 
 /// The set as LIBSVM text, one line per sample, in sample order.
 pub fn write_libsvm(set: &TrainingSet) -> String {
+    libsvm_text(set.samples.iter().map(|s| (s.key, s.label)))
+}
+
+/// Labelled windows as LIBSVM text, one line each, in the order given.
+pub fn libsvm_text(samples: impl IntoIterator<Item = (WindowKey, Label)>) -> String {
     let mut out = String::new();
-    for s in &set.samples {
-        out.push_str(&s.label.index().to_string());
-        let bits = s.key.bits();
+    for (key, label) in samples {
+        out.push_str(&label.index().to_string());
+        let bits = key.bits();
         for i in 0..crate::runtime::KEY_BITS {
             if bits >> i & 1 == 1 {
                 out.push_str(&format!(" {}:1", i + 1));

@@ -11,6 +11,7 @@
 //! to the move that taught it. This module never reads files: it takes a
 //! [`DemoSet`] or a [`Source`](crate::Source) and returns values and text.
 
+mod episodes;
 mod json;
 mod libsvm;
 
@@ -19,8 +20,9 @@ use std::collections::BTreeMap;
 use crate::demo::{DemoFile, DemoSet};
 use crate::lattice::{Label, Pos, WindowKey};
 
+pub use episodes::{episode_samples, EPISODE_SIDES};
 pub use json::write_json;
-pub use libsvm::{read_libsvm, write_libsvm};
+pub use libsvm::{libsvm_text, read_libsvm, write_libsvm};
 
 /// Where a sample comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -135,6 +135,7 @@ mod tests {
                 point(60000.0, 0.2, 7),
             ],
             chosen: 1,
+            validation: crate::learn::Validation::LeaveOneOut,
         };
         let svg = heatmap_svg(&report);
         assert!(svg.contains("stroke=\"red\""));

@@ -291,6 +291,8 @@ pub struct GridReport {
     /// Index of the chosen point: fewest errors, ties to smaller γ, then
     /// smaller C or larger λ.
     pub chosen: usize,
+    /// How the errors were counted.
+    pub validation: Validation,
 }
 
 impl GridReport {
@@ -319,8 +321,12 @@ impl GridReport {
             ModelKind::Rls => (&self.lambda_values, "lambda"),
         };
         let n = self.points.first().map_or(0, |p| p.n);
+        let what = match self.validation {
+            Validation::LeaveOneOut => "LOOCV".to_string(),
+            Validation::KFold(k) => format!("{k}-fold CV"),
+        };
         let mut out = format!(
-            "LOOCV errors of {} samples, {}: rows {name}, columns gamma\n",
+            "{what} errors of {} samples, {}: rows {name}, columns gamma\n",
             n,
             self.kind.name()
         );
@@ -344,7 +350,7 @@ impl GridReport {
         };
         let _ = writeln!(
             out,
-            "chosen: {param}, gamma = {}: {} errors (LOOCV {:.4})",
+            "chosen: {param}, gamma = {}: {} errors ({what} {:.4})",
             format_value(c.gamma()),
             c.loocv_errors,
             c.loocv_errors as f64 / c.n.max(1) as f64
@@ -438,6 +444,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
         lambda_values,
         points,
         chosen,
+        validation: settings.validation,
     })
 }
 

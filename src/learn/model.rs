@@ -37,6 +37,11 @@ pub const FORMAT_VERSION: u32 = 1;
 pub struct Provenance {
     pub lrc_version: String,
     pub inputs: Vec<InputHash>,
+    /// How the parameters were validated when not by leave-one-out
+    /// (`"10-fold"`); absent for leave-one-out, the default, so files of
+    /// earlier lrc versions read and write unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<String>,
 }
 
 /// One input file and the SHA-256 of its text.
@@ -52,6 +57,7 @@ impl Default for Provenance {
         Provenance {
             lrc_version: env!("CARGO_PKG_VERSION").to_string(),
             inputs: Vec::new(),
+            validation: None,
         }
     }
 }

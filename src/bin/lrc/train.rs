@@ -1,7 +1,9 @@
 //! `lrc train <inputs…> --model svm|rls [--c X --gamma Y --lambda Z]
 //! [--c-grid LO..HI:N --gamma-grid LO..HI:N --lambda-grid LO..HI:N]
-//! [--heatmap loocv.svg] [--json] -o model.json`: choose parameters by
-//! LOOCV over a grid, fit the chosen point, write the model file.
+//! [--folds K] [--heatmap loocv.svg] [--json] -o model.json`: choose
+//! parameters by LOOCV (or, with `--folds`, k-fold cross-validation,
+//! recorded in the model file's provenance) over a grid, fit the chosen
+//! point, write the model file.
 //!
 //! A fixed parameter (`--c 1000`) is a grid of one value, so the LOOCV
 //! table is printed whatever is given.
@@ -9,7 +11,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
+use lrc::learn::{Grid, GridSettings, ModelKind, Spacing, Validation};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum Kind {
@@ -44,6 +46,10 @@ pub struct Args {
     /// The lambda grid, geometric [default: 1e-5..0.1:10].
     #[arg(long, value_name = "LO..HI:N")]
     lambda_grid: Option<String>,
+    /// K-fold cross-validation (SVM) instead of leave-one-out, for large
+    /// sets: folds of consecutive samples.
+    #[arg(long, value_name = "K")]
+    folds: Option<usize>,
     /// Draw the LOOCV heatmap here (SVG).
     #[arg(long)]
     heatmap: Option<PathBuf>,
@@ -107,8 +113,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     )? {
         settings = settings.lambda(g);
     }
-    let settings = settings.build();
-    let (data, provenance) = super::learn_input::training_data(&args.inputs)?;
+    let validation = args
+        .folds
+        .map_or(Validation::LeaveOneOut, Validation::KFold);
+    let settings = settings.validation(validation).build();
+    let (data, mut provenance) = super::learn_input::training_data(&args.inputs)?;
+    if let Validation::KFold(_) = validation {
+        provenance.validation = Some(validation.name());
+    }
     let (report, model) = lrc::learn::train(&data, &settings)?;
     let model = model.with_provenance(provenance);
     if let Some(path) = &args.heatmap {

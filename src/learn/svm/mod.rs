@@ -330,7 +330,7 @@ pub(crate) mod tests {
                     .unwrap(),
                 DecompositionSettings::builder()
                     .cache_bytes(0)
-                    .first_tolerance(KKT_TOLERANCE / 2.0)
+                    .tolerance(KKT_TOLERANCE / 10.0)
                     .build()
                     .unwrap(),
             ];

@@ -20,12 +20,12 @@
 //! support vectors and the whole problem is checked again, so the answer
 //! is an optimum of the whole dual at the stated tolerance.
 //!
-//! A key design decision is that a solve runs in two stages: first to
-//! LIBSVM's tolerance (a gap of 10⁻³), after which the caller polishes the
-//! answer on its active sets (an exact linear solve, accepted only when
-//! every optimality condition holds at [`KKT_TOLERANCE`]); when that
-//! fails the iteration goes on from where it stopped down to
-//! [`DecompositionSettings::tolerance`].
+//! A key design decision is the tolerance: the iteration stops at a gap
+//! of [`KKT_TOLERANCE`]/2, 2000 times tighter than LIBSVM's 10⁻³, so that
+//! every margin meets the optimality check the warm starts are held to;
+//! the answer is then polished on its active sets (an exact linear solve,
+//! kept only when every condition holds). The kernel costs one lookup, so
+//! the tighter tolerance is affordable.
 
 use super::dual::{BinaryDual, BinarySolution, WarmStart, KKT_TOLERANCE};
 use crate::diag::{Error, Result};
@@ -35,7 +35,6 @@ use crate::runtime::KEY_BITS;
 /// [`DecompositionSettings::builder`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DecompositionSettings {
-    first_tolerance: f64,
     tolerance: f64,
     cache_bytes: usize,
     shrinking: bool,
@@ -54,11 +53,10 @@ impl Default for DecompositionSettings {
 }
 
 impl DecompositionSettings {
-    /// Defaults: first stage to a gap of 1e-3 (LIBSVM's), final tolerance
-    /// [`KKT_TOLERANCE`]/2, 256 MiB of kernel rows per solve, shrinking on.
+    /// Defaults: a gap of [`KKT_TOLERANCE`]/2, 256 MiB of kernel rows per
+    /// solve, shrinking on.
     pub fn builder() -> DecompositionSettingsBuilder {
         DecompositionSettingsBuilder(DecompositionSettings {
-            first_tolerance: 1e-3,
             tolerance: KKT_TOLERANCE / 2.0,
             cache_bytes: 256 << 20,
             shrinking: true,
@@ -71,14 +69,8 @@ impl DecompositionSettings {
 }
 
 impl DecompositionSettingsBuilder {
-    /// The gap of the first stage, before the active-set polish; default
-    /// 1e-3. At most 1; set it to the final tolerance to skip the polish.
-    pub fn first_tolerance(mut self, gap: f64) -> Self {
-        self.0.first_tolerance = gap;
-        self
-    }
-
-    /// The final gap max(−y∇ over I_up) − min(−y∇ over I_low); default
+    /// The gap max(−y∇ over I_up) − min(−y∇ over I_low) at which the
+    /// iteration stops; default
     /// 5e-7, so every margin is within [`KKT_TOLERANCE`] of its condition.
     pub fn tolerance(mut self, gap: f64) -> Self {
         self.0.tolerance = gap;
@@ -98,19 +90,15 @@ impl DecompositionSettingsBuilder {
         self
     }
 
-    /// Checks 0 < tolerance ≤ KKT_TOLERANCE/2 and tolerance ≤ first ≤ 1.
+    /// Checks 0 < tolerance ≤ KKT_TOLERANCE/2 (a looser answer would fail
+    /// the optimality check every answer is held to).
     pub fn build(self) -> Result<DecompositionSettings> {
         let s = self.0;
-        let ok = s.tolerance > 0.0
-            && s.tolerance <= KKT_TOLERANCE / 2.0
-            && s.first_tolerance >= s.tolerance
-            && s.first_tolerance <= 1.0;
-        if !ok {
+        if !(s.tolerance > 0.0 && s.tolerance <= KKT_TOLERANCE / 2.0) {
             return Err(Error::usage(format!(
-                "the decomposition needs 0 < tolerance <= {} and tolerance <= first tolerance <= 1, not {} and {}",
+                "the decomposition needs 0 < tolerance <= {}, not {}",
                 KKT_TOLERANCE / 2.0,
-                s.tolerance,
-                s.first_tolerance
+                s.tolerance
             )));
         }
         Ok(s)
@@ -122,7 +110,8 @@ impl DecompositionSettingsBuilder {
 const TAU: f64 = 1e-12;
 
 /// Solves `dual` from `seed`'s α (clipped to the box and rebalanced so
-/// yᵀα = 0) or from α = 0; see the module text for the two stages.
+/// yᵀα = 0) or from α = 0, to [`DecompositionSettings::tolerance`]; then
+/// polishes the answer on its active sets when that verifies.
 pub(crate) fn solve(
     dual: &BinaryDual,
     seed: Option<&BinarySolution>,
@@ -132,32 +121,62 @@ pub(crate) fn solve(
         return Err(dual.failed("one class has no sample"));
     }
     let mut smo = Smo::new(dual, seed, settings);
-    smo.run(settings.first_tolerance)?;
-    let first = smo.solution();
-    if settings.first_tolerance <= settings.tolerance {
-        return Ok(first);
-    }
-    if let Some(polished) = dual.try_warm(WarmStart::ActiveSets(&first)) {
-        return Ok(polished);
-    }
     smo.run(settings.tolerance)?;
-    Ok(smo.solution())
+    let sol = smo.solution();
+    Ok(dual.try_warm(WarmStart::ActiveSets(&sol)).unwrap_or(sol))
 }
 
-/// The state of one decomposition solve, over the dual's members by
-/// local index 0..n.
+/// The state of one decomposition solve. Variables are kept by position:
+/// the active ones (not shrunk) first, so every pass runs over one
+/// contiguous prefix; `local[p]` is the member a position holds.
 struct Smo<'d, 'a> {
     dual: &'d BinaryDual<'a>,
-    kernel: Kernel,
-    positive: Vec<bool>,
+    values: [f64; KEY_BITS as usize + 1],
+    local: Vec<usize>,
+    keys: Vec<u64>,
+    y: Vec<f64>,
     upper: Vec<f64>,
     alpha: Vec<f64>,
     grad: Vec<f64>,
-    active: Vec<usize>,
+    /// Whether αₚ can move along yₚ (I_up) and against it (I_low).
+    up: Vec<bool>,
+    low: Vec<bool>,
+    active: usize,
     cache: RowCache,
     shrinking: bool,
     iterations: u64,
     max_iterations: u64,
+}
+
+/// The extremes of one pass: max −y∇ over I_up and where, max y∇ over I_low.
+#[derive(Clone, Copy)]
+struct Extremes {
+    gmax: f64,
+    arg: Option<usize>,
+    gmax2: f64,
+}
+
+impl Extremes {
+    const NONE: Extremes = Extremes {
+        gmax: f64::NEG_INFINITY,
+        arg: None,
+        gmax2: f64::NEG_INFINITY,
+    };
+
+    #[inline]
+    fn see(&mut self, p: usize, yg: f64, up: bool, low: bool) {
+        if up && -yg >= self.gmax {
+            self.gmax = -yg;
+            self.arg = Some(p);
+        }
+        if low && yg >= self.gmax2 {
+            self.gmax2 = yg;
+        }
+    }
+
+    fn gap(&self) -> f64 {
+        self.gmax + self.gmax2
+    }
 }
 
 impl<'d, 'a> Smo<'d, 'a> {
@@ -171,16 +190,16 @@ impl<'d, 'a> Smo<'d, 'a> {
         let points = dual.points();
         let mut smo = Smo {
             dual,
-            kernel: Kernel {
-                keys: members.iter().map(|&i| points[i].key.bits()).collect(),
-                positive: members.iter().map(|&i| dual.y(i) > 0.0).collect(),
-                values: std::array::from_fn(|d| dual.table().at_distance(d as u32)),
-            },
-            positive: members.iter().map(|&i| dual.y(i) > 0.0).collect(),
+            values: std::array::from_fn(|d| dual.table().at_distance(d as u32)),
+            local: (0..n).collect(),
+            keys: members.iter().map(|&i| points[i].key.bits()).collect(),
+            y: members.iter().map(|&i| dual.y(i)).collect(),
             upper: members.iter().map(|&i| dual.upper(i)).collect(),
             alpha: vec![0.0; n],
             grad: vec![-1.0; n],
-            active: (0..n).collect(),
+            up: vec![false; n],
+            low: vec![false; n],
+            active: n,
             cache: RowCache::new(n, settings.cache_bytes),
             shrinking: settings.shrinking,
             iterations: 0,
@@ -189,95 +208,89 @@ impl<'d, 'a> Smo<'d, 'a> {
         if let Some(seed) = seed {
             smo.seed(seed);
         }
+        for p in 0..n {
+            smo.mark(p);
+        }
         smo
     }
 
     #[inline]
-    fn y(&self, t: usize) -> f64 {
-        if self.positive[t] {
-            1.0
+    fn mark(&mut self, p: usize) {
+        let (a, u) = (self.alpha[p], self.upper[p]);
+        if self.y[p] > 0.0 {
+            self.up[p] = a < u;
+            self.low[p] = a > 0.0;
         } else {
-            -1.0
-        }
-    }
-
-    /// Whether αₜ can move in the direction of yₜ (I_up) / against it (I_low).
-    #[inline]
-    fn in_up(&self, t: usize) -> bool {
-        if self.positive[t] {
-            self.alpha[t] < self.upper[t]
-        } else {
-            self.alpha[t] > 0.0
+            self.up[p] = a > 0.0;
+            self.low[p] = a < u;
         }
     }
 
     #[inline]
-    fn in_low(&self, t: usize) -> bool {
-        if self.positive[t] {
-            self.alpha[t] > 0.0
-        } else {
-            self.alpha[t] < self.upper[t]
-        }
+    fn q(&self, p: usize, t: usize) -> f64 {
+        self.y[p] * self.y[t] * self.values[(self.keys[p] ^ self.keys[t]).count_ones() as usize]
     }
 
     /// Takes `seed`'s α, clipped to this box, with the imbalance of yᵀα
     /// removed from the heavier side in index order, and computes ∇.
     fn seed(&mut self, seed: &BinarySolution) {
         let members = self.dual.members();
+        let n = self.alpha.len();
         for a in &seed.alpha {
             if let Ok(t) = members.binary_search(&a.index) {
                 self.alpha[t] = a.value.clamp(0.0, self.upper[t]);
             }
         }
-        let mut balance: f64 = (0..self.alpha.len())
-            .map(|t| self.y(t) * self.alpha[t])
-            .sum();
-        for t in 0..self.alpha.len() {
-            if balance == 0.0 {
+        let mut balance: f64 = (0..n).map(|t| self.y[t] * self.alpha[t]).sum();
+        for t in 0..n {
+            if balance.abs() <= 1e-12 * self.dual.c() {
                 break;
             }
-            if (balance > 0.0) == self.positive[t] && self.alpha[t] > 0.0 {
+            if (balance > 0.0) == (self.y[t] > 0.0) && self.alpha[t] > 0.0 {
                 let cut = self.alpha[t].min(balance.abs());
                 self.alpha[t] -= cut;
-                balance -= self.y(t) * cut;
-                if balance.abs() < 1e-12 * self.dual.c() {
-                    balance = 0.0;
-                }
+                balance -= self.y[t] * cut;
             }
         }
-        let all: Vec<usize> = (0..self.alpha.len()).collect();
-        self.rebuild_gradient(&all);
+        self.rebuild_gradient(0);
     }
 
-    /// ∇ₜ = Σⱼ Qₜⱼαⱼ − 1 from scratch for the given indices.
-    fn rebuild_gradient(&mut self, indices: &[usize]) {
-        let support: Vec<usize> = (0..self.alpha.len())
-            .filter(|&j| self.alpha[j] > 0.0)
-            .collect();
-        for &t in indices {
+    /// ∇ₚ = Σₜ Qₚₜαₜ − 1 from scratch for the positions from `from` on.
+    fn rebuild_gradient(&mut self, from: usize) {
+        let n = self.alpha.len();
+        let support: Vec<usize> = (0..n).filter(|&t| self.alpha[t] > 0.0).collect();
+        for p in from..n {
             let mut g = -1.0;
-            for &j in &support {
-                g += self.kernel.q(t, j) * self.alpha[j];
+            for &t in &support {
+                g += self.q(p, t) * self.alpha[t];
             }
-            self.grad[t] = g;
+            self.grad[p] = g;
         }
     }
 
-    /// max −y∇ over I_up (and its index) and max y∇ over I_low, among the
-    /// active indices.
-    fn extremes(&self) -> (f64, Option<usize>, f64) {
-        let (mut gmax, mut arg, mut gmax2) = (f64::NEG_INFINITY, None, f64::NEG_INFINITY);
-        for &t in &self.active {
-            let yg = self.y(t) * self.grad[t];
-            if self.in_up(t) && -yg >= gmax {
-                gmax = -yg;
-                arg = Some(t);
-            }
-            if self.in_low(t) && yg >= gmax2 {
-                gmax2 = yg;
-            }
+    fn extremes(&self) -> Extremes {
+        let mut e = Extremes::NONE;
+        for p in 0..self.active {
+            e.see(p, self.y[p] * self.grad[p], self.up[p], self.low[p]);
         }
-        (gmax, arg, gmax2)
+        e
+    }
+
+    /// Row Qₚ· over the active positions into `row`.
+    fn fill(
+        values: &[f64; KEY_BITS as usize + 1],
+        keys: &[u64],
+        y: &[f64],
+        p: usize,
+        row: &mut Vec<f64>,
+    ) {
+        let (kp, yp) = (keys[p], y[p]);
+        row.clear();
+        row.extend(
+            keys.iter()
+                .zip(y)
+                .map(|(&kt, &yt)| yp * yt * values[(kp ^ kt).count_ones() as usize]),
+        );
     }
 
     /// Iterates until the gap of the whole problem is at most `gap`.
@@ -285,50 +298,68 @@ impl<'d, 'a> Smo<'d, 'a> {
         let n = self.alpha.len();
         let interval = n.clamp(1, 1000);
         let mut countdown = interval;
+        let mut unshrunk_near_the_end = false;
+        let mut e = self.extremes();
         loop {
             if self.shrinking {
                 countdown -= 1;
                 if countdown == 0 {
                     countdown = interval;
-                    self.shrink();
+                    if !unshrunk_near_the_end && e.gap() <= 10.0 * gap {
+                        // Near the end, check once that nothing was set
+                        // aside too early.
+                        unshrunk_near_the_end = true;
+                        self.unshrink();
+                    }
+                    self.shrink(e);
+                    e = self.extremes();
                 }
             }
-            let (gmax, i, gmax2) = self.extremes();
-            let Some(i) = i.filter(|_| gmax + gmax2 >= gap) else {
-                if self.active.len() < n {
+            let Some(i) = e.arg.filter(|_| e.gap() >= gap) else {
+                if self.active < n {
                     self.unshrink();
                     countdown = interval;
+                    e = self.extremes();
                     continue;
                 }
                 return Ok(());
             };
-            let kernel = &self.kernel;
-            let slot_i = self.cache.fetch(i, None, |row| kernel.fill(i, row));
-            let mut best: Option<(f64, usize)> = None;
+            let m = self.active;
+            let slot_i = {
+                let (values, keys, y) = (&self.values, &self.keys[..m], &self.y[..m]);
+                self.cache.fetch(self.local[i], None, |row| {
+                    Self::fill(values, keys, y, i, row)
+                })
+            };
+            // j: the I_low index whose step decreases the objective most,
+            // max b²/a over b = gmax + yₚ∇ₚ > 0.
+            let (mut best, mut j) = (0.0f64, usize::MAX);
             {
-                let row_i = self.cache.row(slot_i);
-                for &t in &self.active {
-                    if !self.in_low(t) {
+                let row_i = &self.cache.row(slot_i)[..m];
+                let yi = self.y[i];
+                for p in 0..m {
+                    let b = e.gmax + self.y[p] * self.grad[p];
+                    if !self.low[p] || b <= 0.0 {
                         continue;
                     }
-                    let b = gmax + self.y(t) * self.grad[t];
-                    if b <= 0.0 {
-                        continue;
-                    }
-                    let k_it = self.y(i) * self.y(t) * row_i[t];
-                    let a = (2.0 - 2.0 * k_it).max(TAU);
-                    let obj = -b * b / a;
-                    if best.is_none_or(|(o, _)| obj <= o) {
-                        best = Some((obj, t));
+                    let a = (2.0 - 2.0 * yi * self.y[p] * row_i[p]).max(TAU);
+                    let gain = b * b / a;
+                    if gain >= best {
+                        best = gain;
+                        j = p;
                     }
                 }
             }
-            let Some((_, j)) = best else {
+            if j == usize::MAX {
                 return Ok(());
+            }
+            let slot_j = {
+                let (values, keys, y) = (&self.values, &self.keys[..m], &self.y[..m]);
+                self.cache.fetch(self.local[j], Some(slot_i), |row| {
+                    Self::fill(values, keys, y, j, row)
+                })
             };
-            let kernel = &self.kernel;
-            let slot_j = self.cache.fetch(j, Some(slot_i), |row| kernel.fill(j, row));
-            self.step(i, j, gmax, slot_i, slot_j);
+            e = self.step(i, j, e.gmax, slot_i, slot_j);
             self.iterations += 1;
             if self.iterations > self.max_iterations {
                 return Err(self.dual.failed(&format!(
@@ -340,89 +371,113 @@ impl<'d, 'a> Smo<'d, 'a> {
     }
 
     /// The closed-form step on {i, j}: α_i += y_i·δ, α_j −= y_j·δ (yᵀα
-    /// unchanged), δ = b/a clipped to the room both have in their boxes.
-    fn step(&mut self, i: usize, j: usize, gmax: f64, slot_i: usize, slot_j: usize) {
-        let b = gmax + self.y(j) * self.grad[j];
-        let row_i = self.cache.row(slot_i);
-        let k_ij = self.y(i) * self.y(j) * row_i[j];
+    /// unchanged), δ = b/a clipped to the room both have in their boxes;
+    /// the gradient update pass also finds the next extremes.
+    fn step(&mut self, i: usize, j: usize, gmax: f64, slot_i: usize, slot_j: usize) -> Extremes {
+        let b = gmax + self.y[j] * self.grad[j];
+        let k_ij = self.y[i] * self.y[j] * self.cache.row(slot_i)[j];
         let a = (2.0 - 2.0 * k_ij).max(TAU);
-        let room_i = if self.positive[i] {
+        let room_i = if self.y[i] > 0.0 {
             self.upper[i] - self.alpha[i]
         } else {
             self.alpha[i]
         };
-        let room_j = if self.positive[j] {
+        let room_j = if self.y[j] > 0.0 {
             self.alpha[j]
         } else {
             self.upper[j] - self.alpha[j]
         };
         let delta = (b / a).min(room_i).min(room_j);
         let (old_i, old_j) = (self.alpha[i], self.alpha[j]);
-        let yi = self.y(i);
-        let yj = self.y(j);
         // Land exactly on a bound when the step is clipped there.
         self.alpha[i] = if delta == room_i {
-            if self.positive[i] {
+            if self.y[i] > 0.0 {
                 self.upper[i]
             } else {
                 0.0
             }
         } else {
-            old_i + yi * delta
+            old_i + self.y[i] * delta
         };
         self.alpha[j] = if delta == room_j {
-            if self.positive[j] {
+            if self.y[j] > 0.0 {
                 0.0
             } else {
                 self.upper[j]
             }
         } else {
-            old_j - yj * delta
+            old_j - self.y[j] * delta
         };
+        self.mark(i);
+        self.mark(j);
         let di = self.alpha[i] - old_i;
         let dj = self.alpha[j] - old_j;
-        let row_i = self.cache.row(slot_i);
-        let row_j = self.cache.row(slot_j);
-        for &t in &self.active {
-            self.grad[t] += row_i[t] * di + row_j[t] * dj;
+        let m = self.active;
+        let row_i = &self.cache.row(slot_i)[..m];
+        let row_j = &self.cache.row(slot_j)[..m];
+        let mut e = Extremes::NONE;
+        for p in 0..m {
+            let g = self.grad[p] + row_i[p] * di + row_j[p] * dj;
+            self.grad[p] = g;
+            e.see(p, self.y[p] * g, self.up[p], self.low[p]);
         }
+        e
     }
 
-    /// Sets aside active indices at a bound whose −y∇ lies beyond the
-    /// extremes of the side they could move to.
-    fn shrink(&mut self) {
-        let (gmax, _, gmax2) = self.extremes();
-        let keep: Vec<usize> = self
-            .active
-            .iter()
-            .copied()
-            .filter(|&t| {
-                let g = self.grad[t];
-                let at_upper = self.alpha[t] >= self.upper[t];
-                let at_zero = self.alpha[t] <= 0.0;
-                let out = match (self.positive[t], at_upper, at_zero) {
-                    (true, true, _) => -g > gmax,
-                    (false, true, _) => -g > gmax2,
-                    (true, false, true) => g > gmax2,
-                    (false, false, true) => g > gmax,
-                    _ => false,
-                };
-                !out
-            })
-            .collect();
-        self.active = keep;
+    /// Sets aside active positions at a bound whose −y∇ lies beyond the
+    /// extremes of the side they could move to, moving the rest to the
+    /// front (in order) and the cached rows with them.
+    fn shrink(&mut self, e: Extremes) {
+        let m = self.active;
+        let out = |p: usize| {
+            let g = self.grad[p];
+            let at_upper = self.alpha[p] >= self.upper[p];
+            let at_zero = self.alpha[p] <= 0.0;
+            match (self.y[p] > 0.0, at_upper, at_zero) {
+                (true, true, _) => -g > e.gmax,
+                (false, true, _) => -g > e.gmax2,
+                (true, false, true) => g > e.gmax2,
+                (false, false, true) => g > e.gmax,
+                _ => false,
+            }
+        };
+        let kept: Vec<usize> = (0..m).filter(|&p| !out(p)).collect();
+        if kept.len() == m {
+            return;
+        }
+        let mut order = kept.clone();
+        order.extend((0..m).filter(|&p| out(p)));
+        order.extend(m..self.alpha.len());
+        self.permute(&order);
+        self.active = kept.len();
+        self.cache.compact(&kept);
     }
 
-    /// Brings every index back, with its gradient rebuilt.
+    /// Reorders every per-position array: new position k holds old
+    /// position `order[k]`.
+    fn permute(&mut self, order: &[usize]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
+            *v = order.iter().map(|&p| v[p]).collect();
+        }
+        apply(&mut self.local, order);
+        apply(&mut self.keys, order);
+        apply(&mut self.y, order);
+        apply(&mut self.upper, order);
+        apply(&mut self.alpha, order);
+        apply(&mut self.grad, order);
+        apply(&mut self.up, order);
+        apply(&mut self.low, order);
+    }
+
+    /// Brings every position back, with its gradient rebuilt; cached rows
+    /// cover the active prefix only, so they go.
     fn unshrink(&mut self) {
-        let n = self.alpha.len();
-        let mut inactive = vec![true; n];
-        for &t in &self.active {
-            inactive[t] = false;
+        if self.active == self.alpha.len() {
+            return;
         }
-        let rest: Vec<usize> = (0..n).filter(|&t| inactive[t]).collect();
-        self.rebuild_gradient(&rest);
-        self.active = (0..n).collect();
+        self.rebuild_gradient(self.active);
+        self.active = self.alpha.len();
+        self.cache.clear();
     }
 
     /// The current α and bias as a solution of the dual. b is the mean of
@@ -432,14 +487,14 @@ impl<'d, 'a> Smo<'d, 'a> {
         let n = self.alpha.len();
         let (mut sum, mut free) = (0.0, 0usize);
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        for t in 0..n {
-            let yg = self.y(t) * self.grad[t];
-            let at_upper = self.alpha[t] >= self.upper[t];
-            let at_zero = self.alpha[t] <= 0.0;
+        for p in 0..n {
+            let yg = self.y[p] * self.grad[p];
+            let at_upper = self.alpha[p] >= self.upper[p];
+            let at_zero = self.alpha[p] <= 0.0;
             if !at_upper && !at_zero {
                 sum += -yg;
                 free += 1;
-            } else if at_zero == self.positive[t] {
+            } else if at_zero == (self.y[p] > 0.0) {
                 // y = +1 at zero or y = −1 at the bound: b ≥ −y∇.
                 lo = lo.max(-yg);
             } else {
@@ -456,43 +511,16 @@ impl<'d, 'a> Smo<'d, 'a> {
             hi
         };
         let members = self.dual.members();
-        self.dual
-            .solution((0..n).map(|t| (members[t], self.alpha[t])), bias)
+        self.dual.solution(
+            (0..n).map(|p| (members[self.local[p]], self.alpha[p])),
+            bias,
+        )
     }
 }
 
-/// Qᵢⱼ of one solve: the members' keys and classes and the 51 values of
-/// the RBF table.
-struct Kernel {
-    keys: Vec<u64>,
-    positive: Vec<bool>,
-    values: [f64; KEY_BITS as usize + 1],
-}
-
-impl Kernel {
-    #[inline]
-    fn q(&self, i: usize, t: usize) -> f64 {
-        let k = self.values[(self.keys[i] ^ self.keys[t]).count_ones() as usize];
-        if self.positive[i] == self.positive[t] {
-            k
-        } else {
-            -k
-        }
-    }
-
-    /// Row Qᵢ· into `row`.
-    fn fill(&self, i: usize, row: &mut [f64]) {
-        let (ki, pi) = (self.keys[i], self.positive[i]);
-        for ((r, &kt), &pt) in row.iter_mut().zip(&self.keys).zip(&self.positive) {
-            let k = self.values[(ki ^ kt).count_ones() as usize];
-            *r = if pi == pt { k } else { -k };
-        }
-    }
-}
-
-/// Kernel rows Qᵢ· of one solve, least recently used out first.
+/// Kernel rows Qₚ· of one solve over the active positions, keyed by
+/// member, least recently used out first.
 struct RowCache {
-    n: usize,
     capacity: usize,
     rows: Vec<Vec<f64>>,
     owner: Vec<usize>,
@@ -505,7 +533,6 @@ impl RowCache {
     fn new(n: usize, bytes: usize) -> RowCache {
         let row_bytes = (n * std::mem::size_of::<f64>()).max(1);
         RowCache {
-            n,
             capacity: (bytes / row_bytes).clamp(2, n.max(2)),
             rows: Vec::new(),
             owner: Vec::new(),
@@ -515,18 +542,18 @@ impl RowCache {
         }
     }
 
-    /// The slot holding row `i`, filled by `fill` when it is not cached;
-    /// the slot `keep` is not evicted.
-    fn fetch(&mut self, i: usize, keep: Option<usize>, fill: impl FnOnce(&mut [f64])) -> usize {
+    /// The slot holding the row of member `id`, filled by `fill` when it is
+    /// not cached; the slot `keep` is not evicted.
+    fn fetch(&mut self, id: usize, keep: Option<usize>, fill: impl FnOnce(&mut Vec<f64>)) -> usize {
         self.clock += 1;
-        let cached = self.slot_of[i];
+        let cached = self.slot_of[id];
         if cached != u32::MAX {
             self.stamp[cached as usize] = self.clock;
             return cached as usize;
         }
         let slot = if self.rows.len() < self.capacity {
-            self.rows.push(vec![0.0; self.n]);
-            self.owner.push(i);
+            self.rows.push(Vec::new());
+            self.owner.push(id);
             self.stamp.push(0);
             self.rows.len() - 1
         } else {
@@ -535,16 +562,36 @@ impl RowCache {
                 .min_by_key(|&s| self.stamp[s])
                 .expect("at least two slots");
             self.slot_of[self.owner[victim]] = u32::MAX;
-            self.owner[victim] = i;
+            self.owner[victim] = id;
             victim
         };
         fill(&mut self.rows[slot]);
-        self.slot_of[i] = slot as u32;
+        self.slot_of[id] = slot as u32;
         self.stamp[slot] = self.clock;
         slot
     }
 
     fn row(&self, slot: usize) -> &[f64] {
         &self.rows[slot]
+    }
+
+    /// Keeps in every row the entries of the old positions `kept`
+    /// (ascending), in that order.
+    fn compact(&mut self, kept: &[usize]) {
+        for row in &mut self.rows {
+            for (k, &p) in kept.iter().enumerate() {
+                row[k] = row[p];
+            }
+            row.truncate(kept.len());
+        }
+    }
+
+    fn clear(&mut self) {
+        for &id in &self.owner {
+            self.slot_of[id] = u32::MAX;
+        }
+        self.rows.clear();
+        self.owner.clear();
+        self.stamp.clear();
     }
 }
