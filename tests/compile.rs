@@ -5,26 +5,42 @@
 //!
 //! The parameters are fixed (`--c`/`--gamma`/`--lambda`) and the start set
 //! is the rectangles 2..4 × 2..5 so the suite stays fast; the full default
-//! run is the README's main command.
+//! run is the README's main command, and one test pins its output on a
+//! frozen copy of the demonstrations byte for byte.
 
 use std::path::PathBuf;
 
-use lrc::compile::{compile, rectangles, CompileConfig, Compiled};
+use lrc::compile::{compile, CompileConfig, Compiled};
 use lrc::enumerate::EnumerateConfig;
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
 use lrc::runtime::Controller;
-use lrc::sim::{run_episode, Scheduler, SimConfig};
+use lrc::sim::{run_episode, RunMatrix, Scheduler, SimConfig, StartSet};
 
 fn demos() -> lrc::demo::DemoSet {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("demos");
+    demos_in("demos")
+}
+
+/// The demonstrations of a folder of the repository, their paths as
+/// `lrc compile demos/` shows them.
+fn demos_in(folder: &str) -> lrc::demo::DemoSet {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(folder);
     let mut set = lrc::demo::load(&[dir]).expect("the committed demonstrations check");
     // Paths relative to the repository, as `lrc compile demos/` shows them.
     for f in &mut set.files {
-        if let Some(i) = f.path.find("demos/") {
-            f.path = f.path[i..].to_string();
+        if let Some(name) = f.path.rsplit('/').next() {
+            f.path = format!("demos/{name}");
         }
     }
     set
+}
+
+/// The rectangles `rects` under the sequential scheduler and the random one
+/// with seeds `0..seeds`.
+fn matrix(rects: &str, seeds: u64) -> RunMatrix {
+    RunMatrix::builder(StartSet::rectangles(rects.parse().unwrap()).unwrap())
+        .sequential_and_random(seeds)
+        .build()
+        .unwrap()
 }
 
 fn config(kind: ModelKind) -> CompileConfig {
@@ -38,11 +54,11 @@ fn config(kind: ModelKind) -> CompileConfig {
     };
     let mut cfg = CompileConfig::new(kind);
     cfg.grid = grid.build();
-    cfg.starts = rectangles((2, 4), (2, 5));
-    cfg.enumerate = EnumerateConfig::default()
-        .seeds(2)
+    cfg.matrix = matrix("2..4x2..5", 2);
+    cfg.enumerate = EnumerateConfig::builder()
         .state_bound(300)
-        .orders_max_modules(9);
+        .orders_max_modules(9)
+        .build();
     cfg.name = format!("{}-test", kind.name());
     cfg
 }
@@ -58,7 +74,7 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
     // Every episode of the start set: the same trace, move for move.
     assert!(c.report.agreement.differing.is_empty());
-    for s in &cfg.starts {
+    for s in cfg.matrix.starts().iter() {
         for (scheduler, seed) in [
             (Scheduler::Sequential, 0),
             (Scheduler::Random, 0),
@@ -78,6 +94,26 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
     // The text is a table: it parses back to itself.
     let source = lrc::Source::new("compiled.lr", c.text.clone());
     assert_eq!(lrc::rules::parse(&source).unwrap(), c.table);
+}
+
+/// `lrc compile demos/ -o rules.lr` with every default, on the
+/// demonstrations as they stood when the minimiser and the pipeline were
+/// made faster (`tests/fixtures/compile/baseline/`), gives byte for byte the
+/// table the slower code wrote (`tests/fixtures/compile/baseline-rules.lr`).
+/// The parameters are the ones the default grid chooses there (C = 1000,
+/// γ = 0.01), fixed so that the test does not run the grid. A change meant
+/// to alter the output (labelling, the model, the minimiser's choices)
+/// writes the new table to that file and says why in its commit.
+#[test]
+fn the_default_run_is_byte_identical_to_the_baseline() {
+    let mut cfg = CompileConfig::new(ModelKind::Svm);
+    cfg.grid = config(ModelKind::Svm).grid;
+    let c = compile(&demos_in("tests/fixtures/compile/baseline"), &cfg).unwrap();
+    let expected = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/compile/baseline-rules.lr"),
+    )
+    .unwrap();
+    assert!(c.text == expected, "the table differs from the baseline");
 }
 
 #[test]
@@ -109,10 +145,12 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
         .build();
     cfg.select = lrc::compile::Select::Gait;
-    cfg.starts = rectangles((3, 4), (3, 4));
-    cfg.enumerate = EnumerateConfig::default().seeds(1).orders_max_modules(0);
+    cfg.matrix = matrix("3..4x3..4", 1);
+    cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
     let c = compile(&demos(), &cfg).unwrap();
-    let eval_cfg = lrc::sim::EvalConfig::builder().build().unwrap();
+    let sequential = RunMatrix::builder(cfg.matrix.starts().clone())
+        .build()
+        .unwrap();
     let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
         .samples
         .iter()
@@ -125,7 +163,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .iter()
         .map(|p| {
             let m = lrc::learn::fit_model(&data, p).unwrap();
-            lrc::sim::eval(&cfg.starts, &m, &eval_cfg).success
+            lrc::sim::eval(&sequential, &m).success
         })
         .collect();
     assert_eq!(successes.len(), 2);

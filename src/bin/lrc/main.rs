@@ -78,14 +78,33 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
 /// Reads a start world file: the demonstration language's picture
 /// notation (or a demonstration file, whose first start world is used),
 /// with its `goal` line if it has one.
-fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::StartWorld> {
+fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::Start> {
     let source = lrc::io::read_source(path)?;
     let file = lrc::demo::load_world(&source)?;
-    let start = lrc::sim::StartWorld::named(path.display().to_string(), file.world)?;
+    let start = lrc::sim::Start::named(path.display().to_string(), file.world)?;
     Ok(match file.goal_dx {
         Some(goal) => start.with_goal_dx(goal),
         None => start,
     })
+}
+
+/// Adds every start world (`.world` file) in `dir` to `starts`, in path
+/// order, and says how many. Every bad file is reported, not only the
+/// first.
+fn add_world_files(starts: &mut lrc::sim::StartSet, dir: &std::path::Path) -> lrc::Result<usize> {
+    let mut bad = Vec::new();
+    let files = lrc::io::collect_files(&[dir.to_path_buf()], "world")?;
+    for path in &files {
+        match world_file(path) {
+            Ok(start) => starts.push(start),
+            Err(lrc::Error::Input(diagnostics)) => bad.extend(diagnostics),
+            Err(other) => return Err(other),
+        }
+    }
+    if !bad.is_empty() {
+        return Err(lrc::Error::Input(bad));
+    }
+    Ok(files.len())
 }
 
 fn main() -> ExitCode {
