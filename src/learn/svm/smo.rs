@@ -337,12 +337,12 @@ impl<'d, 'a> Smo<'d, 'a> {
             {
                 let row_i = &self.cache.row(slot_i)[..m];
                 let yi = self.y[i];
-                for p in 0..m {
+                for (p, &q_ip) in row_i.iter().enumerate() {
                     let b = e.gmax + self.y[p] * self.grad[p];
                     if !self.low[p] || b <= 0.0 {
                         continue;
                     }
-                    let a = (2.0 - 2.0 * yi * self.y[p] * row_i[p]).max(TAU);
+                    let a = (2.0 - 2.0 * yi * self.y[p] * q_ip).max(TAU);
                     let gain = b * b / a;
                     if gain >= best {
                         best = gain;
