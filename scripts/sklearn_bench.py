@@ -4,6 +4,12 @@
   pip install scikit-learn
   python3 scripts/sklearn_bench.py            # all four timings
   python3 scripts/sklearn_bench.py fit        # the fits only
+  python3 scripts/sklearn_bench.py episodes DIR [grid]
+      # SVC(C=1000, gamma=0.05).fit on DIR/ep1000.libsvm, ep4000, ep16000
+      # (best of 3; 16000 once), peak memory of the process; with `grid`
+      # also the 10 x 10 GridSearchCV with KFold(5) on ep4000.  Make the
+      # files with lrc itself, the sets of `cargo bench --bench learn`:
+      #   lrc samples --episodes rules/eastward.lr --count 4000 -o DIR/ep4000.libsvm
 
 Training alone: SVC(C=1000, gamma=0.05) and KernelRidge(alpha=1e-3 * n,
 gamma=0.05) on the one-vs-all targets (median of 20 fits).  Full default
@@ -33,6 +39,36 @@ from sklearn.svm import SVC
 HERE = os.path.dirname(os.path.abspath(__file__))
 TRAIN = os.path.join(HERE, "..", "tests", "fixtures", "learn", "train.libsvm")
 JOBS = int(os.environ.get("SKLEARN_JOBS", "1"))
+
+def episodes(folder, grid):
+    import resource
+    from sklearn.model_selection import KFold
+
+    for n in (1000, 4000, 16000):
+        path = os.path.join(folder, f"ep{n}.libsvm")
+        xe, ye = load_svmlight_file(path, n_features=50, zero_based=False)
+        xe = np.asarray(xe.todense())
+        repeat = 1 if n > 4000 else 3
+        best = min(timed(lambda: SVC(C=1000, gamma=0.05).fit(xe, ye)) for _ in range(repeat))
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        print(f"fit svm {n:>6} samples {best:10.3f} s   peak {peak:7.0f} MB", flush=True)
+        if grid and n == 4000:
+            cs_ = np.geomspace(1000, 60000, 10)
+            gs_ = np.linspace(0.01, 0.2, 10)
+            t = time.perf_counter()
+            GridSearchCV(SVC(), {"C": cs_, "gamma": gs_}, cv=KFold(5), n_jobs=JOBS).fit(xe, ye)
+            print(f"5-fold grid 10x10 on 4000 {time.perf_counter() - t:10.1f} s", flush=True)
+
+
+def timed(f):
+    t = time.perf_counter()
+    f()
+    return time.perf_counter() - t
+
+
+if sys.argv[1:2] == ["episodes"]:
+    episodes(sys.argv[2], sys.argv[3:4] == ["grid"])
+    sys.exit(0)
 
 x, y = load_svmlight_file(TRAIN, n_features=50, zero_based=False)
 x = np.asarray(x.todense())
