@@ -222,13 +222,15 @@ pub(crate) fn fit_with_alpha(
 }
 
 /// The most samples the closed-form leave-one-out takes: one dense
-/// eigen-decomposition of the n × n Gram matrix per γ (O(n³) time, 3n²
-/// doubles of memory). Measured on the 2-core machine of the README.
-pub const LOO_LIMIT: usize = 4000;
+/// eigen-decomposition of the n × n Gram matrix per γ (O(n³) time, a few
+/// n² doubles of memory). Measured on the shared 2-core machine of the
+/// README: the default 10 × 10 grid at 2000 samples took 127 s and 625 MB
+/// (loaded); twice the size costs eight times the time.
+pub const LOO_LIMIT: usize = 2000;
 
 /// The most samples an RLS fit takes: one dense Cholesky solve of the
-/// n × n system (O(n³) time, n² doubles).
-pub const FIT_LIMIT: usize = 12000;
+/// n × n system (O(n³) time, n² doubles: 0.5 GB at this size).
+pub const FIT_LIMIT: usize = 8000;
 
 /// `Err` (bad input, exit 2) naming the size and the alternative when `n`
 /// samples are beyond [`LOO_LIMIT`].
@@ -381,5 +383,13 @@ mod tests {
         assert!(RlsParams::builder().lambda(0.0).build().is_err());
         assert!(RlsParams::builder().gamma(0.0).build().is_err());
         assert!(RlsParams::builder().lambda(f64::INFINITY).build().is_err());
+    }
+
+    #[test]
+    fn sets_beyond_the_closed_form_are_refused_with_the_alternative() {
+        assert!(check_loo_size(LOO_LIMIT).is_ok());
+        let e = check_loo_size(LOO_LIMIT + 1).unwrap_err().to_string();
+        assert!(e.contains(&format!("{} samples", LOO_LIMIT + 1)), "{e}");
+        assert!(e.contains("--model svm") && e.contains("--folds K"), "{e}");
     }
 }
