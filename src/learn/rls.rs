@@ -221,10 +221,39 @@ pub(crate) fn fit_with_alpha(
     Ok(RlsModel::from_parts(params, classes.to_vec(), points, coef))
 }
 
+/// The most samples the closed-form leave-one-out takes: one dense
+/// eigen-decomposition of the n × n Gram matrix per γ (O(n³) time, a few
+/// n² doubles of memory). Measured on the shared 2-core machine of the
+/// README: the default 10 × 10 grid at 2000 samples took 127 s and 625 MB
+/// (loaded); twice the size costs eight times the time.
+pub const LOO_LIMIT: usize = 2000;
+
+/// The most samples an RLS fit takes: one dense Cholesky solve of the
+/// n × n system (O(n³) time, n² doubles: 0.5 GB at this size).
+pub const FIT_LIMIT: usize = 8000;
+
+/// `Err` (bad input, exit 2) naming the size and the alternative when `n`
+/// samples are beyond [`LOO_LIMIT`].
+pub(crate) fn check_loo_size(n: usize) -> Result<()> {
+    if n > LOO_LIMIT {
+        return Err(Error::usage(format!(
+            "the training set has {n} samples: the RLS leave-one-out (one dense eigen-decomposition of the {n} x {n} kernel matrix per gamma) is limited to {LOO_LIMIT}; use the SVM instead (--model svm, with --folds K for k-fold cross-validation on large sets)"
+        )));
+    }
+    Ok(())
+}
+
 /// Fits one-versus-all kernel RLS to `data`. `Err` for an empty or
-/// single-class training set.
+/// single-class training set, or one beyond [`FIT_LIMIT`] samples.
 pub fn fit_rls(data: &[(WindowKey, Label)], params: &RlsParams) -> Result<RlsModel> {
     let classes = check_training_set(data)?;
+    if data.len() > FIT_LIMIT {
+        return Err(Error::usage(format!(
+            "the training set has {} samples: an RLS fit (a dense {n} x {n} solve) is limited to {FIT_LIMIT}; use the SVM (--model svm)",
+            data.len(),
+            n = data.len()
+        )));
+    }
     fit_with_alpha(data, &classes, *params, params.lambda * data.len() as f64)
 }
 
@@ -354,5 +383,13 @@ mod tests {
         assert!(RlsParams::builder().lambda(0.0).build().is_err());
         assert!(RlsParams::builder().gamma(0.0).build().is_err());
         assert!(RlsParams::builder().lambda(f64::INFINITY).build().is_err());
+    }
+
+    #[test]
+    fn sets_beyond_the_closed_form_are_refused_with_the_alternative() {
+        assert!(check_loo_size(LOO_LIMIT).is_ok());
+        let e = check_loo_size(LOO_LIMIT + 1).unwrap_err().to_string();
+        assert!(e.contains(&format!("{} samples", LOO_LIMIT + 1)), "{e}");
+        assert!(e.contains("--model svm") && e.contains("--folds K"), "{e}");
     }
 }
