@@ -16,8 +16,12 @@ use lrc::runtime::Controller;
 use lrc::sim::{run_episode, Scheduler, SimConfig};
 
 fn demos() -> lrc::demo::DemoSet {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("demos");
-    let mut set = lrc::demo::load(&[dir]).expect("the committed demonstrations check");
+    // The flat-floor demonstrations (`demos/` also holds the obstacle one,
+    // compiled with the courses in `courses.rs`).
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    let mut set =
+        lrc::demo::load(&flat.map(|f| root.join(f))).expect("the committed demonstrations check");
     // Paths relative to the repository, as `lrc compile demos/` shows them.
     for f in &mut set.files {
         if let Some(i) = f.path.find("demos/") {

@@ -2,8 +2,8 @@
 //! cross them (`rules/eastward-obstacles.lr`): the files parse and are
 //! pinned, the goal distance decides success, every course is crossed
 //! under the sequential scheduler and its trace replays under the plain
-//! model of MODEL.md with its goal, and demonstrations never lean on an
-//! obstacle.
+//! model of MODEL.md with its goal, and demonstrations (the obstacle one
+//! among them, pinned here) never lean on an obstacle.
 
 mod plain;
 
@@ -182,4 +182,66 @@ fn an_obstacle_is_never_substrate_nor_pivot_in_a_replay() {
         assert!(err.contains(why), "{mv} over {with_obstacle:?}: {err}");
         assert_eq!(check(&held), Ok(1), "{mv} over {with_module:?}");
     }
+}
+
+#[test]
+fn the_obstacle_demonstration_moves_next_to_obstacles_only_with_module_help() {
+    // In the committed demonstration, every move that sees an obstacle in
+    // its window is legal with the obstacles and the floor taken away (so
+    // no obstacle made it legal), and the NW and SW moves are among them.
+    let set = lrc::demo::load(&[root().join("demos/obstacle-4x4.demo")]).unwrap();
+    let demo = &set.demos[0];
+    let mut beside = Vec::new();
+    for m in &demo.moves {
+        // An obstacle in the mover's 5×5 window.
+        let near = (-2..=2)
+            .any(|dx| (-2..=2).any(|dy| m.before.obstacles().contains(&m.from.offset(dx, dy))));
+        if !near {
+            continue;
+        }
+        let bare = lrc::lattice::World::new(false, m.before.modules().iter().copied(), []).unwrap();
+        assert!(
+            lrc::lattice::check_move(&bare, m.from, m.dir).is_ok(),
+            "move {} {} at {} leans on an obstacle",
+            m.module,
+            m.dir,
+            m.location.line
+        );
+        beside.push(m.dir.name());
+    }
+    assert!(
+        beside.contains(&"NW") && beside.contains(&"SW"),
+        "{beside:?}"
+    );
+    assert!(beside.len() > 20, "{}", beside.len());
+}
+
+#[test]
+fn the_obstacle_demonstration_is_pinned() {
+    // What `lrc demos check demos/obstacle-4x4.demo` reports, and where each
+    // module went.
+    let mut set = lrc::demo::load(&[root().join("demos/obstacle-4x4.demo")]).unwrap();
+    set.files[0].path = "demos/obstacle-4x4.demo".into();
+    let ts = lrc::dataset::TrainingSet::from_demos(&set);
+    let report = lrc::dataset::check_report(&set, &ts);
+    let demo = &set.demos[0];
+    let mut text = format!(
+        "{}\nstart:\n{}\n",
+        report.lines().take(2).collect::<Vec<_>>().join("\n"),
+        lrc::demo::draw(&demo.start, &demo.names)
+    );
+    let end = &demo.moves.last().unwrap().after;
+    let mut names = demo.names.clone();
+    for m in &demo.moves {
+        names.insert(m.module, m.to);
+    }
+    let _ = write!(text, "end:\n{}", lrc::demo::draw(end, &names));
+    insta::assert_snapshot!(text);
+    assert_eq!(demo.moves.len(), 198);
+    // It ends as the same 4×4 square, past the obstacle.
+    let west = end.modules().iter().map(|p| p.x).min().unwrap();
+    assert_eq!(west, 7);
+    let square = lrc::lattice::World::rectangle(4, 4);
+    let shifted: Vec<_> = square.modules().iter().map(|p| p.offset(7, 0)).collect();
+    assert!(end.modules().iter().eq(shifted.iter()));
 }

@@ -1,6 +1,7 @@
-//! The committed demonstrations (`demos/`): they check, their replay and
-//! their training set are pinned by snapshots, and the LIBSVM form reads
-//! back to the same pairs.
+//! The committed flat-floor demonstrations (`demos/east-*.demo`): they
+//! check, their replay and their training set are pinned by snapshots, and
+//! the LIBSVM form reads back to the same pairs. (`demos/obstacle-4x4.demo`
+//! is pinned in `courses.rs`.)
 
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -15,9 +16,11 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The demonstrations of `demos/`, with paths shown relative to the crate.
+/// The flat-floor demonstrations of `demos/`, with paths shown relative to
+/// the crate (the obstacle demonstration is tested in `courses.rs`).
 fn demos() -> DemoSet {
-    let mut set = lrc::demo::load(&[root().join("demos")]).expect("demos/ checks");
+    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    let mut set = lrc::demo::load(&flat.map(|f| root().join(f))).expect("demos/ checks");
     for f in &mut set.files {
         let rel = PathBuf::from(&f.path);
         f.path = rel.strip_prefix(root()).unwrap().display().to_string();
@@ -153,7 +156,11 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("east-2x2 (demos/east-small.demo): moves 6"),
         "{out}"
     );
-    assert!(out.contains("total: demonstrations 3"), "{out}");
+    assert!(
+        out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 198"),
+        "{out}"
+    );
+    assert!(out.contains("total: demonstrations 4"), "{out}");
 }
 
 #[test]
@@ -170,7 +177,12 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
         json["samples"].as_array().unwrap().len(),
         stdout.lines().count()
     );
-    let (_, again, _) = lrc(&["samples", "demos/east-4x4.demo", "demos/east-small.demo"]);
+    let (_, again, _) = lrc(&[
+        "samples",
+        "demos/east-4x4.demo",
+        "demos/east-small.demo",
+        "demos/obstacle-4x4.demo",
+    ]);
     assert_eq!(again, stdout, "files given one by one in the same order");
 }
 

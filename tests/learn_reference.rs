@@ -23,8 +23,12 @@ use lrc::runtime::{Controller, Label, WindowKey};
 
 const FIX: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/learn");
 
+/// The flat-floor demonstrations, which the fixtures were made from
+/// (`demos/` also holds the obstacle demonstration, tested in `courses.rs`).
 fn demos() -> lrc::demo::DemoSet {
-    lrc::demo::load(&[PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/demos"))]).unwrap()
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    lrc::demo::load(&flat.map(|f| root.join(f))).unwrap()
 }
 
 fn probe_windows(set: &lrc::demo::DemoSet, training: &BTreeSet<WindowKey>) -> Vec<WindowKey> {
