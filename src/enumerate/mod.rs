@@ -9,7 +9,8 @@
 //!   the simulator's own);
 //! - where the start world is small enough, a breadth-first search over
 //!   every scheduling order ([`explore_orders`]), with a state bound and a
-//!   report of the worlds where it was hit.
+//!   report of the worlds where it was hit (up to translation on a flat
+//!   floor; on a course, positions as they are, up to the start's goal).
 //!
 //! A key design decision is that decisions are memoised per window
 //! ([`Memo`]): a learned model costs a kernel sum per decision, and the
@@ -168,7 +169,7 @@ pub fn enumerate_orders(
         .filter(|s| s.world.modules().len() <= cfg.orders_max_modules)
         .map(|s| {
             let mut windows = BTreeSet::new();
-            let report = explore_orders(&s.world, &memo, cfg.state_bound, &mut windows);
+            let report = explore_orders(&s.world, s.goal_dx, &memo, cfg.state_bound, &mut windows);
             let run = OrdersRun {
                 start: s.name.clone(),
                 report,

@@ -10,9 +10,14 @@
 //! A key design decision is that states are taken up to translation when
 //! nothing but the floor is fixed (no listed obstacles): a gait that rolls
 //! east revisits the same shapes, and without this the search never ends.
-//! The floor fixes y, so only x is normalised then. With listed obstacles the
-//! positions are kept as they are. The search stops at a state bound, and
-//! says so: the number of states grows fast beyond 3×4 rectangles.
+//! The floor fixes y, so only x is normalised then. With listed obstacles (a
+//! course) a shape at another x sees other obstacles, so positions are kept
+//! as they are, and the goal bounds the search instead: a state whose centre
+//! of mass has advanced by the start's goal distance ends every episode
+//! through it (`success`), so it is neither expanded nor read. The states
+//! are then those of the robot between its start and its goal. The search
+//! stops at a state bound, and says so: the number of states grows fast
+//! beyond 3×4 rectangles.
 
 use std::collections::{BTreeSet, HashSet, VecDeque};
 
@@ -31,14 +36,19 @@ pub struct OrdersReport {
 
 /// Explores every state reachable from `start` by moves `controller`
 /// decides, up to `state_bound` states, adding every window any module sees
-/// in them to `windows`.
+/// in them to `windows`. With listed obstacles, states whose centre of mass
+/// has advanced by `goal_dx` cells are the episodes' ends: counted, not
+/// expanded, their windows not read.
 pub fn explore_orders(
     start: &World,
+    goal_dx: u32,
     controller: &dyn Controller,
     state_bound: usize,
     windows: &mut BTreeSet<WindowKey>,
 ) -> OrdersReport {
     let translate = start.obstacles().is_empty();
+    let sum_x = |w: &World| w.modules().iter().map(|p| p.x as i64).sum::<i64>();
+    let goal_sum = sum_x(start) + goal_dx as i64 * start.modules().len() as i64;
     let mut seen: HashSet<Vec<Pos>> = HashSet::new();
     let mut queue: VecDeque<World> = VecDeque::new();
     let first = normalise(start, translate);
@@ -46,6 +56,9 @@ pub fn explore_orders(
     queue.push_back(first);
     let mut complete = true;
     while let Some(world) = queue.pop_front() {
+        if !translate && sum_x(&world) >= goal_sum {
+            continue;
+        }
         for &p in world.modules() {
             let key = world.window(p);
             windows.insert(key);
@@ -111,14 +124,14 @@ mod tests {
             }
         });
         let mut windows = BTreeSet::new();
-        let report = explore_orders(&World::rectangle(1, 2), &roll, 100, &mut windows);
+        let report = explore_orders(&World::rectangle(1, 2), 5, &roll, 100, &mut windows);
         assert!(report.complete);
         // Side by side, then one on top of the other.
         assert_eq!(report.states, 2);
         assert_eq!(windows.len(), 4, "two windows per state");
         // A bound of one state stops at the start and says so.
         let mut few = BTreeSet::new();
-        let capped = explore_orders(&World::rectangle(1, 2), &roll, 1, &mut few);
+        let capped = explore_orders(&World::rectangle(1, 2), 5, &roll, 1, &mut few);
         assert_eq!(
             capped,
             OrdersReport {
@@ -127,6 +140,35 @@ mod tests {
             }
         );
         assert_eq!(few.len(), 2);
+    }
+
+    #[test]
+    fn on_a_course_the_goal_ends_the_search() {
+        // The rolling pair on a course: positions are kept, and the search
+        // stops where the pair has advanced by the goal, far from any
+        // state bound; a farther goal means proportionally more states.
+        let roll = FnController(|k: WindowKey| {
+            use crate::runtime::Cell::Module;
+            if k.at(1, 0) == Some(Module) {
+                Label::NE
+            } else if k.at(0, -1) == Some(Module) {
+                Label::SE
+            } else {
+                Label::Stay
+            }
+        });
+        let course = World::new(true, [Pos::new(0, 0), Pos::new(1, 0)], [Pos::new(-3, 0)]).unwrap();
+        let states = |goal| {
+            let mut windows = BTreeSet::new();
+            let r = explore_orders(&course, goal, &roll, 10_000, &mut windows);
+            assert!(r.complete);
+            (r.states, windows.len())
+        };
+        // Each move advances the pair half a cell: 2 × goal moves, one
+        // state each, the start included; the windows are the rolling
+        // pair's four (the obstacle is out of view).
+        assert_eq!(states(5), (11, 4));
+        assert_eq!(states(12), (25, 4));
     }
 
     #[test]
