@@ -6,8 +6,12 @@ Each step moves one module of the robot's west column (top first; the next
 column only when none can go) along a shortest path of legal moves
 (MODEL.md; the other modules stay put) to the first empty cell, west to
 east and bottom up, of the columns up to one east of the robot, each column
-at most 4 high above its ground (floor or obstacle top). It stops when the
-robot stands past the obstacle. The script writes the moves with a
+filled from its ground (floor or obstacle top) to the robot's top row, so
+the top stays level: a column on the obstacle is one module shorter, and a
+module travelling on top sees what it sees on the flat floor (an earlier
+plan that kept every column 4 high made raised columns whose tops look
+like travelling modules, and the learned flat gait broke). It stops when
+the robot stands past the obstacle. The script writes the moves with a
 checkpoint after each module and the comments; run it from the repository
 root: python3 scripts/plan_obstacle_demo.py
 """
@@ -97,7 +101,7 @@ def plan(rows, cols, obs, end_x, height=None):
         targets=[]
         for x in range(xmin+1, xmax+2):
             g=ground(w,x)
-            for y in range(g, g+height):
+            for y in range(g, max(height, g + 1)):
                 if (x,y) not in w.m and (x,y) not in w.o:
                     targets.append((x,y))
         targets.sort(key=lambda p:(p[0],p[1]))
@@ -140,9 +144,9 @@ L+=["// A 4×4 robot crosses a single 2×1 obstacle (the seed's section V, Fig. 
 "// The gait is the flat one of east-4x4.demo: the west column's modules, top",
 "// first, climb over the top row and down the east face, so the robot moves",
 "// one column at a time. Over the obstacle the new east column stands on the",
-"// obstacle, one cell higher, and the robot flows over it. Two moves the flat",
+"// obstacle, one module shorter, and the robot flows over it. Two moves the flat",
 "// gait never needs appear here:",
-"// - SW (module N, at the obstacle's east side): a module cannot slide down",
+"// - SW (module L, at the obstacle's east side): a module cannot slide down",
 "//   beside the obstacle, since an obstacle is never substrate, so it comes",
 "//   down one cell further east and tucks in under its neighbour (SE, SW);",
 "// - NW (module A, at the obstacle's west side): the last module on the floor",
@@ -153,11 +157,12 @@ L+=["// A 4×4 robot crosses a single 2×1 obstacle (the seed's section V, Fig. 
 "demo obstacle-4x4"," start"]
 L+=pic(draw(start,names),4)
 notes={
- 12:"  // M comes down the east face beside the obstacle and stops one cell above\n  // the floor: the obstacle under its west neighbour is no substrate.",
- 13:"  // N comes down over M (SE round it) and tucks in under it (SW round it\n  // again): the floor cell beside the obstacle is filled from the east.",
- 16:"  // The robot's west column now stands against the obstacle: it leaves from\n  // the top as before.",
- 18:"  // A is the last module on the floor in the corner against the obstacle:\n  // it cannot climb the obstacle's face (no substrate), so it swings NW round\n  // B above it, then NE over B and up the west face.",
- 20:"  // The whole robot is over the obstacle: the flat gait again, the new\n  // east column on the floor.",
+ 4:"  // E comes down onto the obstacle. The columns standing on it are one\n  // module shorter, so the robot's top stays level and a module travelling\n  // on it sees what it sees on the flat floor.",
+ 10:"  // K comes down beside the obstacle's east side and stops one cell above\n  // the floor: the obstacle under its west neighbour is no substrate.",
+ 11:"  // L comes down over K (SE round it) and tucks in under it (SW round it\n  // again): the floor cell beside the obstacle is filled from the east.",
+ 16:"  // The west column now stands against the obstacle: D and C leave from\n  // the top as before.",
+ 18:"  // A is the last module on the floor in the corner against the obstacle:\n  // it cannot climb the obstacle's face (no substrate), so it swings NW round\n  // B above it, then NE over B and on over the top.",
+ 20:"  // The columns on the obstacle leave as the flat ones do.",
 }
 for i,(letter,dirs,rows) in enumerate(log):
     if i in notes and notes[i]: L.append(notes[i])

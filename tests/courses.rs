@@ -237,7 +237,7 @@ fn the_obstacle_demonstration_is_pinned() {
     }
     let _ = write!(text, "end:\n{}", lrc::demo::draw(end, &names));
     insta::assert_snapshot!(text);
-    assert_eq!(demo.moves.len(), 198);
+    assert_eq!(demo.moves.len(), 184);
     // It ends as the same 4×4 square, past the obstacle.
     let west = end.modules().iter().map(|p| p.x).min().unwrap();
     assert_eq!(west, 7);

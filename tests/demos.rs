@@ -157,7 +157,7 @@ fn demos_check_exits_0_and_prints_the_report() {
         "{out}"
     );
     assert!(
-        out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 198"),
+        out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 184"),
         "{out}"
     );
     assert!(out.contains("total: demonstrations 4"), "{out}");
