@@ -1,4 +1,4 @@
-//! Draws where the compiled gait fails: compiles the committed
+//! Draws where the compiled gait fails: compiles the committed flat
 //! demonstrations (SVM, C = 1000, γ = 0.01, the default start set) and
 //! prints the last configuration of failing episodes.
 //!
@@ -14,7 +14,9 @@ use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
 use lrc::sim::{run_episode, Scheduler, SimConfig};
 
 fn main() {
-    let demos = lrc::demo::load(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("demos")]).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    let demos = lrc::demo::load(&flat.map(|f| root.join(f))).unwrap();
     let mut cfg = CompileConfig::new(ModelKind::Svm);
     cfg.grid = GridSettings::builder(ModelKind::Svm)
         .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
