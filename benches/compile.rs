@@ -36,7 +36,11 @@ fn fixture(name: &str) -> Vec<Problem> {
 }
 
 fn end_to_end(c: &mut Criterion) {
-    let demos = lrc::demo::load(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("demos")]).unwrap();
+    // The flat demonstrations, whose default compile the README times
+    // (`demos/` also holds the obstacle one, 648 more samples).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    let demos = lrc::demo::load(&flat.map(|f| root.join(f))).unwrap();
     let mut cfg = CompileConfig::new(ModelKind::Svm);
     cfg.grid = GridSettings::builder(ModelKind::Svm)
         .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
