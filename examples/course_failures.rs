@@ -7,7 +7,7 @@
 //! ```
 
 use lrc::lattice::{render_around, Pos};
-use lrc::sim::{run_episode, Scheduler, SimConfig, StartWorld};
+use lrc::sim::{run_episode, Scheduler, SimConfig, Start};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -22,7 +22,7 @@ fn main() {
         let seed: u64 = parts.next().map_or(0, |s| s.parse().unwrap());
         let source = lrc::io::read_source(std::path::Path::new(path)).unwrap();
         let file = lrc::demo::load_world(&source).unwrap();
-        let mut start = StartWorld::named(path, file.world).unwrap();
+        let mut start = Start::named(path, file.world).unwrap();
         if let Some(goal) = file.goal_dx {
             start = start.with_goal_dx(goal);
         }

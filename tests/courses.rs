@@ -11,14 +11,14 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use lrc::sim::{run_episode, Outcome, SimConfig, StartWorld};
+use lrc::sim::{run_episode, Outcome, SimConfig, Start};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// Every course, named by its path relative to the crate, in sorted order.
-fn courses() -> Vec<StartWorld> {
+fn courses() -> Vec<Start> {
     let files = lrc::io::collect_files(&[root().join("courses")], "world").unwrap();
     files
         .iter()
@@ -26,7 +26,7 @@ fn courses() -> Vec<StartWorld> {
             let source = lrc::io::read_source(path).unwrap();
             let file = lrc::demo::load_world(&source).unwrap();
             let name = path.strip_prefix(root()).unwrap().display().to_string();
-            let start = StartWorld::named(name, file.world).unwrap();
+            let start = Start::named(name, file.world).unwrap();
             start.with_goal_dx(file.goal_dx.expect("every course sets its goal"))
         })
         .collect()
@@ -135,7 +135,7 @@ fn five_cells_on_a_course_with_goal_12_is_not_a_success() {
     assert_eq!((cut.outcome, cut.moves), (Outcome::Timeout, five_at));
     assert!(cut.com_dx >= 5.0 && cut.com_dx < 12.0, "{}", cut.com_dx);
     // With the default goal the same start succeeds at that very move.
-    let five = StartWorld::named("five", course.world.clone()).unwrap();
+    let five = Start::named("five", course.world.clone()).unwrap();
     let r5 = run_episode(
         &five.world,
         rules.as_ref(),
