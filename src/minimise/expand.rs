@@ -128,8 +128,9 @@ pub(crate) fn make_prime(blocking: &Blocking, mut mask: u64) -> u64 {
 
 /// Primes around `seed`: for each visiting order of the on-set, grow the
 /// cube by merging every on window whose supercube stays valid, then make
-/// it prime. Order 0 visits the on-set by distance to the seed; the others
-/// are seeded shuffles.
+/// it prime. Order 0 visits the on-set by distance to the seed (then by
+/// window); the others are seeded shuffles of that order. `on` must be
+/// sorted.
 pub(crate) fn primes(
     seed: u64,
     on: &[u64],
@@ -138,27 +139,52 @@ pub(crate) fn primes(
     rng_seed: u64,
 ) -> Vec<Cube> {
     let blocking = Blocking::new(seed, off);
-    // Sorted by (distance, window): the windows are distinct, so the key is
-    // unique and an unstable sort gives the one order.
-    let mut keyed: Vec<(u32, u64)> = on
+    // Each on window as its difference to the seed, flagged when the two
+    // alone span a valid cube: a window that does not can never be merged
+    // (a cube only shrinks its mask, and validity is lost, never regained,
+    // as the mask shrinks), so the merge loops skip it at a glance.
+    let diffs: Vec<(u8, u64)> = on
         .iter()
         .filter(|&&p| p != seed)
-        .map(|&p| (((p ^ seed) & FREE_BITS).count_ones(), p))
+        .map(|&p| {
+            let e = p ^ seed;
+            let flag = if blocking.valid(FREE_BITS & !e) {
+                MERGEABLE
+            } else {
+                0
+            };
+            (((e & FREE_BITS).count_ones()) as u8, e | flag)
+        })
         .collect();
-    keyed.sort_unstable();
-    let by_distance: Vec<u64> = keyed.into_iter().map(|(_, p)| p).collect();
+    // By distance, a stable counting sort over the sorted on-set.
+    let mut by_size = [0usize; FREE_BITS.count_ones() as usize + 2];
+    for &(n, _) in &diffs {
+        by_size[n as usize + 1] += 1;
+    }
+    for i in 1..by_size.len() {
+        by_size[i] += by_size[i - 1];
+    }
+    let mut by_distance = vec![0u64; diffs.len()];
+    for &(n, e) in &diffs {
+        let slot = &mut by_size[n as usize];
+        by_distance[*slot] = e;
+        *slot += 1;
+    }
     let mut rng = Pcg64::seed_from_u64(rng_seed ^ seed);
     let mut out = Vec::with_capacity(orders.max(1));
+    let mut visit = by_distance.clone();
     for order in 0..orders.max(1) {
-        let mut visit = by_distance.clone();
         if order > 0 {
+            visit.copy_from_slice(&by_distance);
             shuffle(&mut visit, &mut rng);
         }
         let mut mask = FREE_BITS;
-        for p in visit {
-            let merged = mask & !(p ^ seed);
-            if merged != mask && blocking.valid(merged) {
-                mask = merged;
+        for &e in &visit {
+            if e & MERGEABLE != 0 {
+                let merged = mask & !e;
+                if merged != mask && blocking.valid(merged) {
+                    mask = merged;
+                }
             }
         }
         out.push(Cube::new(make_prime(&blocking, mask), seed));
@@ -167,6 +193,10 @@ pub(crate) fn primes(
     out.dedup();
     out
 }
+
+/// The flag [`primes`] sets on a difference whose window can be merged
+/// into the seed's cube at all (above every key bit).
+const MERGEABLE: u64 = 1 << 63;
 
 /// The cube with the fewest constrained cells (then literals) that contains
 /// every window of `points` and avoids `off`, found greedily; `fallback` (a

@@ -177,16 +177,17 @@ pub fn cover_problem(problem: &Problem, cfg: &MinimiseConfig) -> LabelCover {
     // otherwise every one that no candidate covers yet.
     // The seeds are independent when all of them grow primes, so they run
     // in parallel; the sort below makes the order of their results moot.
+    let mut sorted_on = on.clone();
+    sorted_on.sort_unstable();
+    let primes = |m: u64| expand::primes(m, &sorted_on, &off, cfg.orders, cfg.seed);
     let mut candidates: Vec<Cube> = if on.len() <= cfg.seed_all_up_to {
         use rayon::prelude::*;
-        on.par_iter()
-            .flat_map_iter(|&m| expand::primes(m, &on, &off, cfg.orders, cfg.seed))
-            .collect()
+        on.par_iter().flat_map_iter(|&m| primes(m)).collect()
     } else {
         let mut candidates = Vec::new();
         for &m in &on {
             if !candidates.iter().any(|c: &Cube| c.contains(m)) {
-                candidates.extend(expand::primes(m, &on, &off, cfg.orders, cfg.seed));
+                candidates.extend(primes(m));
             }
         }
         candidates
