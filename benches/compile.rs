@@ -1,7 +1,10 @@
 //! `lrc compile`, stage by stage: the whole pipeline on the committed
 //! demonstrations (fixed SVM parameters, the default start set; the stage
-//! times of one run are printed first), then the all-orders search and the
-//! minimiser alone on fixed inputs.
+//! times of one run are printed first), then each stage of the default
+//! `lrc compile demos/` alone on the inputs the stage before it gave
+//! (train: the default LOOCV grid and the fit; enumerate; label; minimise;
+//! evaluate: the table and the model on the start set), then the
+//! all-orders search and the minimiser on fixed inputs.
 //!
 //! ```sh
 //! cargo bench --bench compile
@@ -11,12 +14,13 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lrc::compile::{compile, rectangles, CompileConfig};
-use lrc::enumerate::{enumerate_orders, EnumerateConfig};
+use lrc::compile::{compile, default_starts, rectangles, CompileConfig};
+use lrc::enumerate::{enumerate, enumerate_orders, label_all, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
-use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
+use lrc::learn::{fit_model, loocv_grid, Grid, GridSettings, ModelKind, Spacing};
 use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
 use lrc::runtime::FnController;
+use lrc::sim::{eval, EvalConfig, Scheduler};
 
 fn eastward(key: WindowKey) -> Label {
     let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
@@ -52,6 +56,53 @@ fn end_to_end(c: &mut Criterion) {
     );
 }
 
+/// Each stage of the default `lrc compile demos/` on the output of the one
+/// before (as `compile` chains them).
+fn demos_stages(c: &mut Criterion) {
+    let demos = lrc::demo::load(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("demos")]).unwrap();
+    let set = lrc::dataset::TrainingSet::from_demos(&demos);
+    let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
+    let settings = GridSettings::builder(ModelKind::Svm).build();
+    c.bench_function("demos/train (default LOOCV grid and fit)", |b| {
+        b.iter(|| {
+            let grid = loocv_grid(&data, &settings).unwrap();
+            fit_model(&data, &grid.points[grid.chosen]).unwrap()
+        })
+    });
+    let grid = loocv_grid(&data, &settings).unwrap();
+    let model = fit_model(&data, &grid.points[grid.chosen]).unwrap();
+    let starts = default_starts();
+    let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
+    let cfg = EnumerateConfig::default();
+    c.bench_function("demos/enumerate (2..8x2..8, 8 seeds)", |b| {
+        b.iter(|| enumerate(&starts, &model, &training, &cfg).windows.len())
+    });
+    let enumeration = enumerate(&starts, &model, &training, &cfg);
+    c.bench_function("demos/label", |b| {
+        b.iter(|| label_all(&enumeration.windows, &model).len())
+    });
+    let decisions = label_all(&enumeration.windows, &model);
+    c.bench_function("demos/minimise", |b| {
+        b.iter(|| minimise(&decisions, &MinimiseConfig::default()).rules.len())
+    });
+    let minimised = minimise(&decisions, &MinimiseConfig::default());
+    // The table's rules as the runtime runs them (what `Table::controller`
+    // gives).
+    let table = lrc::runtime::RuleSet::new(&minimised.rules);
+    let eval_cfg = EvalConfig::builder()
+        .schedulers(&[Scheduler::Sequential, Scheduler::Random])
+        .seeds(cfg.get_seeds())
+        .build()
+        .unwrap();
+    c.bench_function("demos/evaluate (table and model)", |b| {
+        b.iter(|| {
+            let t = eval(&starts, &table, &eval_cfg).success;
+            let m = eval(&starts, &model, &eval_cfg).success;
+            (t, m)
+        })
+    });
+}
+
 fn stages(c: &mut Criterion) {
     let controller = FnController(eastward);
     let starts = rectangles((2, 8), (2, 8));
@@ -81,6 +132,6 @@ fn stages(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = end_to_end, stages
+    targets = end_to_end, demos_stages, stages
 }
 criterion_main!(benches);
