@@ -74,6 +74,94 @@ impl Blocking {
     }
 }
 
+/// The key bits of the eight cells around the centre.
+const NEAR_BITS: u64 = {
+    let mut bits = 0u64;
+    let mut k = 0;
+    while k < SIDE * SIDE {
+        let (c, r) = ((k / SIDE) as i64 - 2, (k % SIDE) as i64 - 2);
+        if k != CENTRE && c.abs() <= 1 && r.abs() <= 1 {
+            bits |= 3 << (2 * k);
+        }
+        k += 1;
+    }
+    bits
+};
+
+/// An off-set grouped by the eight cells around the centre, built once per
+/// problem so that each seed's [`Blocking`] can pass over a whole group at
+/// once: every difference of a group contains the group's difference on
+/// those cells, so a group whose near difference meets `must` or contains
+/// a kept difference holds nothing new.
+pub(crate) struct OffGroups {
+    /// The off windows, sorted by their near cells, then by key.
+    windows: Vec<u64>,
+    /// Each group's near bits and the range of `windows` it holds.
+    groups: Vec<(u64, std::ops::Range<usize>)>,
+}
+
+impl OffGroups {
+    pub fn new(off: &[u64]) -> OffGroups {
+        let mut windows = off.to_vec();
+        windows.sort_unstable_by_key(|&q| (q & NEAR_BITS, q));
+        let mut groups: Vec<(u64, std::ops::Range<usize>)> = Vec::new();
+        for (i, &q) in windows.iter().enumerate() {
+            match groups.last_mut() {
+                Some((near, range)) if *near == q & NEAR_BITS => range.end = i + 1,
+                _ => groups.push((q & NEAR_BITS, i..i + 1)),
+            }
+        }
+        OffGroups { windows, groups }
+    }
+}
+
+impl Blocking {
+    /// The same reduction as [`Blocking::new`] over a grouped off-set
+    /// (the kept set does not depend on the order the off-set is read in).
+    pub fn grouped(seed: u64, off: &OffGroups) -> Blocking {
+        let windows = |range: &std::ops::Range<usize>| off.windows[range.clone()].iter();
+        // A single-bit difference lies in a group whose near difference
+        // has at most one bit.
+        let mut must = 0;
+        let mut by_size: Vec<(u32, usize)> = Vec::with_capacity(off.groups.len());
+        for (g, (near, range)) in off.groups.iter().enumerate() {
+            let n = ((seed ^ near) & NEAR_BITS).count_ones();
+            if n <= 1 {
+                for &q in windows(range) {
+                    let d = (seed ^ q) & FREE_BITS;
+                    if d != 0 && d & (d - 1) == 0 {
+                        must |= d;
+                    }
+                }
+            }
+            by_size.push((n, g));
+        }
+        // Groups nearest first, so that small differences are kept early
+        // and whole groups are passed over; within a group, the minimal
+        // differences kept as an antichain (one that a new difference
+        // contains leaves).
+        by_size.sort_unstable();
+        let mut rest: Vec<u64> = Vec::new();
+        for &(_, g) in &by_size {
+            let (near, range) = &off.groups[g];
+            let near_diff = (seed ^ near) & NEAR_BITS;
+            if near_diff & must != 0 || rest.iter().any(|&r| r & !near_diff == 0) {
+                continue;
+            }
+            for &q in windows(range) {
+                let d = (seed ^ q) & FREE_BITS;
+                if d & must != 0 || rest.iter().any(|&r| r & !d == 0) {
+                    continue;
+                }
+                rest.retain(|&r| d & !r != 0);
+                rest.push(d);
+            }
+        }
+        rest.sort_unstable_by_key(|d| (d.count_ones(), *d));
+        Blocking { must, rest }
+    }
+}
+
 /// Cells from the window's rim inwards (then by index): literals are
 /// dropped in this order, so rules keep the cells closest to the mover.
 const RIM_FIRST_CELLS: [usize; SIDE * SIDE - 1] = rim_first_cells();
@@ -134,11 +222,11 @@ pub(crate) fn make_prime(blocking: &Blocking, mut mask: u64) -> u64 {
 pub(crate) fn primes(
     seed: u64,
     on: &[u64],
-    off: &[u64],
+    off: &OffGroups,
     orders: usize,
     rng_seed: u64,
 ) -> Vec<Cube> {
-    let blocking = Blocking::new(seed, off);
+    let blocking = Blocking::grouped(seed, off);
     // Each on window as its difference to the seed, flagged when the two
     // alone span a valid cube: a window that does not can never be merged
     // (a cube only shrinks its mask, and validity is lost, never regained,
@@ -370,9 +458,12 @@ mod tests {
         #[test]
         fn the_counting_pass_keeps_the_minimal_differences((seed, off) in near_windows()) {
             let fast = Blocking::new(seed, &off);
+            let grouped = Blocking::grouped(seed, &OffGroups::new(&off));
             let reference = blocking_by_sorting(seed, &off);
             prop_assert_eq!(fast.must, reference.must);
-            prop_assert_eq!(fast.rest, reference.rest);
+            prop_assert_eq!(&fast.rest, &reference.rest);
+            prop_assert_eq!(grouped.must, reference.must);
+            prop_assert_eq!(grouped.rest, reference.rest);
         }
     }
 
@@ -404,7 +495,7 @@ mod tests {
                 .with_cell(n, Cell::Module)
                 .bits(),
         ];
-        let cubes = primes(on[0], &on, &off, 3, 7);
+        let cubes = primes(on[0], &on, &OffGroups::new(&off), 3, 7);
         assert_eq!(cubes.len(), 1);
         let cube = cubes[0];
         assert_eq!(

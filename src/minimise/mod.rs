@@ -179,7 +179,8 @@ pub fn cover_problem(problem: &Problem, cfg: &MinimiseConfig) -> LabelCover {
     // in parallel; the sort below makes the order of their results moot.
     let mut sorted_on = on.clone();
     sorted_on.sort_unstable();
-    let primes = |m: u64| expand::primes(m, &sorted_on, &off, cfg.orders, cfg.seed);
+    let off_groups = expand::OffGroups::new(&off);
+    let primes = |m: u64| expand::primes(m, &sorted_on, &off_groups, cfg.orders, cfg.seed);
     let mut candidates: Vec<Cube> = if on.len() <= cfg.seed_all_up_to {
         use rayon::prelude::*;
         on.par_iter().flat_map_iter(|&m| primes(m)).collect()
