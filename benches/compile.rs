@@ -14,13 +14,13 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lrc::compile::{compile, default_starts, rectangles, CompileConfig};
+use lrc::compile::{compile, default_matrix, CompileConfig};
 use lrc::enumerate::{enumerate, enumerate_orders, label_all, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::learn::{fit_model, loocv_grid, Grid, GridSettings, ModelKind, Spacing};
 use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
 use lrc::runtime::FnController;
-use lrc::sim::{eval, EvalConfig, Scheduler};
+use lrc::sim::{eval, StartSet};
 
 fn eastward(key: WindowKey) -> Label {
     let cell = |dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty);
@@ -71,13 +71,13 @@ fn demos_stages(c: &mut Criterion) {
     });
     let grid = loocv_grid(&data, &settings).unwrap();
     let model = fit_model(&data, &grid.points[grid.chosen]).unwrap();
-    let starts = default_starts();
+    let matrix = default_matrix();
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
     let cfg = EnumerateConfig::default();
     c.bench_function("demos/enumerate (2..8x2..8, 8 seeds)", |b| {
-        b.iter(|| enumerate(&starts, &model, &training, &cfg).windows.len())
+        b.iter(|| enumerate(&matrix, &model, &training, &cfg).windows.len())
     });
-    let enumeration = enumerate(&starts, &model, &training, &cfg);
+    let enumeration = enumerate(&matrix, &model, &training, &cfg);
     c.bench_function("demos/label", |b| {
         b.iter(|| label_all(&enumeration.windows, &model).len())
     });
@@ -89,23 +89,14 @@ fn demos_stages(c: &mut Criterion) {
     // The table's rules as the runtime runs them (what `Table::controller`
     // gives).
     let table = lrc::runtime::RuleSet::new(&minimised.rules);
-    let eval_cfg = EvalConfig::builder()
-        .schedulers(&[Scheduler::Sequential, Scheduler::Random])
-        .seeds(cfg.get_seeds())
-        .build()
-        .unwrap();
     c.bench_function("demos/evaluate (table and model)", |b| {
-        b.iter(|| {
-            let t = eval(&starts, &table, &eval_cfg).success;
-            let m = eval(&starts, &model, &eval_cfg).success;
-            (t, m)
-        })
+        b.iter(|| (eval(&matrix, &table).success, eval(&matrix, &model).success))
     });
 }
 
 fn stages(c: &mut Criterion) {
     let controller = FnController(eastward);
-    let starts = rectangles((2, 8), (2, 8));
+    let starts = StartSet::default_rectangles();
     let cfg = EnumerateConfig::default();
     c.bench_function("enumerate/all-orders 2..8x2..8 (toy eastward)", |b| {
         b.iter(|| enumerate_orders(&starts, &controller, &[], &cfg))
