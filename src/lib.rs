@@ -57,5 +57,6 @@ pub mod rules;
 pub mod sim;
 pub mod svg;
 pub mod syntax;
+pub mod teach;
 
 pub use diag::{Diagnostic, Error, Result, Source};

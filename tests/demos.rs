@@ -121,7 +121,8 @@ fn the_replay_is_pinned() {
 fn the_training_set_is_pinned() {
     let set = demos();
     let ts = TrainingSet::from_demos(&set);
-    insta::assert_snapshot!("report", lrc::dataset::check_report(&set, &ts));
+    let relabels = TrainingSet::relabels(&set);
+    insta::assert_snapshot!("report", lrc::dataset::check_report(&set, &ts, &relabels));
     insta::assert_snapshot!("libsvm", write_libsvm(&ts));
     // JSON of the smallest demonstration only: the schema, readable.
     let small = DemoSet {

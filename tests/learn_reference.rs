@@ -24,7 +24,13 @@ use lrc::runtime::{Controller, Label, WindowKey};
 const FIX: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/learn");
 
 fn demos() -> lrc::demo::DemoSet {
-    lrc::demo::load(&[PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/demos"))]).unwrap()
+    // The three squares as the reference was computed on them (a frozen
+    // copy: `demos/` grows, the reference does not).
+    lrc::demo::load(&[PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/learn/demos"
+    ))])
+    .unwrap()
 }
 
 fn probe_windows(set: &lrc::demo::DemoSet, training: &BTreeSet<WindowKey>) -> Vec<WindowKey> {

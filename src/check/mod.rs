@@ -20,7 +20,7 @@ use petgraph::graphmap::UnGraphMap;
 
 use crate::lattice::check_local;
 use crate::rules::Table;
-use crate::runtime::{Cell, Label, WindowKey};
+use crate::runtime::{Cell, Controller, Label, WindowKey};
 
 /// What the checker found.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -132,6 +132,23 @@ pub fn check(table: &Table, windows: &BTreeSet<WindowKey>) -> CheckReport {
     }
 }
 
+/// A controller made safe by the hazard criterion: it decides as `inner`
+/// does, except that a move [`may_disconnect`] says the window cannot prove
+/// safe becomes STAY (`lrc compile --safe`). Its moves never cut the robot
+/// as far as any window can tell; the price is STAY where the move was
+/// needed, which may leave the robot stuck.
+pub struct Safe<C>(pub C);
+
+impl<C: Controller> Controller for Safe<C> {
+    fn decide(&self, key: WindowKey) -> Label {
+        match self.0.decide(key) {
+            Label::Stay => Label::Stay,
+            dir if may_disconnect(key, dir) => Label::Stay,
+            dir => dir,
+        }
+    }
+}
+
 /// Whether the centre's move `dir` is locally legal in `key` and the
 /// window cannot show that the other modules stay connected.
 pub fn may_disconnect(key: WindowKey, dir: Label) -> bool {
@@ -187,6 +204,19 @@ mod tests {
         assert!(!may_disconnect(tread, Label::E));
         // A blocked move is never a hazard.
         assert!(!may_disconnect(tread, Label::W));
+    }
+
+    #[test]
+    fn the_safe_controller_stays_where_the_move_may_cut() {
+        let bridge = key([".....", ".....", "oo@o.", "oo.oo", "#####"]);
+        let tread = key([".....", ".....", ".o@..", "oooo.", "#####"]);
+        let ne = Safe(crate::runtime::FnController(|_| Label::NE));
+        assert_eq!(ne.decide(bridge), Label::Stay);
+        let e = Safe(crate::runtime::FnController(|_| Label::E));
+        assert_eq!(e.decide(tread), Label::E);
+        // A blocked move is kept: it moves nothing, so it cuts nothing.
+        let w = Safe(crate::runtime::FnController(|_| Label::W));
+        assert_eq!(w.decide(tread), Label::W);
     }
 
     #[test]

@@ -64,6 +64,12 @@ pub struct CompileConfig {
     pub minimise: MinimiseConfig,
     /// The table's name in its header. Default `compiled`.
     pub name: String,
+    /// Safe by construction: every collected window where the model's
+    /// move may disconnect the robot as far as the window can tell
+    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
+    /// is STAY, for the enumeration, the minimiser and the evaluation
+    /// alike. Default false.
+    pub safe: bool,
 }
 
 impl CompileConfig {
@@ -76,6 +82,7 @@ impl CompileConfig {
             enumerate: EnumerateConfig::default(),
             minimise: MinimiseConfig::default(),
             name: "compiled".to_string(),
+            safe: false,
         }
     }
 }
@@ -123,6 +130,9 @@ pub struct CompileReport {
     pub minimised: Minimised,
     pub agreement: Agreement,
     pub stages: Vec<Stage>,
+    /// With `safe`: how many collected windows the model moves in and the
+    /// table stays in, because the move may disconnect the robot.
+    pub made_safe: Option<usize>,
 }
 
 impl CompileReport {
@@ -163,11 +173,22 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let (grid, chosen, model) = train(&data, cfg)?;
     lap("train", &mut stages);
 
+    // The gait the table must reproduce: the model's, or with `safe` the
+    // model's with every move the window cannot prove safe made STAY.
+    let safe_model = crate::check::Safe(&model);
+    let gait: &dyn Controller = if cfg.safe { &safe_model } else { &model };
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.starts, &model, &training, &cfg.enumerate);
+    let enumeration = enumerate::enumerate(&cfg.starts, gait, &training, &cfg.enumerate);
     lap("enumerate", &mut stages);
 
-    let decisions = enumerate::label_all(&enumeration.windows, &model);
+    let decisions = enumerate::label_all(&enumeration.windows, gait);
+    let made_safe = cfg.safe.then(|| {
+        decisions
+            .iter()
+            .filter(|&(&k, &l)| l == Label::Stay && model.decide(k) != Label::Stay)
+            .filter(|&(&k, _)| crate::check::may_disconnect(k, model.decide(k)))
+            .count()
+    });
     lap("label", &mut stages);
 
     let minimised = minimise::minimise(&decisions, &cfg.minimise);
@@ -187,12 +208,13 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
         windows: enumeration.windows.len(),
         states: enumeration.states(),
         bound_hit: enumeration.bound_hit().len(),
+        safe: cfg.safe,
     };
     let table = emit::table(&cfg.name, &minimised, &decisions, &provenance)?;
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let agreement = agree(&cfg.starts, &table, &model, &cfg.enumerate)?;
+    let agreement = agree(&cfg.starts, &table, gait, &cfg.enumerate)?;
     lap("evaluate", &mut stages);
 
     let report = CompileReport {
@@ -205,6 +227,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
         minimised,
         agreement,
         stages,
+        made_safe,
     };
     Ok(Compiled {
         table,

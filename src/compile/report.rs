@@ -59,6 +59,11 @@ impl CompileReport {
             .iter()
             .map(|s| format!("{} {:.2}s", s.name, s.time.as_secs_f64()))
             .collect();
+        if let Some(n) = self.made_safe {
+            out.push_str(&format!(
+                "safe       {n} collected windows where the model's move may disconnect the robot are STAY\n"
+            ));
+        }
         out.push_str(&format!("stages     {}\n", stages.join(", ")));
         out.push_str(&format!(
             "table      {}/{} episodes succeed on the start set (model: {}/{}); ",
@@ -98,6 +103,7 @@ impl CompileReport {
             "orders": e.orders.iter().map(|o| serde_json::json!({
                 "start": o.start, "states": o.report.states, "complete": o.report.complete,
             })).collect::<Vec<_>>(),
+            "made_safe": self.made_safe,
             "rules": m.rules.len(),
             "constrained_cells": m.constrained_cells(),
             "labels": m.labels.iter().map(|l| serde_json::json!({

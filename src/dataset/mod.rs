@@ -68,12 +68,56 @@ pub struct TrainingSet {
     pub files: Vec<DemoFile>,
 }
 
+/// A STAY sample the gait-aware labelling gives the move its module makes
+/// next instead (see [`TrainingSet::from_demos`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Relabel {
+    pub origin: Origin,
+    /// The move the module makes next.
+    pub label: Label,
+    /// Whether that move is the next cycle's first (the seam of a `cycle`).
+    pub seam: bool,
+}
+
 impl TrainingSet {
-    /// The samples of every move of every demonstration.
+    /// The samples of every move of every demonstration, labelled as
+    /// `MODEL.md` says with one exception, the gait-aware rule: a module
+    /// in the 8-neighbourhood of the vacated cell that is itself the next
+    /// mover gets the label of its next move instead of STAY. Its window is
+    /// exactly the window of that next move (nothing happens in between),
+    /// so STAY would contradict the demonstration itself. The next move of a
+    /// demonstration's last move is the next cycle's first move when the
+    /// demonstration declares `cycle` (its end is its start translated, so
+    /// the window is that of the first move): this is the seam of a
+    /// periodic gait, where the plain rule teaches "stop" exactly where the
+    /// gait goes on.
     pub fn from_demos(set: &DemoSet) -> TrainingSet {
+        Self::build(set, true).0
+    }
+
+    /// The samples labelled exactly as `MODEL.md` says: every neighbour of
+    /// the vacated cell STAY, cycles or not (the "before" of
+    /// `lrc demos check --plain`).
+    pub fn from_demos_plain(set: &DemoSet) -> TrainingSet {
+        Self::build(set, false).0
+    }
+
+    /// The STAY samples that [`TrainingSet::from_demos`] relabels, in
+    /// sample order.
+    pub fn relabels(set: &DemoSet) -> Vec<Relabel> {
+        Self::build(set, true).1
+    }
+
+    fn build(set: &DemoSet, gait_aware: bool) -> (TrainingSet, Vec<Relabel>) {
         let mut samples = Vec::new();
+        let mut relabels = Vec::new();
         for (d, demo) in set.demos.iter().enumerate() {
+            let mut decisions = demo.decisions.iter().peekable();
             for (i, mv) in demo.moves.iter().enumerate() {
+                // Decisions written before this move.
+                while let Some(st) = decisions.next_if(|st| st.after_moves <= i) {
+                    samples.push(decision_sample(d, st));
+                }
                 samples.push(Sample {
                     key: mv.before.window(mv.from),
                     label: mv.dir,
@@ -83,6 +127,7 @@ impl TrainingSet {
                         at: mv.from,
                     },
                 });
+                let next = if gait_aware { demo.next_move(i) } else { None };
                 let around = Label::DIRECTIONS.map(|l| mv.from.step(l));
                 let mut stayers: Vec<Pos> = around
                     .into_iter()
@@ -90,19 +135,32 @@ impl TrainingSet {
                     .collect();
                 stayers.sort();
                 for p in stayers {
+                    let origin = Origin {
+                        demo: d,
+                        move_index: i,
+                        at: p,
+                    };
+                    let label = match next {
+                        Some((at, dir)) if at == p => {
+                            relabels.push(Relabel {
+                                origin,
+                                label: dir,
+                                seam: i + 1 == demo.moves.len(),
+                            });
+                            dir
+                        }
+                        _ => Label::Stay,
+                    };
                     samples.push(Sample {
                         key: mv.after.window(p),
-                        label: Label::Stay,
-                        origin: Origin {
-                            demo: d,
-                            move_index: i,
-                            at: p,
-                        },
+                        label,
+                        origin,
                     });
                 }
             }
+            samples.extend(decisions.map(|st| decision_sample(d, st)));
         }
-        TrainingSet {
+        let ts = TrainingSet {
             samples,
             demos: set
                 .demos
@@ -114,7 +172,8 @@ impl TrainingSet {
                 })
                 .collect(),
             files: set.files.clone(),
-        }
+        };
+        (ts, relabels)
     }
 
     /// Samples per class, indexed by label number.
@@ -185,15 +244,34 @@ impl TrainingSet {
     }
 }
 
+/// The sample of a decision line (`A decides NE`).
+fn decision_sample(demo: usize, st: &crate::demo::Decision) -> Sample {
+    Sample {
+        key: st.key,
+        label: st.label,
+        origin: Origin {
+            demo,
+            move_index: st.after_moves,
+            at: st.at,
+        },
+    }
+}
+
 /// What `lrc demos check` prints: per demonstration its file, moves,
-/// checkpoints, labels per class and conflicts; then the totals and every
-/// conflict of the whole set drawn.
-pub fn check_report(set: &DemoSet, ts: &TrainingSet) -> String {
+/// checkpoints, whether it is a cycle, labels per class and conflicts, and
+/// the STAY samples relabelled by the gait-aware rule (`relabels`; empty
+/// for the plain labelling); then the totals and every conflict of the
+/// whole set drawn.
+pub fn check_report(set: &DemoSet, ts: &TrainingSet, relabels: &[Relabel]) -> String {
     let mut out = String::new();
     for (i, d) in set.demos.iter().enumerate() {
         let counts = ts.counts_of(i);
+        let cycle = match d.cycle {
+            Some(s) => format!(", cycle ({}, {})", s.dx, s.dy),
+            None => String::new(),
+        };
         out.push_str(&format!(
-            "{} ({}): moves {}, checkpoints {}, labels {}, conflicts {}\n  {}\n",
+            "{} ({}): moves {}, checkpoints {}{cycle}, labels {}, conflicts {}\n  {}\n",
             d.name,
             set.file_of(d).path,
             d.moves.len(),
@@ -202,15 +280,29 @@ pub fn check_report(set: &DemoSet, ts: &TrainingSet) -> String {
             ts.conflicts_of(i).len(),
             format_counts(&counts)
         ));
+        for r in relabels.iter().filter(|r| r.origin.demo == i) {
+            let why = if r.seam {
+                "the next cycle's first move"
+            } else {
+                "its next move"
+            };
+            out.push_str(&format!(
+                "  move {}: the module at {} is labelled {} ({why}), not STAY\n",
+                r.origin.move_index + 1,
+                r.origin.at,
+                r.label
+            ));
+        }
     }
     let counts = ts.counts();
     let conflicts = ts.conflicts();
     out.push_str(&format!(
-        "total: demonstrations {}, files {}, moves {}, labels {}, conflicts {}\n  {}\n",
+        "total: demonstrations {}, files {}, moves {}, labels {}, relabelled {}, conflicts {}\n  {}\n",
         set.demos.len(),
         set.files.len(),
         set.demos.iter().map(|d| d.moves.len()).sum::<usize>(),
         counts.iter().sum::<usize>(),
+        relabels.len(),
         conflicts.len(),
         format_counts(&counts)
     ));
@@ -295,6 +387,52 @@ mod tests {
         );
         assert_eq!(ts.counts()[0], 3);
         assert_eq!(ts.counts()[Label::NE.index() as usize], 1);
+    }
+
+    const CYCLE_2X2: &str =
+        "demo sq\nstart\n AC\n BD\n ==\nA NE\nA SE\nA S\nB N\nB NE\nB SE\ncycle\nend\n";
+
+    #[test]
+    fn the_seam_of_a_cycle_is_labelled_from_the_next_cycle() {
+        let ts = set(CYCLE_2X2);
+        let demos = check_source(&Source::new("t.demo", CYCLE_2X2), 0).unwrap();
+        let set_ = DemoSet {
+            files: vec![],
+            demos,
+        };
+        // C at (1, 1) starts the next cycle as A started this one: after
+        // the last move its window is the first move's, and it moves NE.
+        let relabels = TrainingSet::relabels(&set_);
+        assert_eq!(relabels.len(), 1);
+        let r = relabels[0];
+        assert_eq!((r.origin.move_index, r.origin.at), (5, Pos::new(1, 1)));
+        assert_eq!((r.label, r.seam), (Label::NE, true));
+        let seam = ts.samples.iter().find(|s| s.origin == r.origin).unwrap();
+        assert_eq!(seam.label, Label::NE);
+        assert_eq!(seam.key, ts.samples[0].key, "the first move's window");
+        assert!(ts.conflicts().is_empty());
+        // The plain labelling keeps STAY there, which is the conflict.
+        let plain = TrainingSet::from_demos_plain(&set_);
+        assert_eq!(plain.conflicts().len(), 1);
+        assert_eq!(plain.samples.len(), ts.samples.len());
+        // Without `cycle` nothing is relabelled.
+        let no_cycle = CYCLE_2X2.replace("cycle\n", "");
+        assert_eq!(set(&no_cycle).conflicts().len(), 1);
+    }
+
+    #[test]
+    fn a_stay_sample_of_the_next_mover_takes_its_move() {
+        // A slides N along the east column; B below it is a neighbour of
+        // the vacated cell and moves N next, in the window it was sampled
+        // in, so STAY there would contradict the demonstration.
+        let ts = set("demo col\nstart\n .o\n Ao\n Bo\n oo\n ==\nA N\nB N\nend\n");
+        let b = ts
+            .samples
+            .iter()
+            .find(|s| s.origin.move_index == 0 && s.origin.at == Pos::new(0, 2))
+            .unwrap();
+        assert_eq!(b.label, Label::N);
+        assert!(ts.conflicts().is_empty());
     }
 
     #[test]

@@ -47,6 +47,22 @@ pub struct Move {
     pub location: Location,
 }
 
+/// A decision, `A decides NE`: the demonstrator says what this module
+/// decides in the world as it is at that point. It yields one sample, moves
+/// nothing, and gives no STAY to anyone else (the teaching loop records a
+/// teacher's answers this way). A decided move must be legal.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Decision {
+    pub module: char,
+    pub at: Pos,
+    /// The module's window at that point.
+    pub key: crate::lattice::WindowKey,
+    pub label: Label,
+    /// How many moves come before it.
+    pub after_moves: usize,
+    pub location: Location,
+}
+
 /// One checked demonstration.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Demonstration {
@@ -57,8 +73,36 @@ pub struct Demonstration {
     /// The letters drawn in the start picture and where.
     pub names: BTreeMap<char, Pos>,
     pub moves: Vec<Move>,
+    /// The decisions (`A decides NE`), in order.
+    pub decisions: Vec<Decision>,
     /// How many checkpoints matched.
     pub checkpoints: usize,
+    /// When the demonstration declares itself one cycle of a periodic gait
+    /// (`cycle`): the translation that takes its start to its end.
+    pub cycle: Option<Shift>,
+}
+
+/// The translation of a cyclic demonstration: its end world is its start
+/// world moved by `(dx, dy)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shift {
+    pub dx: i32,
+    pub dy: i32,
+}
+
+impl Demonstration {
+    /// The move that comes after move `i` in the gait: move `i + 1`, or,
+    /// after the last move of a cycle, the next cycle's first move, made by
+    /// the module standing where the first mover started, translated.
+    /// Returns the mover's position at that time and the direction.
+    pub fn next_move(&self, i: usize) -> Option<(Pos, Label)> {
+        if let Some(m) = self.moves.get(i + 1) {
+            return Some((m.from, m.dir));
+        }
+        let shift = self.cycle?;
+        let first = self.moves.first()?;
+        (i + 1 == self.moves.len()).then(|| (first.from.offset(shift.dx, shift.dy), first.dir))
+    }
 }
 
 /// Every demonstration of the files given, replayed and legal.
@@ -214,10 +258,35 @@ fn replay(source: &Source, d: &DemoAst, file: usize) -> Result<Demonstration, Bo
     let mut names = drawn.names.clone();
     let mut moves = Vec::new();
     let mut checkpoints = 0;
+    let mut last = None;
+    let mut decisions = Vec::new();
     for step in &d.steps {
         match step {
+            Step::Decide(m) => {
+                let label = if m.direction.text == "STAY" {
+                    Label::Stay
+                } else {
+                    one_move(source, m, &world, &names, moves.len() + 1)?.dir
+                };
+                let letter = letter_of(source, m, &names)?;
+                let at = names[&letter];
+                let (line, col) = source.line_col(m.module.offset);
+                decisions.push(Decision {
+                    module: letter,
+                    at,
+                    key: world.window(at),
+                    label,
+                    after_moves: moves.len(),
+                    location: Location {
+                        path: source.path.clone(),
+                        line,
+                        col,
+                    },
+                });
+            }
             Step::Move(m) => {
                 let mv = one_move(source, m, &world, &names, moves.len() + 1)?;
+                last = Some(m.module.offset);
                 world = mv.after.clone();
                 names.insert(mv.module, mv.to);
                 moves.push(mv);
@@ -228,24 +297,97 @@ fn replay(source: &Source, d: &DemoAst, file: usize) -> Result<Demonstration, Bo
             }
         }
     }
+    let cycle = match d.cycle {
+        Some(offset) => Some(cycle_shift(
+            source,
+            offset,
+            last,
+            (&drawn.world, &drawn.names),
+            (&world, &names),
+        )?),
+        None => None,
+    };
     Ok(Demonstration {
         name: d.name.text.clone(),
         file,
         start: drawn.world,
         names: drawn.names,
         moves,
+        decisions,
         checkpoints,
+        cycle,
     })
 }
 
-fn one_move(
+/// The translation that takes `start` to `end`, for a demonstration that
+/// declares `cycle` at `offset`: the modules and the listed obstacles move
+/// together by one vector, not zero, and a floor only sideways (a floor
+/// moved up or down is not the floor).
+fn cycle_shift(
+    source: &Source,
+    offset: usize,
+    last_move: Option<usize>,
+    start: (&World, &BTreeMap<char, Pos>),
+    end: (&World, &BTreeMap<char, Pos>),
+) -> Result<Shift, Box<Diagnostic>> {
+    let ((start, start_names), (end, names)) = (start, end);
+    let fail = |what: String| {
+        Box::new(
+            Diagnostic::at(source, offset, format!("`cycle`: {what}"))
+                .with_note(format!("the start:\n{}", draw(start, start_names)))
+                .with_note(format!("the end:\n{}", draw(end, names))),
+        )
+    };
+    if last_move.is_none() {
+        return Err(fail("a cycle needs at least one move".to_string()));
+    }
+    // Modules are sorted by (x, y), an order translations keep, so the
+    // first of each world fixes the only candidate shift.
+    let (Some(a), Some(b)) = (start.modules().first(), end.modules().first()) else {
+        return Err(fail("the world has no modules".to_string()));
+    };
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let moved: std::collections::BTreeSet<Pos> =
+        start.modules().iter().map(|p| p.offset(dx, dy)).collect();
+    let moved_obstacles: std::collections::BTreeSet<Pos> =
+        start.obstacles().iter().map(|p| p.offset(dx, dy)).collect();
+    if &moved != end.modules() {
+        let wrong: Vec<String> = moved
+            .symmetric_difference(end.modules())
+            .take(4)
+            .map(|p| {
+                if end.modules().contains(p) {
+                    format!("{p} (a module in the end)")
+                } else {
+                    format!("{p} (empty in the end)")
+                }
+            })
+            .collect();
+        return Err(fail(format!(
+            "the end is not the start translated: the start shifted by ({dx}, {dy}) (its first module onto the end's) differs from the end at {}",
+            wrong.join(", ")
+        )));
+    }
+    if (dx, dy) == (0, 0) {
+        return Err(fail(
+            "the end is the start itself: one cycle of a gait must move the robot".to_string(),
+        ));
+    }
+    if &moved_obstacles != end.obstacles() || (start.has_floor() && dy != 0) {
+        return Err(fail(format!(
+            "the modules moved by ({dx}, {dy}) but the obstacles and the floor did not move with them, so the next cycle would not see the same world"
+        )));
+    }
+    Ok(Shift { dx, dy })
+}
+
+/// The letter a move line names, which the start picture must have drawn.
+fn letter_of(
     source: &Source,
     m: &ast::MoveLine,
-    world: &World,
     names: &BTreeMap<char, Pos>,
-    number: usize,
-) -> Result<Move, Box<Diagnostic>> {
-    let letter = match m.module.text.chars().collect::<Vec<_>>().as_slice() {
+) -> Result<char, Box<Diagnostic>> {
+    Ok(match m.module.text.chars().collect::<Vec<_>>().as_slice() {
         [c] if names.contains_key(c) => *c,
         _ => {
             let known: Vec<String> = names.keys().map(char::to_string).collect();
@@ -264,7 +406,17 @@ fn one_move(
                 .with_note(note),
             ));
         }
-    };
+    })
+}
+
+fn one_move(
+    source: &Source,
+    m: &ast::MoveLine,
+    world: &World,
+    names: &BTreeMap<char, Pos>,
+    number: usize,
+) -> Result<Move, Box<Diagnostic>> {
+    let letter = letter_of(source, m, names)?;
     let Some(dir) = Label::DIRECTIONS
         .into_iter()
         .find(|l| l.name() == m.direction.text)
@@ -275,7 +427,7 @@ fn one_move(
                 m.direction.offset,
                 format!("unknown direction `{}`", m.direction.text),
             )
-            .with_note("expected one of N, NE, E, SE, S, SW, W, NW"),
+            .with_note("expected one of N, NE, E, SE, S, SW, W, NW (and STAY after `decides`)"),
         ));
     };
     let from = names[&letter];

@@ -34,6 +34,10 @@ pub struct Provenance {
     pub states: usize,
     /// Start worlds whose all-orders search hit the state bound.
     pub bound_hit: usize,
+    /// Whether moves the window cannot prove safe were made STAY
+    /// (`compile --safe`); shown only when true, so other tables' headers
+    /// are unchanged.
+    pub safe: bool,
 }
 
 /// The provenance as `meta` lines (key, value), in the order the header
@@ -48,6 +52,12 @@ pub fn meta(p: &Provenance) -> Vec<(String, String)> {
         out.push((format!("model.{k}"), v.clone()));
     }
     out.push(("model.select".into(), p.select.clone()));
+    if p.safe {
+        out.push((
+            "safe".into(),
+            "moves the window cannot prove connected are STAY".into(),
+        ));
+    }
     let (wrong, total) = p.loocv;
     let rate = if total == 0 {
         0.0
@@ -144,6 +154,7 @@ mod tests {
             windows: 1234,
             states: 56,
             bound_hit: 1,
+            safe: false,
         };
         let m = meta(&p);
         assert_eq!(

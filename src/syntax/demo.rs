@@ -41,6 +41,8 @@ pub struct MoveLine {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Step {
     Move(MoveLine),
+    /// `A decides NE`: a label without a move.
+    Decide(MoveLine),
     /// A checkpoint: the world as the demonstrator expects it here; the
     /// offset is that of the `check` keyword.
     Check {
@@ -55,6 +57,9 @@ pub struct DemoAst {
     pub name: Word,
     pub start: Picture,
     pub steps: Vec<Step>,
+    /// The offset of `cycle`, when the demonstration declares itself one
+    /// cycle of a periodic gait.
+    pub cycle: Option<usize>,
 }
 
 /// A world file: a lone picture, or demonstrations.
@@ -101,8 +106,10 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::end_kw => "`end`",
         Rule::start => "`start` and a picture",
         Rule::check => "`check` and a picture",
+        Rule::cycle => "`cycle`",
         Rule::picture | Rule::row => "a picture row (`o`, `A`-`Z`, `#`, `.`, `=`)",
         Rule::move_line | Rule::module => "a move (`A NE`)",
+        Rule::decide_line => "a decision (`A decides NE`)",
         Rule::direction => "a direction (N, NE, E, SE, S, SW, W, NW)",
         Rule::line_end => "the end of the line",
         Rule::EOI => "the end of the file",
@@ -145,13 +152,21 @@ fn demo(p: Pair<'_, Rule>) -> DemoAst {
     let start_pair = inner.next().expect("demo has a start");
     let start = picture(only(start_pair, Rule::picture));
     let mut steps = Vec::new();
+    let mut cycle = None;
     for q in inner {
         match q.as_rule() {
-            Rule::move_line => {
+            Rule::cycle => cycle = Some(q.as_span().start()),
+            Rule::move_line | Rule::decide_line => {
+                let decide = q.as_rule() == Rule::decide_line;
                 let mut w = q.into_inner().filter(|q| q.as_rule() != Rule::line_end);
                 let module = word(w.next().expect("move has a module"));
                 let direction = word(w.next().expect("move has a direction"));
-                steps.push(Step::Move(MoveLine { module, direction }));
+                let line = MoveLine { module, direction };
+                steps.push(if decide {
+                    Step::Decide(line)
+                } else {
+                    Step::Move(line)
+                });
             }
             Rule::check => {
                 let offset = q.as_span().start();
@@ -164,7 +179,12 @@ fn demo(p: Pair<'_, Rule>) -> DemoAst {
             _ => {}
         }
     }
-    DemoAst { name, start, steps }
+    DemoAst {
+        name,
+        start,
+        steps,
+        cycle,
+    }
 }
 
 #[cfg(test)]
@@ -198,6 +218,19 @@ mod tests {
         };
         assert_eq!(*offset, text.find("check").unwrap());
         assert_eq!(picture.rows.len(), 3);
+    }
+
+    #[test]
+    fn cycle_closes_the_moves() {
+        let text = "demo a\nstart\n AB\n ==\nA NE\ncycle // again\nend\n";
+        let demos = parse(text).unwrap();
+        assert_eq!(demos[0].cycle, Some(text.find("cycle").unwrap()));
+        assert_eq!(demos[0].steps.len(), 1);
+        assert_eq!(parse("demo a\nstart\n o\nend\n").unwrap()[0].cycle, None);
+        let err = parse("demo a\nstart\n AB\n ==\ncycle\nA NE\nend\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with("t.demo:6:1: error: syntax error"), "{err}");
     }
 
     #[test]

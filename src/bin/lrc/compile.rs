@@ -67,6 +67,11 @@ pub struct Args {
     /// Starts with at most this many modules get the all-orders search.
     #[arg(long, default_value_t = 12)]
     orders_max_modules: usize,
+    /// Safe by construction: wherever the model moves and the window alone
+    /// cannot prove the robot stays connected (`lrc check`'s hazard
+    /// criterion), the table stays.
+    #[arg(long)]
+    safe: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -77,7 +82,7 @@ pub struct Args {
 }
 
 /// Parses `2..8x2..8`, `3x4`, `3x2..5`.
-fn parse_rect(text: &str) -> lrc::Result<((u32, u32), (u32, u32))> {
+pub(crate) fn parse_rect(text: &str) -> lrc::Result<((u32, u32), (u32, u32))> {
     let bad = || {
         lrc::Error::usage(format!(
             "--rect {text:?}: expected ROWSxCOLS, each a number or an inclusive range LO..HI, e.g. 2..8x2..8"
@@ -103,7 +108,7 @@ fn parse_rect(text: &str) -> lrc::Result<((u32, u32), (u32, u32))> {
     Ok((range(r)?, range(c)?))
 }
 
-fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
+pub(crate) fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
     match v {
         Some(v) if !(v.is_finite() && v > 0.0) => Err(lrc::Error::usage(format!(
             "--{flag} must be a positive number, not {v}"
@@ -170,6 +175,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         SelectArg::Gait => Select::Gait,
     };
     cfg.starts = starts;
+    cfg.safe = args.safe;
     cfg.enumerate = EnumerateConfig::default()
         .seeds(args.seeds)
         .state_bound(args.state_bound)

@@ -1,4 +1,5 @@
-//! `lrc demos check <paths…>`: replay demonstrations and report them.
+//! `lrc demos check <paths…>`: replay demonstrations and report them;
+//! `lrc demos record CONTROLLER`: an episode written as a demonstration.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,16 +20,108 @@ enum DemosCommand {
         /// `.demo` files or folders holding them.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
+        /// Label exactly as MODEL.md says (every neighbour of a vacated
+        /// cell STAY), without the gait-aware rule that gives a module that
+        /// moves next, or starts the next cycle, its move instead.
+        #[arg(long)]
+        plain: bool,
+    },
+    /// Run one episode of a controller and write it as a demonstration:
+    /// the start world, every executed move (the movers lettered, in the
+    /// order they first move) and a checkpoint of the end, with the
+    /// controller, scheduler and outcome in comments. Exit 0 when the
+    /// episode succeeded, 1 when it ended otherwise (the file is written
+    /// either way).
+    #[command(group(clap::ArgGroup::new("start").required(true).args(["rect", "world"])))]
+    Record {
+        /// The controller: a trained model (.json), a rule table (.lr) or
+        /// builtin:NAME.
+        controller: String,
+        /// A ROWSxCOLS rectangle on a floor.
+        #[arg(long, value_parser = lrc::sim::parse_rect)]
+        rect: Option<(u32, u32)>,
+        /// A start world file.
+        #[arg(long)]
+        world: Option<PathBuf>,
+        /// The turn order: sequential or random.
+        #[arg(long, default_value = "sequential")]
+        scheduler: lrc::sim::Scheduler,
+        /// The random scheduler's seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// The move budget [default: max(1000, 100 × modules)].
+        #[arg(long)]
+        max_moves: Option<u64>,
+        /// The demonstration's name [default: the start's name, the
+        /// scheduler and the seed].
+        #[arg(long)]
+        name: Option<String>,
+        /// The `.demo` file to write.
+        #[arg(short, long, required = true)]
+        output: PathBuf,
     },
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     match args.command {
-        DemosCommand::Check { paths } => {
+        DemosCommand::Check { paths, plain } => {
             let set = lrc::demo::load(&paths)?;
-            let ts = lrc::dataset::TrainingSet::from_demos(&set);
-            print!("{}", lrc::dataset::check_report(&set, &ts));
+            let (ts, relabels) = if plain {
+                (
+                    lrc::dataset::TrainingSet::from_demos_plain(&set),
+                    Vec::new(),
+                )
+            } else {
+                (
+                    lrc::dataset::TrainingSet::from_demos(&set),
+                    lrc::dataset::TrainingSet::relabels(&set),
+                )
+            };
+            print!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
             Ok(ExitCode::SUCCESS)
+        }
+        DemosCommand::Record {
+            controller,
+            rect,
+            world,
+            scheduler,
+            seed,
+            max_moves,
+            name,
+            output,
+        } => {
+            let teacher = lrc::controllers::load(&controller)?;
+            let start = match (&world, rect) {
+                (Some(path), _) => crate::world_file(path)?,
+                (None, Some((rows, cols))) => lrc::sim::StartWorld::rectangle(rows, cols),
+                (None, None) => {
+                    return Err(lrc::Error::usage("give --rect ROWSxCOLS or --world FILE"))
+                }
+            };
+            lrc::io::check_output_folder(&output)?;
+            let mut b = lrc::sim::SimConfig::builder()
+                .scheduler(scheduler)
+                .seed(seed)
+                .record_trace(true);
+            if let Some(m) = max_moves {
+                b = b.max_moves(m);
+            }
+            let cfg = b.build()?;
+            let name = match name {
+                Some(n) => n,
+                None => lrc::teach::record::default_name(&start, &cfg),
+            };
+            let (text, report) =
+                lrc::teach::record::record_episode(&name, &controller, &teacher, &start, &cfg)?;
+            lrc::io::write_atomic(&output, text.as_bytes())?;
+            let result = lrc::sim::EvalResult::new(&start, &cfg, &report);
+            print!("{}", result.to_text());
+            println!("wrote {}", output.display());
+            Ok(if report.outcome.is_success() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
         }
     }
 }

@@ -20,6 +20,7 @@ mod predict;
 mod samples;
 mod sim;
 mod svs;
+mod teach;
 mod train;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
@@ -50,6 +51,9 @@ enum Command {
     Sim(sim::Args),
     /// Run a controller on a matrix of rectangles (and world files).
     Eval(eval::Args),
+    /// Teach: find where the compiled table fails, write stubs or record a
+    /// teacher's answers as demonstrations, recompile round after round.
+    Teach(teach::Args),
     /// Train an SVM or RLS classifier, parameters chosen by LOOCV.
     Train(train::Args),
     /// The label a model decides for each window of a LIBSVM file.
@@ -69,6 +73,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Diff(args) => diff::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Teach(args) => teach::run(args),
         Command::Train(args) => train::run(args),
         Command::Predict(args) => predict::run(args),
         Command::Svs(args) => svs::run(args),

@@ -1,0 +1,265 @@
+//! `lrc teach DEMOS…`: run the compiled table on a start set, find each
+//! failing episode's first wrong decision, write stubs for a person
+//! (`--stubs`) or record a teacher's answers and recompile round after
+//! round (`--teacher`).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use lrc::compile::CompileConfig;
+use lrc::enumerate::EnumerateConfig;
+use lrc::learn::{GridSettings, ModelKind, Spacing};
+use lrc::sim::StartWorld;
+use lrc::teach::{self, TeachConfig};
+
+/// Run the table compiled from the demonstrations on the start set (the
+/// sequential scheduler and the random one, seeds 0..--seeds), report each
+/// failing episode's first wrong decision and the hazard windows. With
+/// --stubs, write one demonstration stub per distinct failure; with
+/// --teacher, record the teacher's answers where the table's episodes
+/// decide otherwise as demonstrations (--taught) and recompile, round after
+/// round, until --target or --rounds. Exit 0 when the last table meets the
+/// target (without a teacher: every episode succeeds), 1 otherwise.
+#[derive(clap::Args)]
+pub struct Args {
+    /// `.demo` files or folders holding them: the demonstrations people
+    /// wrote (and completed stubs).
+    #[arg(required = true)]
+    demos: Vec<PathBuf>,
+    /// Start rectangles, ROWSxCOLS with inclusive ranges (`2..8x2..8`);
+    /// repeatable. Default 2..8x2..8 unless --worlds is given alone.
+    #[arg(long, value_name = "ROWSxCOLS")]
+    rect: Vec<String>,
+    /// Also every start world (`.world` file) in this folder.
+    #[arg(long)]
+    worlds: Option<PathBuf>,
+    /// Seeds 0..N of the random scheduler in the examination.
+    #[arg(long, default_value_t = 10)]
+    seeds: u64,
+    /// A fixed C for the SVM [default: the LOOCV grid].
+    #[arg(long)]
+    c: Option<f64>,
+    /// A fixed gamma [default: the LOOCV grid].
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// Compile with --safe (moves the window cannot prove safe are STAY).
+    #[arg(long)]
+    safe: bool,
+    /// Write one demonstration stub per distinct failure into this folder.
+    #[arg(long)]
+    stubs: Option<PathBuf>,
+    /// The teacher: a rule table (.lr), a model (.json) or builtin:NAME.
+    #[arg(long)]
+    teacher: Option<String>,
+    /// Where the teacher's demonstrations go, one file per round.
+    #[arg(long, default_value = "demos/taught")]
+    taught: PathBuf,
+    /// Rounds of teaching at most.
+    #[arg(long, default_value_t = 5)]
+    rounds: usize,
+    /// Stop when both schedulers succeed on this share of their episodes.
+    #[arg(long, default_value_t = 0.95)]
+    target: f64,
+    /// Lessons recorded per round at most.
+    #[arg(long, default_value_t = 400)]
+    max_lessons: usize,
+    /// Write the learning curve (success per round) as SVG here.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Overwrite a non-empty --stubs or --taught folder.
+    #[arg(long)]
+    force: bool,
+    /// Failures listed per round at most.
+    #[arg(long, default_value_t = 8)]
+    show: usize,
+}
+
+/// Refuses a folder that exists and holds files, unless `force`.
+fn check_empty(dir: &Path, flag: &str, force: bool) -> lrc::Result<()> {
+    if force || !dir.exists() {
+        return Ok(());
+    }
+    let mut entries = std::fs::read_dir(dir).map_err(|e| lrc::Error::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    if entries.next().is_some() {
+        return Err(lrc::Error::usage(format!(
+            "{flag} {}: the folder is not empty (give --force to overwrite)",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+fn create_dir(dir: &Path) -> lrc::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| lrc::Error::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+fn share(t: (usize, usize)) -> String {
+    format!(
+        "{}/{} ({:.1}%)",
+        t.0,
+        t.1,
+        if t.1 == 0 {
+            0.0
+        } else {
+            100.0 * t.0 as f64 / t.1 as f64
+        }
+    )
+}
+
+pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    if !(0.0..=1.0).contains(&args.target) {
+        return Err(lrc::Error::usage("--target must be between 0 and 1"));
+    }
+    let mut grid = GridSettings::builder(ModelKind::Svm);
+    if let Some(g) = crate::compile::fixed(args.c, Spacing::Geometric, "c")? {
+        grid = grid.c(g);
+    }
+    if let Some(g) = crate::compile::fixed(args.gamma, Spacing::Linear, "gamma")? {
+        grid = grid.gamma(g);
+    }
+    let mut starts: Vec<StartWorld> = Vec::new();
+    let rects = if args.rect.is_empty() && args.worlds.is_none() {
+        vec!["2..8x2..8".to_string()]
+    } else {
+        args.rect.clone()
+    };
+    for r in &rects {
+        let (rows, cols) = crate::compile::parse_rect(r)?;
+        starts.extend(lrc::compile::rectangles(rows, cols));
+    }
+    if let Some(dir) = &args.worlds {
+        for path in lrc::io::collect_files(std::slice::from_ref(dir), "world")? {
+            starts.push(crate::world_file(&path)?);
+        }
+    }
+    if let Some(dir) = &args.stubs {
+        check_empty(dir, "--stubs", args.force)?;
+    }
+    let teacher = match &args.teacher {
+        Some(t) => {
+            check_empty(&args.taught, "--taught", args.force)?;
+            Some(lrc::controllers::load(t)?)
+        }
+        None => None,
+    };
+    if let Some(svg) = &args.svg {
+        lrc::io::check_output_folder(svg)?;
+    }
+    let demos = lrc::demo::load(&args.demos)?;
+    let mut compile = CompileConfig::new(ModelKind::Svm);
+    compile.grid = grid.build();
+    compile.starts = starts;
+    compile.safe = args.safe;
+    compile.enumerate = EnumerateConfig::default();
+    let mut cfg = TeachConfig::new(compile);
+    cfg.seeds = args.seeds;
+    cfg.rounds = args.rounds;
+    cfg.target = args.target;
+    cfg.max_lessons = args.max_lessons;
+
+    let Some(teacher) = teacher else {
+        // One examination, and stubs for a person.
+        let compiled = lrc::compile::compile(&demos, &cfg.compile)?;
+        let exam = teach::examine(
+            &cfg.compile.starts,
+            &compiled.table,
+            cfg.seeds,
+            None,
+            &Default::default(),
+        );
+        println!(
+            "table: sequential {}, random {}, hazard windows {}",
+            share(exam.sequential),
+            share(exam.random),
+            exam.hazards
+        );
+        for f in exam.failures.iter().take(args.show) {
+            println!("  {}", f.describe());
+        }
+        if exam.failures.len() > args.show {
+            println!("  … {} failing episodes in all", exam.failures.len());
+        }
+        if let Some(dir) = &args.stubs {
+            let stubs = teach::stubs(&exam.failures, &args.demos[0].display().to_string())?;
+            create_dir(dir)?;
+            for (name, text) in &stubs {
+                lrc::io::write_atomic(&dir.join(name), text.as_bytes())?;
+            }
+            println!(
+                "wrote {} stubs (one per distinct failure) to {}",
+                stubs.len(),
+                dir.display()
+            );
+        }
+        return Ok(if exam.failures.is_empty() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        });
+    };
+
+    let teacher_name = args.teacher.clone().unwrap_or_default();
+    let human = lrc::dataset::TrainingSet::from_demos(&demos);
+    let contra = teach::contradictions(&human, &teacher);
+    println!(
+        "teacher {teacher_name}: contradicts {} of {} human-labelled windows",
+        contra.len(),
+        human
+            .samples
+            .iter()
+            .map(|s| s.key)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len()
+    );
+    for (key, h, t) in contra.iter().take(3) {
+        println!("  conflict: people say {h}, the teacher {t}:");
+        for line in key.to_string().lines() {
+            println!("    {line}");
+        }
+    }
+    println!("round  labels (people + teacher)  added  sequential        random            hazards  failing");
+    create_dir(&args.taught)?;
+    let taught_dir = args.taught.clone();
+    let mut write_error = None;
+    let (rounds, _) = teach::teach(&demos, &teacher, &teacher_name, &cfg, |r| {
+        println!(
+            "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {}",
+            r.round,
+            r.human_labels,
+            r.taught_labels,
+            r.added,
+            share(r.exam.sequential),
+            share(r.exam.random),
+            r.exam.hazards,
+            r.exam.failures.len()
+        );
+        if let Some((name, text)) = &r.taught {
+            if let Err(e) = lrc::io::write_atomic(&taught_dir.join(name), text.as_bytes()) {
+                write_error.get_or_insert(e);
+            }
+        }
+    })?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    let last = rounds.last().expect("a round ran");
+    let cuts: usize = rounds.iter().map(|r| r.exam.teacher_cuts).sum();
+    if cuts > 0 {
+        println!("{cuts} visited decisions where the teacher's own move would disconnect the robot were not taught");
+    }
+    if let Some(svg) = &args.svg {
+        lrc::io::write_atomic(svg, teach::curve_svg(&rounds).as_bytes())?;
+    }
+    let met = |t: (usize, usize)| t.1 == 0 || t.0 as f64 >= args.target * t.1 as f64;
+    Ok(if met(last.exam.sequential) && met(last.exam.random) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

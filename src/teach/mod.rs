@@ -1,0 +1,661 @@
+//! Teaching: demonstrations where the compiled table fails (the idea of
+//! DAgger, Ross, Gordon and Bagnell 2011, with demonstration files as the
+//! data set, so that every label stays readable and reviewable).
+//!
+//! - [`record`]: an episode of any controller, or a teacher's answer, as
+//!   demonstration text.
+//! - [`examine`]: the table's episodes on a start set (both schedulers,
+//!   seeds), each failing one's first wrong decision, the hazard windows,
+//!   and, given a teacher, every visited decision where the teacher would
+//!   do otherwise.
+//! - [`stubs`]: one demonstration stub per distinct failure, for a person.
+//! - [`teach`]: the loop: compile, examine, record the teacher's answers as
+//!   demonstrations, recompile, round after round.
+//!
+//! A key design decision is that the teacher never overrides a person: a
+//! window a human demonstration labels is never taught, and where the
+//! teacher's decision differs from the human label the disagreement is
+//! reported as a conflict (a teacher must be consistent with the
+//! demonstrations it extends, or the mixture walks neither gait).
+
+pub mod record;
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use rayon::prelude::*;
+
+use crate::compile::{CompileConfig, Compiled};
+use crate::dataset::TrainingSet;
+use crate::demo::DemoSet;
+use crate::diag::{Result, Source};
+use crate::lattice::{check_local, check_move, Cell, Label, Pos, World};
+use crate::runtime::{Controller, WindowKey};
+use crate::sim::{run_episode_observed, Outcome, Scheduler, SimConfig, StartWorld};
+
+use record::{Recording, Step};
+
+/// What went wrong first in a failing episode.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FailureKind {
+    /// The module at `at` decided `dir`, which would disconnect the robot.
+    Disconnect { at: Pos, dir: Label },
+    /// No module moved in a round; `movable` are the modules that had a
+    /// legal move there (one of them should have made it).
+    Stuck { movable: Vec<Pos> },
+    /// The move budget ran out; `movers` are the modules moving in the
+    /// last moves (the oscillation of a livelock).
+    Timeout { movers: Vec<Pos> },
+}
+
+/// One failing episode and its first wrong decision.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Failure {
+    /// `4x4 random seed 3`.
+    pub episode: String,
+    pub kind: FailureKind,
+    /// Executed moves before the failure.
+    pub moves: u64,
+    /// The world a few moves before the failure, the stub's start.
+    pub before: World,
+    /// The moves the table made from `before` (position at the time, dir).
+    pub lead_in: Vec<(Pos, Label)>,
+    /// The modules concerned, where they stand in `before`.
+    pub concerned: Vec<Pos>,
+    /// What distinguishes failures: the kind and the concerned windows.
+    pub signature: (u8, Vec<WindowKey>),
+}
+
+impl Failure {
+    /// One line for people.
+    pub fn describe(&self) -> String {
+        match &self.kind {
+            FailureKind::Disconnect { at, dir } => format!(
+                "{}: after {} moves the module at {at} decides {dir}, which would disconnect the robot",
+                self.episode, self.moves
+            ),
+            FailureKind::Stuck { movable } => format!(
+                "{}: stuck after {} moves: no module moves, though {} could",
+                self.episode,
+                self.moves,
+                movable.len()
+            ),
+            FailureKind::Timeout { movers } => format!(
+                "{}: timeout after {} moves: {} modules keep moving without advancing (a livelock)",
+                self.episode,
+                self.moves,
+                movers.len()
+            ),
+        }
+    }
+}
+
+/// A visited decision where the teacher would do otherwise.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Lesson {
+    pub key: WindowKey,
+    pub world: World,
+    pub at: Pos,
+    /// What the table did (its decision, STAY when blocked).
+    pub table: Label,
+    /// The teacher's answer.
+    pub teacher: Step,
+    pub episode: String,
+    /// Executed moves before the decision.
+    pub moves: u64,
+}
+
+/// The examination of a table on a start set.
+#[derive(Clone, Debug, Default)]
+pub struct Examination {
+    pub sequential: (usize, usize),
+    pub random: (usize, usize),
+    /// Reached windows where the table fires a move the window cannot
+    /// prove safe.
+    pub hazards: usize,
+    /// Every failing episode's first wrong decision, in job order.
+    pub failures: Vec<Failure>,
+    /// The teacher's lessons, one per window, in job order.
+    pub lessons: Vec<Lesson>,
+    /// Visited decisions where the teacher's own move would disconnect.
+    pub teacher_cuts: usize,
+}
+
+/// How many moves before a failure a stub starts.
+pub const LEAD_IN: usize = 3;
+
+/// What the table's effective decision is: a blocked move moves nothing.
+fn effective(key: WindowKey, label: Label) -> Label {
+    if label == Label::Stay
+        || check_local(|dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty), label).is_err()
+    {
+        Label::Stay
+    } else {
+        label
+    }
+}
+
+/// Runs `table` on every start under the sequential scheduler and the
+/// random one for seeds `0..seeds`; with a teacher, collects its lessons
+/// (skipping windows in `human`, which people have labelled).
+pub fn examine(
+    starts: &[StartWorld],
+    table: &crate::rules::Table,
+    seeds: u64,
+    teacher: Option<&dyn Controller>,
+    human: &BTreeSet<WindowKey>,
+) -> Examination {
+    let controller = table.controller();
+    let mut jobs: Vec<(usize, Scheduler, u64)> = Vec::new();
+    for i in 0..starts.len() {
+        jobs.push((i, Scheduler::Sequential, 0));
+        for seed in 0..seeds {
+            jobs.push((i, Scheduler::Random, seed));
+        }
+    }
+    struct Job {
+        scheduler: Scheduler,
+        success: bool,
+        windows: BTreeSet<WindowKey>,
+        failure: Option<Failure>,
+        lessons: Vec<Lesson>,
+        teacher_cuts: usize,
+    }
+    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
+    let done: Vec<Job> = jobs
+        .par_iter()
+        .map(|&(i, scheduler, seed)| {
+            let start = &starts[i];
+            let episode = match scheduler {
+                Scheduler::Sequential => format!("{} sequential", start.name),
+                Scheduler::Random => format!("{} random seed {seed}", start.name),
+            };
+            let cfg = SimConfig::builder()
+                .scheduler(scheduler)
+                .seed(seed)
+                .record_trace(true)
+                .build()
+                .expect("the default budget is valid");
+            let mut windows = BTreeSet::new();
+            let mut lessons = Vec::new();
+            let mut asked = BTreeSet::new();
+            let mut teacher_cuts = 0;
+            let report =
+                run_episode_observed(&start.world, &controller, &cfg, |grid, at, key, label| {
+                    windows.insert(key);
+                    let Some(teacher) = teacher else { return };
+                    if human.contains(&key) || !asked.insert(key) {
+                        return;
+                    }
+                    let mine = effective(key, label);
+                    let theirs = effective(key, teacher.decide(key));
+                    if mine == theirs {
+                        return;
+                    }
+                    let world = grid.to_world();
+                    let step = if theirs == Label::Stay {
+                        Step::Stay { at }
+                    } else if check_move(&world, at, theirs).is_err() {
+                        teacher_cuts += 1;
+                        return;
+                    } else {
+                        Step::Decide { at, dir: theirs }
+                    };
+                    lessons.push(Lesson {
+                        key,
+                        world,
+                        at,
+                        table: mine,
+                        teacher: step,
+                        episode: episode.clone(),
+                        moves: grid.moves(),
+                    });
+                });
+            bar.inc(1);
+            let failure = (!report.outcome.is_success()).then(|| {
+                first_failure(
+                    &episode,
+                    &start.world,
+                    report.trace.as_ref().expect("traced"),
+                    report.outcome,
+                )
+            });
+            Job {
+                scheduler,
+                success: report.outcome.is_success(),
+                windows,
+                failure,
+                lessons,
+                teacher_cuts,
+            }
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut ex = Examination::default();
+    let mut windows = BTreeSet::new();
+    let mut taught = BTreeSet::new();
+    for job in done {
+        let tally = match job.scheduler {
+            Scheduler::Sequential => &mut ex.sequential,
+            Scheduler::Random => &mut ex.random,
+        };
+        tally.0 += usize::from(job.success);
+        tally.1 += 1;
+        windows.extend(job.windows);
+        ex.failures.extend(job.failure);
+        ex.teacher_cuts += job.teacher_cuts;
+        for l in job.lessons {
+            if taught.insert(l.key) {
+                ex.lessons.push(l);
+            }
+        }
+    }
+    ex.hazards = crate::check::check(table, &windows)
+        .hazards
+        .values()
+        .map(Vec::len)
+        .sum();
+    ex
+}
+
+/// The first wrong decision of a failing episode, from its trace.
+fn first_failure(
+    episode: &str,
+    start: &World,
+    trace: &crate::sim::Trace,
+    outcome: Outcome,
+) -> Failure {
+    let executed: Vec<(Pos, Pos, Label)> = trace
+        .moves
+        .iter()
+        .filter(|m| !m.disconnects)
+        .map(|m| (m.from, m.to, m.dir))
+        .collect();
+    let mut worlds = vec![start.clone()];
+    let mut w = start.clone();
+    for &(from, _, dir) in &executed {
+        // The simulator executed these moves, so they are legal.
+        if w.make_move(from, dir).is_err() {
+            break;
+        }
+        worlds.push(w.clone());
+    }
+    let n = worlds.len() - 1;
+    let lead = n.saturating_sub(LEAD_IN);
+    let before = worlds[lead].clone();
+    let lead_in: Vec<(Pos, Label)> = executed[lead..].iter().map(|&(f, _, d)| (f, d)).collect();
+    // Where a module that stands at `p` at the end stood at `lead`.
+    let back = |mut p: Pos| {
+        for &(from, to, _) in executed[lead..].iter().rev() {
+            if p == to {
+                p = from;
+            }
+        }
+        p
+    };
+    let end = &worlds[n];
+    let (kind, concerned_end, tag) = match outcome {
+        Outcome::Disconnected { from, dir } => {
+            (FailureKind::Disconnect { at: from, dir }, vec![from], 0)
+        }
+        Outcome::Stuck => {
+            let movable: Vec<Pos> = end
+                .modules()
+                .iter()
+                .copied()
+                .filter(|&p| {
+                    Label::DIRECTIONS
+                        .iter()
+                        .any(|&d| check_move(end, p, d).is_ok())
+                })
+                .collect();
+            (
+                FailureKind::Stuck {
+                    movable: movable.clone(),
+                },
+                movable,
+                1,
+            )
+        }
+        _ => {
+            let tail = n.saturating_sub(12);
+            let mut movers: Vec<Pos> = executed[tail..].iter().map(|&(_, to, _)| to).collect();
+            movers.sort();
+            movers.dedup();
+            movers.retain(|p| end.modules().contains(p));
+            (
+                FailureKind::Timeout {
+                    movers: movers.clone(),
+                },
+                movers,
+                2,
+            )
+        }
+    };
+    let mut concerned: Vec<Pos> = concerned_end.iter().map(|&p| back(p)).collect();
+    concerned.extend(lead_in.iter().map(|&(f, _)| f));
+    concerned.sort();
+    concerned.dedup();
+    concerned.truncate(26);
+    let mut sig: Vec<WindowKey> = concerned_end.iter().map(|&p| end.window(p)).collect();
+    sig.sort();
+    Failure {
+        episode: episode.to_string(),
+        kind,
+        moves: n as u64,
+        before,
+        lead_in,
+        concerned,
+        signature: (tag, sig),
+    }
+}
+
+/// One stub per distinct failure (by kind and the concerned modules'
+/// windows), as `(file name, text)`: the world a few moves before the
+/// failure as the start, letters on the modules concerned, the failure and
+/// the table's moves from there in comments, no moves: a person completes
+/// it with the right ones.
+pub fn stubs(failures: &[Failure], table_name: &str) -> Result<Vec<(String, String)>> {
+    let mut seen = BTreeSet::new();
+    let mut out = Vec::new();
+    for f in failures {
+        if !seen.insert(f.signature.clone()) {
+            continue;
+        }
+        let k = out.len() + 1;
+        let names: BTreeMap<char, Pos> = f
+            .concerned
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| ((b'A' + i as u8) as char, p))
+            .collect();
+        let letter = |p: Pos| {
+            names
+                .iter()
+                .find(|(_, &q)| q == p)
+                .map(|(c, _)| c.to_string())
+                .unwrap_or_else(|| p.to_string())
+        };
+        let mut text = format!(
+            "// Stub written by `lrc teach` for the table {table_name}: complete it\n\
+             // with the moves a demonstrator would make here (lettered modules\n\
+             // only), then add it to the demonstrations.\n\
+             // The failure: {}.\n",
+            f.describe()
+        );
+        if !f.lead_in.is_empty() {
+            // Follow the lettered modules through the lead-in moves.
+            let mut at: BTreeMap<Pos, String> =
+                names.iter().map(|(c, &p)| (p, c.to_string())).collect();
+            let mut shown = Vec::new();
+            for &(from, dir) in &f.lead_in {
+                let who = at.remove(&from).unwrap_or_else(|| letter(from));
+                shown.push(format!("{who} {dir}"));
+                at.insert(from.step(dir), who);
+            }
+            text.push_str(&format!(
+                "// The table's moves from this start: {}.\n",
+                shown.join(", ")
+            ));
+        }
+        let name = format!("stub-{k:03}");
+        text.push_str(&format!(
+            "demo {name}\n  start\n{}  // your moves here\nend\n",
+            crate::demo::draw(&f.before, &names)
+                .lines()
+                .map(|l| format!("    {l}\n"))
+                .collect::<String>()
+        ));
+        crate::demo::check_source(&Source::new(format!("{name}.demo"), text.clone()), 0)?;
+        out.push((format!("{name}.demo"), text));
+    }
+    Ok(out)
+}
+
+/// The lessons of a round as one demonstration file's text: one
+/// demonstration per lesson (the configuration, the teacher's answer for
+/// the lettered module), the teacher and the episode in comments.
+pub fn lessons_text(lessons: &[Lesson], teacher: &str, round: usize) -> Result<String> {
+    let mut out = format!(
+        "// Taught by `lrc teach` in round {round}: the answers of the teacher {teacher}\n\
+         // on configurations the compiled table's own episodes visit, where the\n\
+         // table decided otherwise. Checked like any demonstration.\n\n"
+    );
+    for (i, l) in lessons.iter().enumerate() {
+        let teacher_says = match l.teacher {
+            Step::Move { dir, .. } | Step::Decide { dir, .. } => dir.name(),
+            Step::Stay { .. } => "STAY",
+        };
+        let rec = Recording {
+            name: format!("taught-{round}-{}", i + 1),
+            comments: vec![format!(
+                "{} after {} moves: the table decides {}, the teacher {teacher_says}.",
+                l.episode,
+                l.moves,
+                l.table.name()
+            )],
+            start: l.world.clone(),
+            steps: vec![l.teacher],
+        };
+        out.push_str(&rec.to_demo_text()?);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// Where the teacher's decision contradicts a human label: the window, the
+/// human label, the teacher's.
+pub fn contradictions(
+    human: &TrainingSet,
+    teacher: &dyn Controller,
+) -> Vec<(WindowKey, Label, Label)> {
+    let mut out = BTreeMap::new();
+    for s in &human.samples {
+        let theirs = effective(s.key, teacher.decide(s.key));
+        if theirs != effective(s.key, s.label) {
+            out.entry(s.key).or_insert((s.label, theirs));
+        }
+    }
+    out.into_iter().map(|(k, (h, t))| (k, h, t)).collect()
+}
+
+/// Settings of the teaching loop.
+#[derive(Clone, Debug)]
+pub struct TeachConfig {
+    /// How each round compiles (the start set is also the examination's).
+    pub compile: CompileConfig,
+    /// Seeds `0..seeds` of the random scheduler. Default 10.
+    pub seeds: u64,
+    /// Rounds of teaching at most. Default 5.
+    pub rounds: usize,
+    /// Stop when both schedulers succeed on at least this share of their
+    /// episodes. Default 0.95.
+    pub target: f64,
+    /// Lessons recorded per round at most (the first in job order).
+    /// Default 400.
+    pub max_lessons: usize,
+}
+
+impl TeachConfig {
+    pub fn new(compile: CompileConfig) -> TeachConfig {
+        TeachConfig {
+            compile,
+            seeds: 10,
+            rounds: 5,
+            target: 0.95,
+            max_lessons: 400,
+        }
+    }
+}
+
+/// One round: the table compiled from the demonstrations so far and how it
+/// did.
+#[derive(Clone, Debug)]
+pub struct Round {
+    pub round: usize,
+    /// Labels from people and from the teacher in this round's training set.
+    pub human_labels: usize,
+    pub taught_labels: usize,
+    pub exam: Examination,
+    /// Lessons recorded after this round's examination.
+    pub added: usize,
+    /// The round's taught file `(name, text)`, if any.
+    pub taught: Option<(String, String)>,
+}
+
+/// Runs the loop: round 0 compiles `human`; each later round adds the
+/// teacher's lessons on the previous table's episodes as demonstrations and
+/// recompiles. `on_round` sees each round as it finishes (to print it).
+pub fn teach(
+    human: &DemoSet,
+    teacher: &dyn Controller,
+    teacher_name: &str,
+    cfg: &TeachConfig,
+    mut on_round: impl FnMut(&Round),
+) -> Result<(Vec<Round>, Compiled)> {
+    let human_set = TrainingSet::from_demos(human);
+    let human_keys: BTreeSet<WindowKey> = human_set.samples.iter().map(|s| s.key).collect();
+    let mut demos = human.clone();
+    let mut rounds = Vec::new();
+    let mut round = 0;
+    loop {
+        let compiled = crate::compile::compile(&demos, &cfg.compile)?;
+        let set = TrainingSet::from_demos(&demos);
+        let human_labels = set
+            .samples
+            .iter()
+            .filter(|s| s.origin.demo < human.demos.len())
+            .count();
+        let exam = examine(
+            &cfg.compile.starts,
+            &compiled.table,
+            cfg.seeds,
+            Some(teacher),
+            &human_keys,
+        );
+        let share = |t: (usize, usize)| {
+            if t.1 == 0 {
+                1.0
+            } else {
+                t.0 as f64 / t.1 as f64
+            }
+        };
+        let done = share(exam.sequential) >= cfg.target && share(exam.random) >= cfg.target;
+        let mut r = Round {
+            round,
+            human_labels,
+            taught_labels: set.samples.len() - human_labels,
+            exam,
+            added: 0,
+            taught: None,
+        };
+        if done || round >= cfg.rounds || r.exam.lessons.is_empty() {
+            on_round(&r);
+            rounds.push(r);
+            return Ok((rounds, compiled));
+        }
+        let lessons: Vec<Lesson> = r
+            .exam
+            .lessons
+            .iter()
+            .take(cfg.max_lessons)
+            .cloned()
+            .collect();
+        let text = lessons_text(&lessons, teacher_name, round + 1)?;
+        let name = format!("round-{:02}.demo", round + 1);
+        let source = Source::new(format!("taught/{name}"), text.clone());
+        let file = demos.files.len();
+        demos.files.push(crate::demo::DemoFile {
+            path: source.path.clone(),
+            sha256: crate::demo::sha256_hex(text.as_bytes()),
+        });
+        demos
+            .demos
+            .extend(crate::demo::check_source(&source, file)?);
+        r.added = lessons.len();
+        r.taught = Some((name, text));
+        on_round(&r);
+        rounds.push(r);
+        round += 1;
+    }
+}
+
+/// The learning curve: success per round under each scheduler (and the
+/// hazard windows), as SVG.
+pub fn curve_svg(rounds: &[Round]) -> String {
+    let (w, h, left, top, plot_w, plot_h) = (560.0, 300.0, 60.0, 30.0, 440.0, 200.0);
+    let mut svg = crate::svg::Svg::new(w, h);
+    svg.text(
+        w / 2.0,
+        18.0,
+        13.0,
+        "middle",
+        "lrc teach: success per round",
+    );
+    svg.rect(left, top, plot_w, plot_h, "none", "#888");
+    let n = rounds.len().max(2) - 1;
+    let x = |i: usize| left + plot_w * i as f64 / n as f64;
+    let y = |share: f64| top + plot_h * (1.0 - share);
+    for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        svg.text(
+            left - 6.0,
+            y(t) + 4.0,
+            10.0,
+            "end",
+            &format!("{:.0}%", t * 100.0),
+        );
+    }
+    for (i, r) in rounds.iter().enumerate() {
+        svg.text(
+            x(i),
+            top + plot_h + 16.0,
+            10.0,
+            "middle",
+            &r.round.to_string(),
+        );
+    }
+    svg.text(
+        left + plot_w / 2.0,
+        top + plot_h + 34.0,
+        11.0,
+        "middle",
+        "round",
+    );
+    let share = |t: (usize, usize)| {
+        if t.1 == 0 {
+            0.0
+        } else {
+            t.0 as f64 / t.1 as f64
+        }
+    };
+    let series: [(&str, &str, Box<dyn Fn(&Round) -> f64>); 2] = [
+        (
+            "sequential",
+            "#1f77b4",
+            Box::new(|r: &Round| share(r.exam.sequential)),
+        ),
+        (
+            "random",
+            "#d62728",
+            Box::new(|r: &Round| share(r.exam.random)),
+        ),
+    ];
+    for (k, (name, colour, f)) in series.iter().enumerate() {
+        for i in 1..rounds.len() {
+            svg.line(
+                x(i - 1),
+                y(f(&rounds[i - 1])),
+                x(i),
+                y(f(&rounds[i])),
+                colour,
+                2.0,
+            );
+        }
+        for (i, r) in rounds.iter().enumerate() {
+            svg.rect(x(i) - 3.0, y(f(r)) - 3.0, 6.0, 6.0, colour, colour);
+        }
+        let ly = top + 14.0 + 16.0 * k as f64;
+        svg.rect(left + plot_w + 8.0, ly - 8.0, 10.0, 10.0, colour, colour);
+        svg.text(left + plot_w + 22.0, ly, 10.0, "start", name);
+    }
+    svg.finish()
+}
