@@ -91,7 +91,7 @@ fn each_rectangle_ends_one_whole_column_east_as_the_same_rectangle() {
         sides.push((rows, cols));
     }
     sides.sort();
-    assert_eq!(sides, [(2, 2), (3, 3), (4, 4)]);
+    assert_eq!(sides, [(2, 2), (2, 3), (3, 2), (3, 3), (4, 4)]);
 }
 
 #[test]
@@ -154,7 +154,7 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("east-2x2 (demos/east-small.demo): moves 6"),
         "{out}"
     );
-    assert!(out.contains("total: demonstrations 3"), "{out}");
+    assert!(out.contains("total: demonstrations 5"), "{out}");
 }
 
 #[test]
@@ -171,7 +171,12 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
         json["samples"].as_array().unwrap().len(),
         stdout.lines().count()
     );
-    let (_, again, _) = lrc(&["samples", "demos/east-4x4.demo", "demos/east-small.demo"]);
+    let (_, again, _) = lrc(&[
+        "samples",
+        "demos/east-4x4.demo",
+        "demos/east-narrow.demo",
+        "demos/east-small.demo",
+    ]);
     assert_eq!(again, stdout, "files given one by one in the same order");
 }
 

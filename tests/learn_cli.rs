@@ -33,7 +33,8 @@ fn rls_trains_predicts_and_draws_its_heatmap() {
     let (model, heat) = (path(&dir, "rls.json"), path(&dir, "loocv.svg"));
     let o = lrc(&[
         "train",
-        "demos/",
+        // The three squares, frozen: `demos/` grows.
+        "tests/fixtures/learn/demos",
         "--model",
         "rls",
         "--gamma-grid",
@@ -58,7 +59,8 @@ fn rls_trains_predicts_and_draws_its_heatmap() {
     let again = path(&dir, "again.json");
     let o2 = lrc(&[
         "train",
-        "demos/",
+        // The three squares, frozen: `demos/` grows.
+        "tests/fixtures/learn/demos",
         "--model",
         "rls",
         "--gamma-grid",

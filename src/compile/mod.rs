@@ -35,8 +35,11 @@ use crate::sim::{self, EvalConfig, EvalReport, Scheduler, StartWorld};
 pub enum Select {
     /// The grid point with the fewest leave-one-out errors.
     Loocv,
-    /// The grid point whose gait succeeds on most start worlds (sequential
-    /// scheduler); LOOCV errors break ties.
+    /// The grid point whose gait does best on the start set under both
+    /// schedulers: the share of sequential episodes that succeed plus the
+    /// share of random ones (seeds `0..GAIT_SELECT_SEEDS`), so each
+    /// scheduler weighs the same; LOOCV errors break ties (the seed found
+    /// LOOCV a poor guide to a gait, section VI).
     Gait,
 }
 
@@ -261,12 +264,15 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             Ok((grid, chosen, model))
         }
         Select::Gait => {
-            let eval_cfg = EvalConfig::builder().build()?;
+            let eval_cfg = EvalConfig::builder()
+                .schedulers(&[Scheduler::Sequential, Scheduler::Random])
+                .seeds(GAIT_SELECT_SEEDS)
+                .build()?;
             let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = sim::eval(&cfg.starts, &model, &eval_cfg).success;
+                let success = gait_score(&sim::eval(&cfg.starts, &model, &eval_cfg));
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -286,6 +292,24 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             Ok((grid, chosen, model))
         }
     }
+}
+
+/// Seeds of the random scheduler `Select::Gait` scores a grid point on.
+pub const GAIT_SELECT_SEEDS: u64 = 2;
+
+/// Both schedulers weighed alike: sequential successes times random
+/// episodes plus random successes times sequential episodes (proportional
+/// to the sum of the two success shares, in integers so that ties are
+/// exact).
+fn gait_score(report: &EvalReport) -> usize {
+    let mut tally = [(0usize, 0usize); 2];
+    for r in &report.results {
+        let t = &mut tally[usize::from(r.scheduler == Scheduler::Random)];
+        t.0 += usize::from(r.outcome.is_success());
+        t.1 += 1;
+    }
+    let [(s, sn), (r, rn)] = tally;
+    s * rn.max(1) + r * sn.max(1)
 }
 
 /// Evaluates the table and the model on the start set under the sequential

@@ -169,12 +169,14 @@ pub fn examine(
                 Scheduler::Sequential => format!("{} sequential", start.name),
                 Scheduler::Random => format!("{} random seed {seed}", start.name),
             };
-            let cfg = SimConfig::builder()
-                .scheduler(scheduler)
-                .seed(seed)
-                .record_trace(true)
-                .build()
-                .expect("the default budget is valid");
+            let cfg = start
+                .sim_config(
+                    SimConfig::builder()
+                        .scheduler(scheduler)
+                        .seed(seed)
+                        .record_trace(true),
+                )
+                .expect("the default budget and the start's goal are valid");
             let mut windows = BTreeSet::new();
             let mut lessons = Vec::new();
             let mut asked = BTreeSet::new();
@@ -627,19 +629,13 @@ pub fn curve_svg(rounds: &[Round]) -> String {
             t.0 as f64 / t.1 as f64
         }
     };
-    let series: [(&str, &str, Box<dyn Fn(&Round) -> f64>); 2] = [
-        (
-            "sequential",
-            "#1f77b4",
-            Box::new(|r: &Round| share(r.exam.sequential)),
-        ),
-        (
-            "random",
-            "#d62728",
-            Box::new(|r: &Round| share(r.exam.random)),
-        ),
+    type Series<'a> = (&'a str, &'a str, fn(&Round) -> (usize, usize));
+    let series: [Series; 2] = [
+        ("sequential", "#1f77b4", |r| r.exam.sequential),
+        ("random", "#d62728", |r| r.exam.random),
     ];
-    for (k, (name, colour, f)) in series.iter().enumerate() {
+    for (k, &(name, colour, tally)) in series.iter().enumerate() {
+        let f = |r: &Round| share(tally(r));
         for i in 1..rounds.len() {
             svg.line(
                 x(i - 1),

@@ -69,6 +69,7 @@ impl Recording {
                     None if names.len() < LETTERS as usize => {
                         let c = (b'A' + names.len() as u8) as char;
                         names.insert(c, at);
+                        letters.insert(at, c);
                         c
                     }
                     None => break,
@@ -234,7 +235,7 @@ mod tests {
         let text = rec.to_demo_text().unwrap();
         assert_eq!(
             text,
-            "// a wheel\n//\ndemo roll\n  start\n    Ao\n    Bo\n    ==\n  A NE\n  B decides STAY\n  A SE\n  check\n    .o.\n    BoA\n    ===\nend\n"
+            "// a wheel\n//\ndemo roll\n  start\n    Ao\n    Bo\n    ==\n  A NE\n  B decides STAY\n  A SE\n  check\n    .oA\n    Bo.\n    ===\nend\n"
         );
     }
 

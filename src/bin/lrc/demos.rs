@@ -106,7 +106,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             if let Some(m) = max_moves {
                 b = b.max_moves(m);
             }
-            let cfg = b.build()?;
+            let cfg = start.sim_config(b)?;
             let name = match name {
                 Some(n) => n,
                 None => lrc::teach::record::default_name(&start, &cfg),
