@@ -30,7 +30,7 @@ use crate::demo::DemoSet;
 use crate::diag::{Result, Source};
 use crate::lattice::{check_local, check_move, Cell, Label, Pos, World};
 use crate::runtime::{Controller, WindowKey};
-use crate::sim::{run_episode_observed, Outcome, Scheduler, SimConfig, StartWorld};
+use crate::sim::{run_episode_observed, Outcome, RunMatrix, Scheduler, SimConfig};
 
 use record::{Recording, Step};
 
@@ -134,24 +134,16 @@ fn effective(key: WindowKey, label: Label) -> Label {
     }
 }
 
-/// Runs `table` on every start under the sequential scheduler and the
-/// random one for seeds `0..seeds`; with a teacher, collects its lessons
-/// (skipping windows in `human`, which people have labelled).
+/// Runs `table` on every episode of `matrix`; with a teacher, collects its
+/// lessons (skipping windows in `human`, which people have labelled).
 pub fn examine(
-    starts: &[StartWorld],
+    matrix: &RunMatrix,
     table: &crate::rules::Table,
-    seeds: u64,
     teacher: Option<&dyn Controller>,
     human: &BTreeSet<WindowKey>,
 ) -> Examination {
     let controller = table.controller();
-    let mut jobs: Vec<(usize, Scheduler, u64)> = Vec::new();
-    for i in 0..starts.len() {
-        jobs.push((i, Scheduler::Sequential, 0));
-        for seed in 0..seeds {
-            jobs.push((i, Scheduler::Random, seed));
-        }
-    }
+    let jobs = matrix.runs();
     struct Job {
         scheduler: Scheduler,
         success: bool,
@@ -163,8 +155,9 @@ pub fn examine(
     let bar = crate::progress::bar(jobs.len() as u64, "episodes");
     let done: Vec<Job> = jobs
         .par_iter()
-        .map(|&(i, scheduler, seed)| {
-            let start = &starts[i];
+        .map(|run| {
+            let start = run.start;
+            let (scheduler, seed) = (run.sim.scheduler(), run.sim.seed());
             let episode = match scheduler {
                 Scheduler::Sequential => format!("{} sequential", start.name),
                 Scheduler::Random => format!("{} random seed {seed}", start.name),
@@ -463,10 +456,11 @@ pub fn contradictions(
 /// Settings of the teaching loop.
 #[derive(Clone, Debug)]
 pub struct TeachConfig {
-    /// How each round compiles (the start set is also the examination's).
+    /// How each round compiles.
     pub compile: CompileConfig,
-    /// Seeds `0..seeds` of the random scheduler. Default 10.
-    pub seeds: u64,
+    /// The examination's episodes. Default: the compile matrix's starts,
+    /// the sequential scheduler and the random one with seeds 0..10.
+    pub exam: RunMatrix,
     /// Rounds of teaching at most. Default 5.
     pub rounds: usize,
     /// Stop when both schedulers succeed on at least this share of their
@@ -479,9 +473,13 @@ pub struct TeachConfig {
 
 impl TeachConfig {
     pub fn new(compile: CompileConfig) -> TeachConfig {
+        let exam = RunMatrix::builder(compile.matrix.starts().clone())
+            .sequential_and_random(10)
+            .build()
+            .expect("ten seeds are valid");
         TeachConfig {
             compile,
-            seeds: 10,
+            exam,
             rounds: 5,
             target: 0.95,
             max_lessons: 400,
@@ -527,13 +525,7 @@ pub fn teach(
             .iter()
             .filter(|s| s.origin.demo < human.demos.len())
             .count();
-        let exam = examine(
-            &cfg.compile.starts,
-            &compiled.table,
-            cfg.seeds,
-            Some(teacher),
-            &human_keys,
-        );
+        let exam = examine(&cfg.exam, &compiled.table, Some(teacher), &human_keys);
         let share = |t: (usize, usize)| {
             if t.1 == 0 {
                 1.0

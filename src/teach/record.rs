@@ -143,7 +143,7 @@ pub fn steps_of(trace: &crate::sim::Trace) -> Vec<Step> {
 
 /// `4x4-sequential`, `4x4-random-3`: a name from the start and the
 /// scheduler (characters a demonstration name cannot hold become `-`).
-pub fn default_name(start: &crate::sim::StartWorld, cfg: &crate::sim::SimConfig) -> String {
+pub fn default_name(start: &crate::sim::Start, cfg: &crate::sim::SimConfig) -> String {
     let base: String = start
         .name
         .rsplit('/')
@@ -171,7 +171,7 @@ pub fn record_episode(
     name: &str,
     label: &str,
     controller: &dyn crate::runtime::Controller,
-    start: &crate::sim::StartWorld,
+    start: &crate::sim::Start,
     cfg: &crate::sim::SimConfig,
 ) -> Result<(String, crate::sim::EpisodeReport)> {
     let report = crate::sim::run_episode(&start.world, controller, cfg);

@@ -38,7 +38,7 @@ enum DemosCommand {
         /// builtin:NAME.
         controller: String,
         /// A ROWSxCOLS rectangle on a floor.
-        #[arg(long, value_parser = lrc::sim::parse_rect)]
+        #[arg(long, value_parser = crate::sim::one_rect)]
         rect: Option<(u32, u32)>,
         /// A start world file.
         #[arg(long)]
@@ -93,7 +93,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             let teacher = lrc::controllers::load(&controller)?;
             let start = match (&world, rect) {
                 (Some(path), _) => crate::world_file(path)?,
-                (None, Some((rows, cols))) => lrc::sim::StartWorld::rectangle(rows, cols),
+                (None, Some((rows, cols))) => lrc::sim::Start::rectangle(rows, cols),
                 (None, None) => {
                     return Err(lrc::Error::usage("give --rect ROWSxCOLS or --world FILE"))
                 }

@@ -7,9 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use lrc::compile::CompileConfig;
-use lrc::enumerate::EnumerateConfig;
 use lrc::learn::{GridSettings, ModelKind, Spacing};
-use lrc::sim::StartWorld;
+use lrc::sim::{Rects, RunMatrix, StartSet};
 use lrc::teach::{self, TeachConfig};
 
 /// Run the table compiled from the demonstrations on the start set (the
@@ -29,7 +28,7 @@ pub struct Args {
     /// Start rectangles, ROWSxCOLS with inclusive ranges (`2..8x2..8`);
     /// repeatable. Default 2..8x2..8 unless --worlds is given alone.
     #[arg(long, value_name = "ROWSxCOLS")]
-    rect: Vec<String>,
+    rect: Vec<Rects>,
     /// Also every start world (`.world` file) in this folder.
     #[arg(long)]
     worlds: Option<PathBuf>,
@@ -123,21 +122,26 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = crate::compile::fixed(args.gamma, Spacing::Linear, "gamma")? {
         grid = grid.gamma(g);
     }
-    let mut starts: Vec<StartWorld> = Vec::new();
+    let mut starts = StartSet::new();
     let rects = if args.rect.is_empty() && args.worlds.is_none() {
-        vec!["2..8x2..8".to_string()]
+        vec!["2..8x2..8".parse().expect("a valid rectangle set")]
     } else {
         args.rect.clone()
     };
-    for r in &rects {
-        let (rows, cols) = crate::compile::parse_rect(r)?;
-        starts.extend(lrc::compile::rectangles(rows, cols));
+    for r in rects {
+        starts.add_rects(r)?;
     }
     if let Some(dir) = &args.worlds {
-        for path in lrc::io::collect_files(std::slice::from_ref(dir), "world")? {
-            starts.push(crate::world_file(&path)?);
+        if crate::add_world_files(&mut starts, dir)? == 0 {
+            return Err(lrc::Error::usage(format!(
+                "no .world files in {}",
+                dir.display()
+            )));
         }
     }
+    let exam = RunMatrix::builder(starts.clone())
+        .sequential_and_random(args.seeds)
+        .build()?;
     if let Some(dir) = &args.stubs {
         check_empty(dir, "--stubs", args.force)?;
     }
@@ -154,11 +158,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let demos = lrc::demo::load(&args.demos)?;
     let mut compile = CompileConfig::new(ModelKind::Svm);
     compile.grid = grid.build();
-    compile.starts = starts;
+    compile.matrix = RunMatrix::builder(starts)
+        .sequential_and_random(8)
+        .build()?;
     compile.safe = args.safe;
-    compile.enumerate = EnumerateConfig::default();
     let mut cfg = TeachConfig::new(compile);
-    cfg.seeds = args.seeds;
+    cfg.exam = exam;
     cfg.rounds = args.rounds;
     cfg.target = args.target;
     cfg.max_lessons = args.max_lessons;
@@ -166,13 +171,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let Some(teacher) = teacher else {
         // One examination, and stubs for a person.
         let compiled = lrc::compile::compile(&demos, &cfg.compile)?;
-        let exam = teach::examine(
-            &cfg.compile.starts,
-            &compiled.table,
-            cfg.seeds,
-            None,
-            &Default::default(),
-        );
+        let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default());
         println!(
             "table: sequential {}, random {}, hazard windows {}",
             share(exam.sequential),
