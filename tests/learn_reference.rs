@@ -23,6 +23,8 @@ use lrc::runtime::{Controller, Label, WindowKey};
 
 const FIX: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/learn");
 
+/// The flat-floor demonstrations, which the fixtures were made from
+/// (`demos/` also holds the obstacle demonstration, tested in `courses.rs`).
 fn demos() -> lrc::demo::DemoSet {
     // The three squares as the reference was computed on them (a frozen
     // copy: `demos/` grows, the reference does not).
