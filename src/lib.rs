@@ -19,7 +19,8 @@
 //! - **minimise**: a rule table with don't-care cells that reproduces the
 //!   model on every reached window.
 //! - **emit**: the `.lr` text with provenance ([`emit`], printed by
-//!   [`rules::print`]); generated Rust is not built yet.
+//!   [`rules::print`]), and any table as generated Rust `match` code
+//!   ([`emit::rust`], for build scripts through [`build`]).
 //! - **check**: dead rules, overlapping rules and disconnection hazards of a
 //!   table ([`check::check`]).
 //!
@@ -40,6 +41,7 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod build;
 pub mod check;
 pub mod compile;
 pub mod controllers;

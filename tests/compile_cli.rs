@@ -67,6 +67,11 @@ fn bad_input_exits_2_and_writes_nothing() {
     assert!(err.contains("--lambda is for --model rls"), "{err}");
     let err = refused(&["compile", "demos/", "-o", o, "--gamma=-1"], &out);
     assert!(err.contains("positive"), "{err}");
+    let rust = dir.path().join("no-such-folder/rules.rs");
+    let r = rust.to_str().unwrap();
+    let err = refused(&["compile", "demos/", "-o", o, "--rust", r], &out);
+    assert!(err.contains("does not exist"), "{err}");
+    assert!(!rust.parent().unwrap().exists());
 }
 
 #[test]
@@ -74,6 +79,7 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("rules.lr");
     let problems = dir.path().join("problems.json");
+    let rust = dir.path().join("rules.rs");
     let args = [
         "compile",
         "demos/",
@@ -91,6 +97,8 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
         "200",
         "--problems",
         problems.to_str().unwrap(),
+        "--rust",
+        rust.to_str().unwrap(),
     ];
     let o = lrc(&args);
     let report = String::from_utf8(o.stdout).unwrap();
@@ -109,6 +117,14 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
     );
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("meta model \"svm\""));
+    // --rust writes what `lrc emit --rust` makes of the written table.
+    let table = lrc::rules::parse(&lrc::Source::new("t.lr", text.clone())).unwrap();
+    let generated = lrc::emit::rust::generate(
+        &table,
+        out.to_str().unwrap(),
+        &lrc::emit::rust::RustSettings::default(),
+    );
+    assert_eq!(std::fs::read_to_string(&rust).unwrap(), generated);
     let fmt = lrc(&["fmt", "--check", out.to_str().unwrap()]);
     assert_eq!(
         fmt.status.code(),

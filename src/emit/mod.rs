@@ -1,4 +1,5 @@
-//! Emission: the compiled rule table as a `.lr` file with its provenance.
+//! Emission: the compiled rule table as a `.lr` file with its provenance,
+//! and any table as generated Rust ([`rust`]).
 //!
 //! The header records what the table was made from, so that a reader can
 //! rebuild it: the demonstration files and their SHA-256, the model and its
@@ -6,6 +7,8 @@
 //! and the lrc version. A key design decision is that nothing in it depends
 //! on the run (no date, no timing, no absolute path the user did not give),
 //! so the same input gives a byte-identical file; timings go to the report.
+
+pub mod rust;
 
 use std::collections::BTreeMap;
 

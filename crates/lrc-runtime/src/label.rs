@@ -184,6 +184,8 @@ impl FromStr for Label {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::string::ToString;
+    use std::vec::Vec;
 
     #[test]
     fn numbering_is_clockwise_from_north() {

@@ -5,25 +5,37 @@
 //! the eight directions. Rule tables compiled by lrc, trained models and
 //! generated Rust `match` code all answer through the same trait.
 //!
-//! A key design decision of this crate is that it depends on nothing and does
-//! no I/O and no allocation per decision, so that generated controllers can
-//! link it alone on a small processor. Everything heavy (parsing, learning,
-//! simulation) lives in the `lrc` crate, which re-exports this one as
-//! `lrc::runtime`.
+//! Around the decision, firmware gets what it needs each turn: the key from
+//! the module's sensed 5×5 cells ([`WindowKey::from_cells`]) and the label
+//! as a motion to actuate ([`Motion::plan`]: which neighbours to slide
+//! along or swing around).
+//!
+//! A key design decision of this crate is that it is `#![no_std]`, depends
+//! on nothing and does no I/O and no allocation, so that generated
+//! controllers can link it alone on a small processor (the `std` feature,
+//! on by default, adds only `Controller` for `Box`). Everything heavy
+//! (parsing, learning, simulation) lives in the `lrc` crate, which
+//! re-exports this one as `lrc::runtime`.
 //!
 //! The encoding is the contract of `MODEL.md` ("The 5×5 view"): column c = 0..4
 //! runs west to east, row r = 0..4 north to south, cell k = 5c + r owns bit 2k
 //! (robot) and bit 2k + 1 (obstacle); both clear means empty.
 
+#![no_std]
 #![forbid(unsafe_code)]
 
+#[cfg(any(feature = "std", test))]
+extern crate std;
+
 mod label;
+mod motion;
 mod rules;
 mod window;
 
 pub use label::{Label, ParseLabelError};
+pub use motion::{Blocked, Motion};
 pub use rules::{CompiledRule, RuleSet};
-pub use window::{Cell, KeyError, WindowKey, CENTRE, KEY_BITS, SIDE};
+pub use window::{bits, Cell, KeyError, WindowKey, CENTRE, KEY_BITS, SIDE};
 
 /// A local controller: the decision of one module from its window alone.
 ///
@@ -41,7 +53,8 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
 }
 
-impl<C: Controller + ?Sized> Controller for Box<C> {
+#[cfg(feature = "std")]
+impl<C: Controller + ?Sized> Controller for std::boxed::Box<C> {
     fn decide(&self, key: WindowKey) -> Label {
         (**self).decide(key)
     }

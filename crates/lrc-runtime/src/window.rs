@@ -52,6 +52,17 @@ impl fmt::Display for KeyError {
     }
 }
 
+/// The two bits of one cell, as [`WindowKey::cell_bits`] gives them and
+/// generated code matches them.
+pub mod bits {
+    /// Neither bit: empty.
+    pub const EMPTY: u64 = 0;
+    /// Bit 0: a module.
+    pub const MODULE: u64 = 1;
+    /// Bit 1: an obstacle.
+    pub const OBSTACLE: u64 = 2;
+}
+
 const ROBOT_BITS: u64 = 0x5_5555_5555_5555 & ((1 << KEY_BITS) - 1);
 
 impl WindowKey {
@@ -112,6 +123,32 @@ impl WindowKey {
             }
         }
         WindowKey(bits)
+    }
+
+    /// The key of a module's sensed window: `rows[r][c]`, row r north to
+    /// south, column c west to east, the module itself at the centre.
+    /// Refused when the centre is not a module (a sensor fault).
+    pub const fn from_cells(rows: [[Cell; SIDE]; SIDE]) -> Result<WindowKey, KeyError> {
+        if !matches!(rows[2][2], Cell::Module) {
+            return Err(KeyError::CentreNotModule);
+        }
+        let mut bits = 0u64;
+        let mut r = 0;
+        while r < SIDE {
+            let mut c = 0;
+            while c < SIDE {
+                bits |= encode(rows[r][c]) << (2 * Self::cell_index(c, r));
+                c += 1;
+            }
+            r += 1;
+        }
+        Ok(WindowKey(bits))
+    }
+
+    /// The two bits of cell k ([`bits`]): what generated code matches on.
+    #[inline]
+    pub const fn cell_bits(self, k: usize) -> u64 {
+        (self.0 >> (2 * k)) & 3
     }
 
     /// The cell with index k.
@@ -211,6 +248,24 @@ impl fmt::Display for WindowKey {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::format;
+
+    #[test]
+    fn sensed_cells_make_the_key_the_simulator_makes() {
+        let mut rows = [[Cell::Empty; SIDE]; SIDE];
+        rows[2][2] = Cell::Module;
+        assert_eq!(WindowKey::from_cells(rows), Ok(WindowKey::LONE));
+        rows[1][2] = Cell::Module; // north
+        rows[2][3] = Cell::Obstacle; // east
+        let k = WindowKey::from_cells(rows).unwrap();
+        assert_eq!(k, WindowKey::from_fn(|c, r| rows[r][c]));
+        assert_eq!(k.at(0, 1), Some(Cell::Module));
+        assert_eq!(k.cell_bits(17), bits::OBSTACLE);
+        assert_eq!(k.cell_bits(11), bits::MODULE);
+        assert_eq!(k.cell_bits(0), bits::EMPTY);
+        rows[2][2] = Cell::Obstacle;
+        assert_eq!(WindowKey::from_cells(rows), Err(KeyError::CentreNotModule));
+    }
 
     #[test]
     fn layout_matches_model_md() {

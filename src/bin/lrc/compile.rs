@@ -33,6 +33,10 @@ pub struct Args {
     /// The `.lr` file to write (its folder must exist).
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Also write the table as a generated Rust module here (as
+    /// `lrc emit --rust` would from the `.lr` file).
+    #[arg(long, value_name = "FILE")]
+    rust: Option<PathBuf>,
     /// The classifier.
     #[arg(long, value_enum, default_value = "svm")]
     model: Kind,
@@ -159,7 +163,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             starts.push(crate::world_file(&path)?);
         }
     }
-    for out in args.output.iter().chain(&args.problems) {
+    for out in args.output.iter().chain(&args.problems).chain(&args.rust) {
         lrc::io::check_output_folder(out)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
@@ -186,6 +190,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         );
         let json = lrc::minimise::problems_json(&compiled.decisions, &source);
         lrc::io::write_atomic(path, json.as_bytes())?;
+    }
+    if let Some(path) = &args.rust {
+        let origin = match &args.output {
+            Some(out) => out.display().to_string(),
+            None => "the table `lrc compile` printed".to_string(),
+        };
+        let settings = lrc::emit::rust::RustSettings::default();
+        let code = lrc::emit::rust::generate(&compiled.table, &origin, &settings);
+        lrc::io::write_atomic(path, code.as_bytes())?;
     }
     match &args.output {
         Some(out) => lrc::io::write_atomic(out, compiled.text.as_bytes())?,

@@ -13,6 +13,7 @@ mod check;
 mod compile;
 mod demos;
 mod diff;
+mod emit;
 mod eval;
 mod fmt;
 mod learn_input;
@@ -46,6 +47,8 @@ enum Command {
     Fmt(fmt::Args),
     /// How two controllers differ on the windows their episodes reach.
     Diff(diff::Args),
+    /// Generate code from a rule table: `--rust` for a Rust module.
+    Emit(emit::Args),
     /// Run one episode of a controller.
     Sim(sim::Args),
     /// Run a controller on a matrix of rectangles (and world files).
@@ -67,6 +70,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Samples(args) => samples::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Diff(args) => diff::run(args),
+        Command::Emit(args) => emit::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Train(args) => train::run(args),

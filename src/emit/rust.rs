@@ -1,0 +1,486 @@
+//! Generated Rust: a rule table as a self-contained module of `match` code
+//! that links against `lrc-runtime` alone (`lrc emit --rust`, `lrc-build`).
+//!
+//! The module exposes `pub fn decide(key: WindowKey) -> Label` and a unit
+//! struct `Rules` implementing the runtime's `Controller`. Two shapes of
+//! body exist, both exactly first match wins, no match STAY:
+//! - [`Shape::Tree`] (the default): a decision tree of nested `match`es on
+//!   the two bits of one cell at a time. Each node holds the rules that can
+//!   still match, in table order; it tests a cell the first of them
+//!   constrains (the one most of them constrain), drops in each arm the
+//!   rules that cell refutes, and answers as soon as the first remaining
+//!   rule has nothing left to test. Arms that keep the same rules are one
+//!   arm. A node budget bounds the code: past it a node tests its
+//!   remaining rules in order, like the chain.
+//! - [`Shape::Chain`]: one `match` on the key with a guard per rule,
+//!   `k if k & MASK == VALUE`, in table order.
+//!
+//! A key design decision is that the text is laid out exactly as rustfmt
+//! lays it out (a test runs rustfmt on it), carries the table's provenance,
+//! each rule's comment and picture, and names the deciding rule at every
+//! answer, so the generated file reads like the `.lr` file it came from and
+//! the same table always gives the same bytes. Which shape is faster is
+//! measured by the example controller's benchmark (README, "Linking rules
+//! into a controller").
+
+use std::fmt::Write;
+
+use crate::diag::{Error, Result};
+use crate::rules::{print, Table};
+use crate::runtime::{Label, CENTRE, SIDE};
+
+/// The shape of the generated `decide`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Shape {
+    /// Nested `match`es on one cell at a time (module doc).
+    #[default]
+    Tree,
+    /// One `match` with a guard per rule, in table order.
+    Chain,
+}
+
+/// How to generate: the shape and, for trees, the node budget.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RustSettings {
+    shape: Shape,
+    max_nodes: usize,
+}
+
+impl Default for RustSettings {
+    fn default() -> Self {
+        RustSettings {
+            shape: Shape::Tree,
+            max_nodes: 4096,
+        }
+    }
+}
+
+impl RustSettings {
+    /// Default: a tree of at most 4096 matches.
+    pub fn builder() -> RustSettingsBuilder {
+        RustSettingsBuilder(RustSettings::default())
+    }
+
+    pub fn shape(&self) -> Shape {
+        self.shape
+    }
+
+    pub fn max_nodes(&self) -> usize {
+        self.max_nodes
+    }
+}
+
+/// Builds [`RustSettings`]; [`RustSettingsBuilder::build`] checks them.
+#[derive(Clone, Debug)]
+pub struct RustSettingsBuilder(RustSettings);
+
+impl RustSettingsBuilder {
+    /// Default [`Shape::Tree`].
+    pub fn shape(mut self, shape: Shape) -> Self {
+        self.0.shape = shape;
+        self
+    }
+
+    /// The most `match`es a tree may have before its remaining nodes test
+    /// their rules in order. Default 4096; at least 1.
+    pub fn max_nodes(mut self, max_nodes: usize) -> Self {
+        self.0.max_nodes = max_nodes;
+        self
+    }
+
+    pub fn build(self) -> Result<RustSettings> {
+        if self.0.max_nodes == 0 {
+            return Err(Error::usage(
+                "a decision tree needs a node budget of at least 1",
+            ));
+        }
+        Ok(self.0)
+    }
+}
+
+/// The Rust module of `table`, read from `origin` (the path as the user
+/// named it, shown in the provenance comment).
+pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String {
+    let mut out = String::new();
+    preamble(&mut out, table, origin, settings.shape);
+    let rules: Vec<Candidate> = table
+        .compile()
+        .iter()
+        .enumerate()
+        .map(|(rule, c)| Candidate {
+            rule,
+            mask: c.mask,
+            value: c.value,
+        })
+        .collect();
+    let names: Vec<&str> = table.rules().iter().map(|r| r.name.as_str()).collect();
+    let actions: Vec<Label> = table.rules().iter().map(|r| r.action).collect();
+    let body = match settings.shape {
+        Shape::Chain => Node::Chain(rules),
+        Shape::Tree => {
+            let mut budget = settings.max_nodes;
+            build(rules, &mut budget)
+        }
+    };
+    let uses_bits = body.has_split();
+    let key = if body.reads_key() { "key" } else { "_key" };
+    if uses_bits {
+        let _ = writeln!(out, "use lrc_runtime::bits;");
+    }
+    let _ = writeln!(out, "use lrc_runtime::{{Controller, Label, WindowKey}};");
+    out.push('\n');
+    out.push_str(
+        "/// The table as a controller: [`decide`] behind the runtime's `Controller`.\n\
+         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]\n\
+         pub struct Rules;\n\
+         \n\
+         impl Controller for Rules {\n\
+         \x20   #[inline]\n\
+         \x20   fn decide(&self, key: WindowKey) -> Label {\n\
+         \x20       decide(key)\n\
+         \x20   }\n\
+         }\n\
+         \n\
+         /// What a module that sees `key` does: the action of the first rule\n\
+         /// whose pattern matches, STAY when none does.\n",
+    );
+    let _ = writeln!(out, "pub fn decide({key}: WindowKey) -> Label {{");
+    // `decide`, then each deferred subtree as a function, in the order
+    // they are called (numbered from 1), until none is left.
+    let mut pending = vec![body];
+    let mut written = 0;
+    let mut next_id = 1;
+    while written < pending.len() {
+        let node = pending[written].clone();
+        if written > 0 {
+            out.push_str(
+                "\n/// The rest of the tree below the tests on the way here: the rules\n\
+                 /// that can still match, in table order.\n",
+            );
+            let _ = writeln!(out, "fn subtree_{written}(key: WindowKey) -> Label {{");
+        }
+        let emitter = Emitter {
+            names: &names,
+            actions: &actions,
+            first_subtree: next_id,
+        };
+        let mut later = Vec::new();
+        emitter.body(&mut out, &node, 1, 0, &mut later);
+        out.push_str("}\n");
+        next_id += later.len();
+        pending.extend(later);
+        written += 1;
+    }
+    out
+}
+
+/// The comment block: origin, provenance, the rules with their pictures.
+fn preamble(out: &mut String, table: &Table, origin: &str, shape: Shape) {
+    let _ = writeln!(
+        out,
+        "// Generated by lrc {} from {origin}; do not edit: change the .lr file and",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(out, "// generate again.");
+    let shape_text = match shape {
+        Shape::Tree => "a decision tree over the cells the rules test",
+        Shape::Chain => "one match arm per rule, in table order",
+    };
+    let _ = writeln!(out, "// Shape of `decide`: {shape_text}.");
+    out.push_str("//\n");
+    // The table's own text, comments, header and pictures, line by line:
+    // the generated module reads like the file it came from.
+    for line in print(table).lines() {
+        if line.is_empty() {
+            out.push_str("//\n");
+        } else {
+            let _ = writeln!(out, "// {line}");
+        }
+    }
+    out.push_str(
+        "//\n\
+         // Cell k = 5c + r of the window (column c west to east, row r north to\n\
+         // south) is `key.cell_bits(k)`: bit 0 a module, bit 1 an obstacle.\n\
+         \n",
+    );
+}
+
+/// A rule that can still match at a node: its index and the constraints
+/// not yet tested on the way there.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Candidate {
+    rule: usize,
+    mask: u64,
+    value: u64,
+}
+
+/// The decision code before it is text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Node {
+    /// The rule that decides (`None`: no rule matches, STAY).
+    Answer(Option<usize>),
+    /// A `match` on cell `cell`; each arm lists the cell values it takes
+    /// (0 empty, 1 module, 2 obstacle).
+    Split {
+        cell: usize,
+        arms: Vec<(Vec<u64>, Node)>,
+    },
+    /// The rules tested in order on their remaining constraints.
+    Chain(Vec<Candidate>),
+}
+
+impl Node {
+    fn has_split(&self) -> bool {
+        matches!(self, Node::Split { .. })
+    }
+
+    /// Whether the code reads the key at all (a chain whose first rule
+    /// tests nothing does not).
+    fn reads_key(&self) -> bool {
+        match self {
+            Node::Answer(_) => false,
+            Node::Split { .. } => true,
+            Node::Chain(c) => c.first().is_some_and(|c| c.mask != 0),
+        }
+    }
+}
+
+const CELL_VALUES: [u64; 3] = [0, 1, 2];
+
+/// The decision tree of `cands` (rules in table order), spending at most
+/// `budget` splits.
+fn build(cands: Vec<Candidate>, budget: &mut usize) -> Node {
+    let Some(first) = cands.first() else {
+        return Node::Answer(None);
+    };
+    if first.mask == 0 {
+        return Node::Answer(Some(first.rule));
+    }
+    if *budget == 0 {
+        return Node::Chain(cands);
+    }
+    *budget -= 1;
+    let cell = split_cell(&cands);
+    let shift = 2 * cell;
+    let mut arms: Vec<(Vec<u64>, Vec<Candidate>)> = Vec::new();
+    for v in CELL_VALUES {
+        let kept: Vec<Candidate> = cands
+            .iter()
+            .filter(|c| (v << shift) & c.mask == c.value & (3 << shift))
+            .map(|c| Candidate {
+                rule: c.rule,
+                mask: c.mask & !(3 << shift),
+                value: c.value & !(3 << shift),
+            })
+            .collect();
+        match arms.iter_mut().find(|(_, k)| *k == kept) {
+            Some((values, _)) => values.push(v),
+            None => arms.push((vec![v], kept)),
+        }
+    }
+    let arms = arms
+        .into_iter()
+        .map(|(values, kept)| (values, build(kept, budget)))
+        .collect();
+    Node::Split { cell, arms }
+}
+
+/// The cell to test: one the first rule still constrains, the one the
+/// most remaining rules constrain (the lowest index on a tie).
+fn split_cell(cands: &[Candidate]) -> usize {
+    let first = cands[0].mask;
+    (0..SIDE * SIDE)
+        .filter(|&k| k != CENTRE && first >> (2 * k) & 3 != 0)
+        .max_by_key(|&k| {
+            let n = cands.iter().filter(|c| c.mask >> (2 * k) & 3 != 0).count();
+            (n, std::cmp::Reverse(k))
+        })
+        .expect("the first rule constrains some cell")
+}
+
+/// Nested matches in one function before a subtree gets its own.
+const MAX_LEVEL: usize = 3;
+
+/// Writes nodes as rustfmt lays them out.
+struct Emitter<'a> {
+    names: &'a [&'a str],
+    actions: &'a [Label],
+    /// The number of the first subtree function this emitter defers.
+    first_subtree: usize,
+}
+
+impl Emitter<'_> {
+    /// `node` as the tail expression of a block at `depth` indents, inside
+    /// `level` enclosing matches of its function.
+    fn body(
+        &self,
+        out: &mut String,
+        node: &Node,
+        depth: usize,
+        level: usize,
+        later: &mut Vec<Node>,
+    ) {
+        let pad = "    ".repeat(depth);
+        match node {
+            Node::Answer(rule) => {
+                if let Some(r) = rule {
+                    let _ = writeln!(out, "{pad}// {}", self.names[*r]);
+                }
+                let _ = writeln!(out, "{pad}{}", self.answer(*rule));
+            }
+            Node::Split { cell, arms } => {
+                let _ = writeln!(out, "{pad}// {}", cell_name(*cell));
+                let _ = writeln!(out, "{pad}match key.cell_bits({cell}) {{");
+                self.arms(out, arms, depth + 1, level + 1, later);
+                let _ = writeln!(out, "{pad}}}");
+            }
+            Node::Chain(cands) => self.chain(out, cands, depth),
+        }
+    }
+
+    fn arms(
+        &self,
+        out: &mut String,
+        arms: &[(Vec<u64>, Node)],
+        depth: usize,
+        level: usize,
+        later: &mut Vec<Node>,
+    ) {
+        let pad = "    ".repeat(depth);
+        // The arm that takes the obstacle value is written last, as `_`
+        // (a cell's bits are never 3).
+        let mut ordered: Vec<&(Vec<u64>, Node)> = arms.iter().collect();
+        ordered.sort_by_key(|(values, _)| values.contains(&2));
+        for (values, node) in ordered {
+            let pattern = if values.contains(&2) {
+                "_".to_string()
+            } else {
+                let names: Vec<&str> = values.iter().map(|&v| value_name(v)).collect();
+                names.join(" | ")
+            };
+            match node {
+                Node::Answer(rule) => {
+                    if let Some(r) = rule {
+                        let _ = writeln!(out, "{pad}// {}", self.names[*r]);
+                    }
+                    let _ = writeln!(out, "{pad}{pattern} => {},", self.answer(*rule));
+                }
+                // Deeper subtrees become functions of their own, so that
+                // no line outgrows rustfmt's width.
+                Node::Split { .. } if level >= MAX_LEVEL => {
+                    later.push(node.clone());
+                    let id = self.first_subtree + later.len() - 1;
+                    let _ = writeln!(out, "{pad}{pattern} => subtree_{id}(key),");
+                }
+                _ => {
+                    let _ = writeln!(out, "{pad}{pattern} => {{");
+                    self.body(out, node, depth + 1, level, later);
+                    let _ = writeln!(out, "{pad}}}");
+                }
+            }
+        }
+    }
+
+    fn chain(&self, out: &mut String, cands: &[Candidate], depth: usize) {
+        let pad = "    ".repeat(depth);
+        // Rules with nothing left to test after the first: unreachable.
+        let live: Vec<&Candidate> = match cands.iter().position(|c| c.mask == 0) {
+            Some(i) => cands[..=i].iter().collect(),
+            None => cands.iter().collect(),
+        };
+        match live.first() {
+            None => return self.body(out, &Node::Answer(None), depth, 0, &mut Vec::new()),
+            Some(c) if c.mask == 0 => {
+                let answer = Node::Answer(Some(c.rule));
+                return self.body(out, &answer, depth, 0, &mut Vec::new());
+            }
+            Some(_) => {}
+        }
+        let _ = writeln!(out, "{pad}match key.bits() {{");
+        let inner = "    ".repeat(depth + 1);
+        let mut ends_in_wildcard = false;
+        for c in &live {
+            let _ = writeln!(out, "{inner}// {}", self.names[c.rule]);
+            let action = format!("Label::{}", label_variant(self.actions[c.rule]));
+            if c.mask == 0 {
+                let _ = writeln!(out, "{inner}_ => {action},");
+                ends_in_wildcard = true;
+            } else {
+                let _ = writeln!(
+                    out,
+                    "{inner}k if k & {} == {} => {action},",
+                    hex(c.mask),
+                    hex(c.value)
+                );
+            }
+        }
+        if !ends_in_wildcard {
+            let _ = writeln!(out, "{inner}_ => Label::Stay,");
+        }
+        let _ = writeln!(out, "{pad}}}");
+    }
+
+    fn answer(&self, rule: Option<usize>) -> String {
+        match rule {
+            Some(r) => format!("Label::{}", label_variant(self.actions[r])),
+            None => "Label::Stay".to_string(),
+        }
+    }
+}
+
+/// The runtime's variant name of a label (`Stay`, `N`, …).
+fn label_variant(label: Label) -> &'static str {
+    match label {
+        Label::Stay => "Stay",
+        other => other.name(),
+    }
+}
+
+fn value_name(v: u64) -> &'static str {
+    match v {
+        0 => "bits::EMPTY",
+        1 => "bits::MODULE",
+        _ => "bits::OBSTACLE",
+    }
+}
+
+/// `cell 17, (1, 0): east`: where a tested cell lies.
+fn cell_name(k: usize) -> String {
+    let (c, r) = (k / SIDE, k % SIDE);
+    let (dx, dy) = (c as i32 - 2, 2 - r as i32);
+    let ns = match dy {
+        2 => "two north",
+        1 => "north",
+        0 => "",
+        -1 => "south",
+        _ => "two south",
+    };
+    let ew = match dx {
+        2 => "two east",
+        1 => "east",
+        0 => "",
+        -1 => "west",
+        _ => "two west",
+    };
+    let place = match (ns, ew) {
+        ("", e) => e.to_string(),
+        (n, "") => n.to_string(),
+        (n, e) if dx.abs() == 1 && dy.abs() == 1 => format!("{n}-{e}"),
+        (n, e) => format!("{n} and {e}"),
+    };
+    format!("cell {k}, (dx, dy) = ({dx}, {dy}): {place}")
+}
+
+/// A 50-bit constant in hex, digits grouped by four from the right.
+fn hex(v: u64) -> String {
+    let digits = format!("{v:x}");
+    let mut groups = Vec::new();
+    let mut end = digits.len();
+    while end > 4 {
+        groups.push(&digits[end - 4..end]);
+        end -= 4;
+    }
+    groups.push(&digits[..end]);
+    groups.reverse();
+    format!("0x{}", groups.join("_"))
+}

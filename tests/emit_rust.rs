@@ -1,0 +1,208 @@
+//! Generated Rust (`lrc emit --rust`, `lrc compile --rust`): snapshots of
+//! the modules for the hand-written gait and for the table compiled from
+//! `demos/`, byte-identical on a second run, laid out exactly as rustfmt
+//! lays them out, and bad input refused with exit 2 and nothing written;
+//! and the runtime's `Motion::plan` (the label as a move to actuate) is the
+//! model's local rules.
+//! That the code decides as the interpreter does is the example
+//! controller's test (`examples/controller/tests/agree.rs`), which links
+//! it.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use lrc::emit::rust::{generate, RustSettings, Shape};
+
+mod common;
+use common::lrc;
+
+fn table(path: &str) -> lrc::rules::Table {
+    let source = lrc::io::read_source(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    lrc::rules::parse(&source).unwrap()
+}
+
+fn chain() -> RustSettings {
+    RustSettings::builder().shape(Shape::Chain).build().unwrap()
+}
+
+#[test]
+fn the_generated_modules_are_pinned() {
+    let eastward = table("rules/eastward.lr");
+    let tree = generate(&eastward, "rules/eastward.lr", &RustSettings::default());
+    insta::assert_snapshot!("eastward_tree", tree);
+    insta::assert_snapshot!(
+        "eastward_chain",
+        generate(&eastward, "rules/eastward.lr", &chain())
+    );
+    let demos = table("rules/demos.lr");
+    insta::assert_snapshot!("demos_chain", generate(&demos, "rules/demos.lr", &chain()));
+    // The compiled table's tree is too long to read as a snapshot; pin
+    // its size and its opening instead.
+    let demos_tree = generate(&demos, "rules/demos.lr", &RustSettings::default());
+    let decide = &demos_tree[demos_tree.find("pub fn decide").unwrap()..];
+    insta::assert_snapshot!(
+        "demos_tree_opening",
+        decide.lines().take(40).collect::<Vec<_>>().join("\n")
+    );
+}
+
+#[test]
+fn generation_is_deterministic() {
+    for path in ["rules/eastward.lr", "rules/demos.lr"] {
+        let t = table(path);
+        for settings in [RustSettings::default(), chain()] {
+            assert_eq!(generate(&t, path, &settings), generate(&t, path, &settings));
+        }
+    }
+    let (code, a, _) = lrc(&["emit", "rules/eastward.lr", "--rust"]);
+    assert_eq!(code, 0);
+    let (_, b, _) = lrc(&["emit", "rules/eastward.lr", "--rust"]);
+    assert_eq!(a, b);
+    assert_eq!(
+        a,
+        generate(
+            &table("rules/eastward.lr"),
+            "rules/eastward.lr",
+            &RustSettings::default()
+        )
+    );
+}
+
+/// rustfmt's layout of `code`, or `None` when rustfmt is not installed.
+fn rustfmt(code: &str) -> Option<String> {
+    let mut child = Command::new("rustfmt")
+        .args(["--edition", "2021", "--emit", "stdout"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .ok()?;
+    use std::io::Write;
+    child.stdin.take()?.write_all(code.as_bytes()).ok()?;
+    let out = child.wait_with_output().ok()?;
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some(String::from_utf8(out.stdout).unwrap())
+}
+
+#[test]
+fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
+    let one_rule = "lrc-rules 1\nname \"one\"\nwindow 5x5\ncombine first match wins, no match: STAY\n\nrule anything -> N\n  ? ? ? ? ?\n  ? ? ? ? ?\n  ? ? @ ? ?\n  ? ? ? ? ?\n  ? ? ? ? ?\n";
+    let none = "lrc-rules 1\nname \"none\"\nwindow 5x5\ncombine first match wins, no match: STAY\n";
+    let small: Vec<lrc::rules::Table> = [one_rule, none]
+        .iter()
+        .map(|t| lrc::rules::parse(&lrc::Source::new("t.lr", *t)).unwrap())
+        .collect();
+    let mut checked = 0;
+    for (t, path) in [
+        (table("rules/eastward.lr"), "rules/eastward.lr"),
+        (table("rules/demos.lr"), "rules/demos.lr"),
+        (small[0].clone(), "one.lr"),
+        (small[1].clone(), "none.lr"),
+    ] {
+        for settings in [RustSettings::default(), chain()] {
+            let code = generate(&t, path, &settings);
+            let Some(formatted) = rustfmt(&code) else {
+                eprintln!("rustfmt is not installed; layout not checked");
+                return;
+            };
+            assert!(
+                formatted == code,
+                "{path} {:?} is not rustfmt's layout",
+                settings.shape()
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 8);
+}
+
+#[test]
+fn emit_writes_the_module_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("eastward.rs");
+    let o = out.to_str().unwrap();
+    let (code, stdout, stderr) = lrc(&["emit", "rules/eastward.lr", "--rust", "-o", o]);
+    assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""));
+    assert!(std::fs::read_to_string(&out)
+        .unwrap()
+        .contains("pub fn decide(key: WindowKey) -> Label"));
+    // A file that does not parse: located, exit 2, nothing written.
+    let bad = dir.path().join("bad.rs");
+    let (code, _, stderr) = lrc(&[
+        "emit",
+        "tests/bad_rules/unknown_action.lr",
+        "--rust",
+        "-o",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    let (_, _, fmt_stderr) = lrc(&["fmt", "tests/bad_rules/unknown_action.lr"]);
+    assert_eq!(stderr, fmt_stderr, "the message `lrc fmt` gives");
+    assert!(
+        stderr.starts_with("tests/bad_rules/unknown_action.lr:"),
+        "{stderr}"
+    );
+    assert!(!bad.exists());
+    // An output folder that does not exist: exit 2, nothing written.
+    let missing = dir.path().join("no-such-folder/eastward.rs");
+    let (code, _, stderr) = lrc(&[
+        "emit",
+        "rules/eastward.lr",
+        "--rust",
+        "-o",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("does not exist"), "{stderr}");
+    assert!(!missing.parent().unwrap().exists());
+    // Without --rust the command does not know what to make.
+    let (code, _, _) = lrc(&["emit", "rules/eastward.lr"]);
+    assert_eq!(code, 2);
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "only eastward.rs"
+    );
+}
+
+proptest::proptest! {
+    /// The runtime's `Motion::plan` allows a move exactly when the model's
+    /// local rules (`lattice::check_local`) do, and its helpers are the
+    /// cells those rules ask for.
+    #[test]
+    fn motion_plan_is_the_local_rules(
+        cells in proptest::collection::vec(0u8..3, 25),
+        label in 0u8..9,
+    ) {
+        use lrc::runtime::{Cell, Label, Motion, WindowKey};
+        let cell = |v: u8| match v { 0 => Cell::Empty, 1 => Cell::Module, _ => Cell::Obstacle };
+        let key = WindowKey::from_fn(|c, r| cell(cells[5 * c + r]));
+        let label = Label::from_index(label).unwrap();
+        let at = |dx: i32, dy: i32| key.at(dx, dy).unwrap();
+        let planned = Motion::plan(label, key);
+        let local = lrc::lattice::check_local(at, label);
+        if label == Label::Stay {
+            proptest::prop_assert_eq!(planned, Ok(Motion::Stay));
+        } else {
+            proptest::prop_assert_eq!(planned.is_ok(), local.is_ok(), "{}\n{:?}", key, label);
+        }
+        let of = |l: Label| { let (dx, dy) = l.delta(); at(dx, dy) };
+        match planned {
+            Ok(Motion::Slide { toward, along }) => {
+                let (dx, dy) = toward.delta();
+                let (ex, ey) = along.delta();
+                proptest::prop_assert_eq!(of(along), Cell::Module);
+                proptest::prop_assert_eq!(at(dx + ex, dy + ey), Cell::Module);
+            }
+            Ok(Motion::Pivot { pivot, through, .. }) => {
+                proptest::prop_assert_eq!(of(pivot), Cell::Module);
+                proptest::prop_assert_eq!(of(through), Cell::Empty);
+            }
+            _ => {}
+        }
+    }
+}
