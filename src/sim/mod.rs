@@ -5,8 +5,11 @@
 //! - [`run_episode`] / [`run_episode_observed`]: one episode, returning an
 //!   [`EpisodeReport`] whose [`Outcome`] is a value (a failed gait is not
 //!   an error).
-//! - [`eval`]: many episodes in parallel (rayon), results in a fixed order
-//!   whatever the thread count.
+//! - [`StartSet`], [`RunMatrix`]: the start worlds (rectangles such as
+//!   `2..8x2..8`, world files) × schedulers × seeds every multi-episode
+//!   pass runs, parsed and limited in one place.
+//! - [`eval`]: a run matrix's episodes in parallel (rayon), results in a
+//!   fixed order whatever the thread count.
 //! - [`Trace`]: the JSON Lines record outside tools replay.
 //! - [`gait_svg`], [`matrix_svg`]: the pictures.
 //!
@@ -20,16 +23,18 @@ mod eval;
 mod grid;
 mod picture;
 mod scheduler;
+mod starts;
 mod trace;
 
 pub use episode::{run_episode, run_episode_observed, EpisodeReport, Outcome};
-pub use eval::{
-    eval, parse_range, parse_rect, EvalConfig, EvalConfigBuilder, EvalReport, EvalResult,
-    StartWorld, MAX_MODULES,
-};
+pub use eval::{eval, EvalReport, EvalResult};
 pub use grid::{Grid, ModuleId};
 pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;
+pub use starts::{
+    Rects, Run, RunMatrix, RunMatrixBuilder, Span, Start, StartSet, MAX_BOX_CELLS, MAX_MODULES,
+    MAX_SEEDS, MAX_SET_MODULES,
+};
 pub use trace::{Trace, TraceMove};
 
 /// How far (in cells) the centre of mass must advance in x for `success`
@@ -129,7 +134,7 @@ impl SimConfigBuilder {
 
     /// The goal distance in cells: the episode succeeds once the centre of
     /// mass has advanced this far east. Default: [`DEFAULT_GOAL_DX`] (5); a
-    /// start world may set another ([`StartWorld::goal_dx`]).
+    /// start world may set another ([`Start::goal_dx`]).
     pub fn goal_dx(mut self, goal_dx: u32) -> Self {
         self.0.goal_dx = goal_dx;
         self
