@@ -1,7 +1,7 @@
 //! For build scripts: `.lr` files turned into Rust modules under `OUT_DIR`,
 //! the way prost-build or lalrpop fit into a build.
 //!
-//! ```no_run
+//! ```text
 //! // build.rs of a controller crate (build-dependency: lrc)
 //! fn main() {
 //!     lrc::build::Rules::new()
