@@ -74,6 +74,94 @@ impl Blocking {
     }
 }
 
+/// The key bits of the eight cells around the centre.
+const NEAR_BITS: u64 = {
+    let mut bits = 0u64;
+    let mut k = 0;
+    while k < SIDE * SIDE {
+        let (c, r) = ((k / SIDE) as i64 - 2, (k % SIDE) as i64 - 2);
+        if k != CENTRE && c.abs() <= 1 && r.abs() <= 1 {
+            bits |= 3 << (2 * k);
+        }
+        k += 1;
+    }
+    bits
+};
+
+/// An off-set grouped by the eight cells around the centre, built once per
+/// problem so that each seed's [`Blocking`] can pass over a whole group at
+/// once: every difference of a group contains the group's difference on
+/// those cells, so a group whose near difference meets `must` or contains
+/// a kept difference holds nothing new.
+pub(crate) struct OffGroups {
+    /// The off windows, sorted by their near cells, then by key.
+    windows: Vec<u64>,
+    /// Each group's near bits and the range of `windows` it holds.
+    groups: Vec<(u64, std::ops::Range<usize>)>,
+}
+
+impl OffGroups {
+    pub fn new(off: &[u64]) -> OffGroups {
+        let mut windows = off.to_vec();
+        windows.sort_unstable_by_key(|&q| (q & NEAR_BITS, q));
+        let mut groups: Vec<(u64, std::ops::Range<usize>)> = Vec::new();
+        for (i, &q) in windows.iter().enumerate() {
+            match groups.last_mut() {
+                Some((near, range)) if *near == q & NEAR_BITS => range.end = i + 1,
+                _ => groups.push((q & NEAR_BITS, i..i + 1)),
+            }
+        }
+        OffGroups { windows, groups }
+    }
+}
+
+impl Blocking {
+    /// The same reduction as [`Blocking::new`] over a grouped off-set
+    /// (the kept set does not depend on the order the off-set is read in).
+    pub fn grouped(seed: u64, off: &OffGroups) -> Blocking {
+        let windows = |range: &std::ops::Range<usize>| off.windows[range.clone()].iter();
+        // A single-bit difference lies in a group whose near difference
+        // has at most one bit.
+        let mut must = 0;
+        let mut by_size: Vec<(u32, usize)> = Vec::with_capacity(off.groups.len());
+        for (g, (near, range)) in off.groups.iter().enumerate() {
+            let n = ((seed ^ near) & NEAR_BITS).count_ones();
+            if n <= 1 {
+                for &q in windows(range) {
+                    let d = (seed ^ q) & FREE_BITS;
+                    if d != 0 && d & (d - 1) == 0 {
+                        must |= d;
+                    }
+                }
+            }
+            by_size.push((n, g));
+        }
+        // Groups nearest first, so that small differences are kept early
+        // and whole groups are passed over; within a group, the minimal
+        // differences kept as an antichain (one that a new difference
+        // contains leaves).
+        by_size.sort_unstable();
+        let mut rest: Vec<u64> = Vec::new();
+        for &(_, g) in &by_size {
+            let (near, range) = &off.groups[g];
+            let near_diff = (seed ^ near) & NEAR_BITS;
+            if near_diff & must != 0 || rest.iter().any(|&r| r & !near_diff == 0) {
+                continue;
+            }
+            for &q in windows(range) {
+                let d = (seed ^ q) & FREE_BITS;
+                if d & must != 0 || rest.iter().any(|&r| r & !d == 0) {
+                    continue;
+                }
+                rest.retain(|&r| d & !r != 0);
+                rest.push(d);
+            }
+        }
+        rest.sort_unstable_by_key(|d| (d.count_ones(), *d));
+        Blocking { must, rest }
+    }
+}
+
 /// Cells from the window's rim inwards (then by index): literals are
 /// dropped in this order, so rules keep the cells closest to the mover.
 const RIM_FIRST_CELLS: [usize; SIDE * SIDE - 1] = rim_first_cells();
@@ -128,37 +216,63 @@ pub(crate) fn make_prime(blocking: &Blocking, mut mask: u64) -> u64 {
 
 /// Primes around `seed`: for each visiting order of the on-set, grow the
 /// cube by merging every on window whose supercube stays valid, then make
-/// it prime. Order 0 visits the on-set by distance to the seed; the others
-/// are seeded shuffles.
+/// it prime. Order 0 visits the on-set by distance to the seed (then by
+/// window); the others are seeded shuffles of that order. `on` must be
+/// sorted.
 pub(crate) fn primes(
     seed: u64,
     on: &[u64],
-    off: &[u64],
+    off: &OffGroups,
     orders: usize,
     rng_seed: u64,
 ) -> Vec<Cube> {
-    let blocking = Blocking::new(seed, off);
-    // Sorted by (distance, window): the windows are distinct, so the key is
-    // unique and an unstable sort gives the one order.
-    let mut keyed: Vec<(u32, u64)> = on
+    let blocking = Blocking::grouped(seed, off);
+    // Each on window as its difference to the seed, flagged when the two
+    // alone span a valid cube: a window that does not can never be merged
+    // (a cube only shrinks its mask, and validity is lost, never regained,
+    // as the mask shrinks), so the merge loops skip it at a glance.
+    let diffs: Vec<(u8, u64)> = on
         .iter()
         .filter(|&&p| p != seed)
-        .map(|&p| (((p ^ seed) & FREE_BITS).count_ones(), p))
+        .map(|&p| {
+            let e = p ^ seed;
+            let flag = if blocking.valid(FREE_BITS & !e) {
+                MERGEABLE
+            } else {
+                0
+            };
+            (((e & FREE_BITS).count_ones()) as u8, e | flag)
+        })
         .collect();
-    keyed.sort_unstable();
-    let by_distance: Vec<u64> = keyed.into_iter().map(|(_, p)| p).collect();
+    // By distance, a stable counting sort over the sorted on-set.
+    let mut by_size = [0usize; FREE_BITS.count_ones() as usize + 2];
+    for &(n, _) in &diffs {
+        by_size[n as usize + 1] += 1;
+    }
+    for i in 1..by_size.len() {
+        by_size[i] += by_size[i - 1];
+    }
+    let mut by_distance = vec![0u64; diffs.len()];
+    for &(n, e) in &diffs {
+        let slot = &mut by_size[n as usize];
+        by_distance[*slot] = e;
+        *slot += 1;
+    }
     let mut rng = Pcg64::seed_from_u64(rng_seed ^ seed);
     let mut out = Vec::with_capacity(orders.max(1));
+    let mut visit = by_distance.clone();
     for order in 0..orders.max(1) {
-        let mut visit = by_distance.clone();
         if order > 0 {
+            visit.copy_from_slice(&by_distance);
             shuffle(&mut visit, &mut rng);
         }
         let mut mask = FREE_BITS;
-        for p in visit {
-            let merged = mask & !(p ^ seed);
-            if merged != mask && blocking.valid(merged) {
-                mask = merged;
+        for &e in &visit {
+            if e & MERGEABLE != 0 {
+                let merged = mask & !e;
+                if merged != mask && blocking.valid(merged) {
+                    mask = merged;
+                }
             }
         }
         out.push(Cube::new(make_prime(&blocking, mask), seed));
@@ -167,6 +281,10 @@ pub(crate) fn primes(
     out.dedup();
     out
 }
+
+/// The flag [`primes`] sets on a difference whose window can be merged
+/// into the seed's cube at all (above every key bit).
+const MERGEABLE: u64 = 1 << 63;
 
 /// The cube with the fewest constrained cells (then literals) that contains
 /// every window of `points` and avoids `off`, found greedily; `fallback` (a
@@ -340,9 +458,12 @@ mod tests {
         #[test]
         fn the_counting_pass_keeps_the_minimal_differences((seed, off) in near_windows()) {
             let fast = Blocking::new(seed, &off);
+            let grouped = Blocking::grouped(seed, &OffGroups::new(&off));
             let reference = blocking_by_sorting(seed, &off);
             prop_assert_eq!(fast.must, reference.must);
-            prop_assert_eq!(fast.rest, reference.rest);
+            prop_assert_eq!(&fast.rest, &reference.rest);
+            prop_assert_eq!(grouped.must, reference.must);
+            prop_assert_eq!(grouped.rest, reference.rest);
         }
     }
 
@@ -374,7 +495,7 @@ mod tests {
                 .with_cell(n, Cell::Module)
                 .bits(),
         ];
-        let cubes = primes(on[0], &on, &off, 3, 7);
+        let cubes = primes(on[0], &on, &OffGroups::new(&off), 3, 7);
         assert_eq!(cubes.len(), 1);
         let cube = cubes[0];
         assert_eq!(
