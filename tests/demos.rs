@@ -19,7 +19,11 @@ fn root() -> PathBuf {
 /// The flat-floor demonstrations of `demos/`, with paths shown relative to
 /// the crate (the obstacle demonstration is tested in `courses.rs`).
 fn demos() -> DemoSet {
-    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    let flat = [
+        "demos/east-4x4.demo",
+        "demos/east-narrow.demo",
+        "demos/east-small.demo",
+    ];
     let mut set = lrc::demo::load(&flat.map(|f| root().join(f))).expect("demos/ checks");
     for f in &mut set.files {
         let rel = PathBuf::from(&f.path);
@@ -94,7 +98,7 @@ fn each_rectangle_ends_one_whole_column_east_as_the_same_rectangle() {
         sides.push((rows, cols));
     }
     sides.sort();
-    assert_eq!(sides, [(2, 2), (3, 3), (4, 4)]);
+    assert_eq!(sides, [(2, 2), (2, 3), (3, 2), (3, 3), (4, 4)]);
 }
 
 #[test]
@@ -124,7 +128,8 @@ fn the_replay_is_pinned() {
 fn the_training_set_is_pinned() {
     let set = demos();
     let ts = TrainingSet::from_demos(&set);
-    insta::assert_snapshot!("report", lrc::dataset::check_report(&set, &ts));
+    let relabels = TrainingSet::relabels(&set);
+    insta::assert_snapshot!("report", lrc::dataset::check_report(&set, &ts, &relabels));
     insta::assert_snapshot!("libsvm", write_libsvm(&ts));
     // JSON of the smallest demonstration only: the schema, readable.
     let small = DemoSet {
@@ -160,7 +165,7 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 184"),
         "{out}"
     );
-    assert!(out.contains("total: demonstrations 4"), "{out}");
+    assert!(out.contains("total: demonstrations 6"), "{out}");
 }
 
 #[test]
@@ -180,6 +185,7 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
     let (_, again, _) = lrc(&[
         "samples",
         "demos/east-4x4.demo",
+        "demos/east-narrow.demo",
         "demos/east-small.demo",
         "demos/obstacle-4x4.demo",
     ]);

@@ -26,9 +26,13 @@ const FIX: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/learn");
 /// The flat-floor demonstrations, which the fixtures were made from
 /// (`demos/` also holds the obstacle demonstration, tested in `courses.rs`).
 fn demos() -> lrc::demo::DemoSet {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
-    lrc::demo::load(&flat.map(|f| root.join(f))).unwrap()
+    // The three squares as the reference was computed on them (a frozen
+    // copy: `demos/` grows, the reference does not).
+    lrc::demo::load(&[PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/learn/demos"
+    ))])
+    .unwrap()
 }
 
 fn probe_windows(set: &lrc::demo::DemoSet, training: &BTreeSet<WindowKey>) -> Vec<WindowKey> {

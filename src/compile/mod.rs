@@ -28,15 +28,18 @@ use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
-use crate::sim::{self, EvalReport, RunMatrix, StartSet};
+use crate::sim::{self, EvalReport, RunMatrix, Scheduler, StartSet};
 
 /// How the model's parameters are chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Select {
     /// The grid point with the fewest leave-one-out errors.
     Loocv,
-    /// The grid point whose gait succeeds on most start worlds (sequential
-    /// scheduler); LOOCV errors break ties.
+    /// The grid point whose gait does best on the start set under both
+    /// schedulers: the share of sequential episodes that succeed plus the
+    /// share of random ones (seeds `0..GAIT_SELECT_SEEDS`), so each
+    /// scheduler weighs the same; LOOCV errors break ties (the seed found
+    /// LOOCV a poor guide to a gait, section VI).
     Gait,
 }
 
@@ -72,6 +75,12 @@ pub struct CompileConfig {
     /// Compare the table with the model on episodes the enumeration did not
     /// run (other seeds, larger rectangles). Default: true.
     pub held_out: bool,
+    /// Safe by construction: every collected window where the model's
+    /// move may disconnect the robot as far as the window can tell
+    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
+    /// is STAY, for the enumeration, the minimiser and the evaluation
+    /// alike. Default false.
+    pub safe: bool,
 }
 
 /// The largest start `--verify` verifies: every start up to 3 × 4 searches
@@ -90,6 +99,7 @@ impl CompileConfig {
             name: "compiled".to_string(),
             verify: None,
             held_out: true,
+            safe: false,
         }
     }
 }
@@ -154,6 +164,9 @@ pub struct CompileReport {
     /// The verifier's verdicts on the small starts, with `--verify`.
     pub verification: Option<crate::verify::Report>,
     pub stages: Vec<Stage>,
+    /// With `safe`: how many collected windows the model moves in and the
+    /// table stays in, because the move may disconnect the robot.
+    pub made_safe: Option<usize>,
 }
 
 impl CompileReport {
@@ -191,11 +204,22 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let (grid, chosen, model) = train(&data, cfg)?;
     lap("train", &mut stages);
 
+    // The gait the table must reproduce: the model's, or with `safe` the
+    // model's with every move the window cannot prove safe made STAY.
+    let safe_model = crate::check::Safe(&model);
+    let gait: &dyn Controller = if cfg.safe { &safe_model } else { &model };
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.matrix, &model, &training, &cfg.enumerate);
+    let enumeration = enumerate::enumerate(&cfg.matrix, gait, &training, &cfg.enumerate);
     lap("enumerate", &mut stages);
 
-    let decisions = enumerate::label_all(&enumeration.windows, &model);
+    let decisions = enumerate::label_all(&enumeration.windows, gait);
+    let made_safe = cfg.safe.then(|| {
+        decisions
+            .iter()
+            .filter(|&(&k, &l)| l == Label::Stay && model.decide(k) != Label::Stay)
+            .filter(|&(&k, _)| crate::check::may_disconnect(k, model.decide(k)))
+            .count()
+    });
     lap("label", &mut stages);
 
     let minimised = minimise::minimise(&decisions, &cfg.minimise);
@@ -215,14 +239,15 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
         windows: enumeration.windows.len(),
         states: enumeration.states(),
         bound_hit: enumeration.bound_hit().len(),
+        safe: cfg.safe,
     };
     let table = emit::table(&cfg.name, &minimised, &decisions, &provenance)?;
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let mut agreement = agree(&cfg.matrix, &table, &model);
+    let mut agreement = agree(&cfg.matrix, &table, gait);
     if cfg.held_out {
-        agreement.held_out = Some(held_out(&cfg.matrix, &table, &model)?);
+        agreement.held_out = Some(held_out(&cfg.matrix, &table, gait)?);
     }
     lap("evaluate", &mut stages);
 
@@ -262,6 +287,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
         agreement,
         verification,
         stages,
+        made_safe,
     };
     Ok(Compiled {
         table,
@@ -295,12 +321,14 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             Ok((grid, chosen, model))
         }
         Select::Gait => {
-            let sequential = RunMatrix::builder(cfg.matrix.starts().clone()).build()?;
+            let both = RunMatrix::builder(cfg.matrix.starts().clone())
+                .sequential_and_random(GAIT_SELECT_SEEDS)
+                .build()?;
             let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = sim::eval(&sequential, &model).success;
+                let success = gait_score(&sim::eval(&both, &model));
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -320,6 +348,24 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             Ok((grid, chosen, model))
         }
     }
+}
+
+/// Seeds of the random scheduler `Select::Gait` scores a grid point on.
+pub const GAIT_SELECT_SEEDS: u64 = 2;
+
+/// Both schedulers weighed alike: sequential successes times random
+/// episodes plus random successes times sequential episodes (proportional
+/// to the sum of the two success shares, in integers so that ties are
+/// exact).
+fn gait_score(report: &EvalReport) -> usize {
+    let mut tally = [(0usize, 0usize); 2];
+    for r in &report.results {
+        let t = &mut tally[usize::from(r.scheduler == Scheduler::Random)];
+        t.0 += usize::from(r.outcome.is_success());
+        t.1 += 1;
+    }
+    let [(s, sn), (r, rn)] = tally;
+    s * rn.max(1) + r * sn.max(1)
 }
 
 /// Evaluates the table and the model on the matrix (the enumeration's own

@@ -1,4 +1,5 @@
-//! Emission: the compiled rule table as a `.lr` file with its provenance.
+//! Emission: the compiled rule table as a `.lr` file with its provenance,
+//! and any table as generated Rust ([`rust`]).
 //!
 //! The header records what the table was made from, so that a reader can
 //! rebuild it: the demonstration files and their SHA-256, the model and its
@@ -6,6 +7,8 @@
 //! and the lrc version. A key design decision is that nothing in it depends
 //! on the run (no date, no timing, no absolute path the user did not give),
 //! so the same input gives a byte-identical file; timings go to the report.
+
+pub mod rust;
 
 use std::collections::BTreeMap;
 
@@ -34,6 +37,10 @@ pub struct Provenance {
     pub states: usize,
     /// Start worlds whose all-orders search hit the state bound.
     pub bound_hit: usize,
+    /// Whether moves the window cannot prove safe were made STAY
+    /// (`compile --safe`); shown only when true, so other tables' headers
+    /// are unchanged.
+    pub safe: bool,
 }
 
 /// The provenance as `meta` lines (key, value), in the order the header
@@ -48,6 +55,12 @@ pub fn meta(p: &Provenance) -> Vec<(String, String)> {
         out.push((format!("model.{k}"), v.clone()));
     }
     out.push(("model.select".into(), p.select.clone()));
+    if p.safe {
+        out.push((
+            "safe".into(),
+            "moves the window cannot prove connected are STAY".into(),
+        ));
+    }
     let (wrong, total) = p.loocv;
     let rate = if total == 0 {
         0.0
@@ -144,6 +157,7 @@ mod tests {
             windows: 1234,
             states: 56,
             bound_hit: 1,
+            safe: false,
         };
         let m = meta(&p);
         assert_eq!(

@@ -33,6 +33,10 @@ pub struct Args {
     /// The `.lr` file to write (its folder must exist).
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Also write the table as a generated Rust module here (as
+    /// `lrc emit --rust` would from the `.lr` file).
+    #[arg(long, value_name = "FILE")]
+    rust: Option<PathBuf>,
     /// The classifier.
     #[arg(long, value_enum, default_value = "svm")]
     model: Kind,
@@ -46,7 +50,9 @@ pub struct Args {
     #[arg(long)]
     lambda: Option<f64>,
     /// How to choose among the grid's models: fewest LOOCV errors, or the
-    /// gait that succeeds on most of the start set (LOOCV breaks ties).
+    /// gait that does best on the start set under both schedulers (the
+    /// sequential success share plus the random one, seeds 0..2; LOOCV
+    /// breaks ties).
     #[arg(long, value_enum, default_value = "loocv")]
     select: SelectArg,
     /// Start rectangles, ROWSxCOLS with inclusive ranges allowed
@@ -67,6 +73,11 @@ pub struct Args {
     /// Starts with at most this many modules get the all-orders search.
     #[arg(long, default_value_t = 12)]
     orders_max_modules: usize,
+    /// Safe by construction: wherever the model moves and the window alone
+    /// cannot prove the robot stays connected (`lrc check`'s hazard
+    /// criterion), the table stays.
+    #[arg(long)]
+    safe: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -87,7 +98,7 @@ pub struct Args {
     no_held_out: bool,
 }
 
-fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
+pub(crate) fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
     match v {
         Some(v) if !(v.is_finite() && v > 0.0) => Err(lrc::Error::usage(format!(
             "--{flag} must be a positive number, not {v}"
@@ -141,7 +152,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let matrix = RunMatrix::builder(starts)
         .sequential_and_random(args.seeds)
         .build()?;
-    for out in args.output.iter().chain(&args.problems) {
+    for out in args.output.iter().chain(&args.problems).chain(&args.rust) {
         lrc::io::check_output_folder(out)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
@@ -152,6 +163,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         SelectArg::Gait => Select::Gait,
     };
     cfg.matrix = matrix;
+    cfg.safe = args.safe;
     cfg.enumerate = EnumerateConfig::builder()
         .state_bound(args.state_bound)
         .orders_max_modules(args.orders_max_modules)
@@ -176,6 +188,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         );
         let json = lrc::minimise::problems_json(&compiled.decisions, &source);
         lrc::io::write_atomic(path, json.as_bytes())?;
+    }
+    if let Some(path) = &args.rust {
+        let origin = match &args.output {
+            Some(out) => out.display().to_string(),
+            None => "the table `lrc compile` printed".to_string(),
+        };
+        let settings = lrc::emit::rust::RustSettings::default();
+        let code = lrc::emit::rust::generate(&compiled.table, &origin, &settings);
+        lrc::io::write_atomic(path, code.as_bytes())?;
     }
     match &args.output {
         Some(out) => lrc::io::write_atomic(out, compiled.text.as_bytes())?,

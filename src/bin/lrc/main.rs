@@ -13,6 +13,7 @@ mod check;
 mod compile;
 mod demos;
 mod diff;
+mod emit;
 mod eval;
 mod fmt;
 mod learn_input;
@@ -20,6 +21,7 @@ mod predict;
 mod samples;
 mod sim;
 mod svs;
+mod teach;
 mod train;
 mod verify;
 
@@ -47,10 +49,15 @@ enum Command {
     Fmt(fmt::Args),
     /// How two controllers differ on the windows their episodes reach.
     Diff(diff::Args),
+    /// Generate code from a rule table: `--rust` for a Rust module.
+    Emit(emit::Args),
     /// Run one episode of a controller.
     Sim(sim::Args),
     /// Run a controller on a matrix of rectangles (and world files).
     Eval(eval::Args),
+    /// Teach: find where the compiled table fails, write stubs or record a
+    /// teacher's answers as demonstrations, recompile round after round.
+    Teach(teach::Args),
     /// Train an SVM or RLS classifier, parameters chosen by LOOCV.
     Train(train::Args),
     /// The label a model decides for each window of a LIBSVM file.
@@ -71,8 +78,10 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Samples(args) => samples::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Diff(args) => diff::run(args),
+        Command::Emit(args) => emit::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Teach(args) => teach::run(args),
         Command::Train(args) => train::run(args),
         Command::Predict(args) => predict::run(args),
         Command::Svs(args) => svs::run(args),
