@@ -306,7 +306,6 @@ pub fn hazard(key: WindowKey, dir: Label) -> Option<Hazard> {
     })
 }
 
-
 /// Expansion nodes the dead-rule test may spend per rule.
 const COVER_BUDGET: usize = 200_000;
 
