@@ -180,6 +180,6 @@ fn a_safe_table_has_no_hazard_window() {
     let table = std::fs::read_to_string(&out).unwrap();
     assert!(table.contains("meta safe "), "{table}");
     let (code, stdout, _) = lrc(&["check", o, "--rect", "2..4x2..4", "--seeds", "2"]);
-    assert!(stdout.contains("hazard windows: 0\n"), "{stdout}");
+    assert!(stdout.contains("hazard windows: 0 (0 certain"), "{stdout}");
     assert_eq!(code, 0, "{stdout}");
 }
