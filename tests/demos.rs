@@ -165,7 +165,13 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 184"),
         "{out}"
     );
-    assert!(out.contains("total: demonstrations 6"), "{out}");
+    // The teacher's recorded base and its lessons (`demos/taught/`).
+    assert!(
+        out.contains("3x3-sequential (demos/taught/base-3x3-sequential.demo): moves "),
+        "{out}"
+    );
+    assert!(out.contains("\ntotal: demonstrations "), "{out}");
+    assert!(out.contains("\nprecedence: "), "{out}");
 }
 
 #[test]
@@ -188,6 +194,7 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
         "demos/east-narrow.demo",
         "demos/east-small.demo",
         "demos/obstacle-4x4.demo",
+        "demos/taught",
     ]);
     assert_eq!(again, stdout, "files given one by one in the same order");
 }

@@ -183,3 +183,116 @@ fn a_safe_table_has_no_hazard_window() {
     assert!(stdout.contains("hazard windows: 0 (0 certain"), "{stdout}");
     assert_eq!(code, 0, "{stdout}");
 }
+
+#[test]
+fn a_decisions_recording_labels_every_turn_by_the_controllers_own_decision() {
+    use lrc::lattice::{check_local, Cell, Label};
+    use lrc::runtime::Controller;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("base.demo");
+    let o = out.to_str().unwrap();
+    let (code, _, stderr) = lrc(&[
+        "demos",
+        "record",
+        "rules/eastward.lr",
+        "--rect",
+        "3x3",
+        "--decisions",
+        "-o",
+        o,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.contains("demo 3x3-sequential\n  decisions only\n  start\n"),
+        "{text}"
+    );
+    assert!(text.contains(" decides STAY\n"), "{text}");
+    // Every label is the teacher's own (effective) decision in that window:
+    // no STAY is inferred for a neighbour the teacher would move.
+    let set = lrc::demo::load(&[out.clone()]).unwrap();
+    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
+    let teacher = lrc::controllers::load("rules/eastward.lr").unwrap();
+    let effective = |key: lrc::lattice::WindowKey, l: Label| {
+        if l != Label::Stay
+            && check_local(|dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty), l).is_ok()
+        {
+            l
+        } else {
+            Label::Stay
+        }
+    };
+    assert!(samples.len() > 100);
+    for s in &samples {
+        assert_eq!(
+            s.label,
+            effective(s.key, teacher.decide(s.key)),
+            "{}",
+            s.key
+        );
+    }
+    // The convention's labelling of the same moves disagrees with the
+    // teacher somewhere (which is why the recording says `decisions only`).
+    let plain = lrc::dataset::TrainingSet::from_demos_plain(&set).samples;
+    assert!(plain
+        .iter()
+        .any(|s| s.label != effective(s.key, teacher.decide(s.key))));
+}
+
+#[test]
+fn teaching_records_a_base_verifies_small_starts_and_writes_the_last_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let taught = dir.path().join("taught");
+    let t = taught.to_str().unwrap();
+    let table = dir.path().join("rules.lr");
+    let mut args = vec![
+        "teach",
+        "tests/fixtures/learn/demos",
+        "--teacher",
+        "rules/eastward.lr",
+        "--taught",
+        t,
+        "--rounds",
+        "1",
+        "--base",
+        "2x2",
+        "--verify-rect",
+        "2x2..3",
+        "-o",
+        table.to_str().unwrap(),
+    ];
+    args.extend(SMALL);
+    let (code, stdout, stderr) = lrc(&args);
+    assert!(code == 0 || code == 1, "{stderr}");
+    assert!(stdout.contains("verified  yielded"), "{stdout}");
+    assert!(stdout.contains(" clean "), "{stdout}");
+    assert!(stdout.contains("(the last round's table)"), "{stdout}");
+    let base = std::fs::read_to_string(taught.join("base-2x2-sequential.demo")).unwrap();
+    assert!(base.contains("  decisions only\n"), "{base}");
+    // The table names the taught files it learned from, where they are.
+    let text = std::fs::read_to_string(&table).unwrap();
+    assert!(
+        text.contains(&format!("{t}/base-2x2-sequential.demo sha256:")),
+        "{text}"
+    );
+    assert!(lrc::rules::parse(&lrc::Source::new("t.lr", text)).is_ok());
+    // Everything written is an ordinary demonstration.
+    let (code, _, stderr) = lrc(&["demos", "check", t]);
+    assert_eq!(code, 0, "{stderr}");
+    // A start the verifier cannot take: exit 2, nothing written.
+    let other = dir.path().join("other");
+    let mut bad = vec![
+        "teach",
+        "tests/fixtures/learn/demos",
+        "--teacher",
+        "rules/eastward.lr",
+        "--taught",
+        other.to_str().unwrap(),
+        "--verify-rect",
+        "12x12",
+    ];
+    bad.extend(SMALL);
+    let (code, _, stderr) = lrc(&bad);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(!other.exists());
+}

@@ -81,37 +81,110 @@ pub struct Relabel {
     pub seam: bool,
 }
 
+/// A STAY sample the labelling convention infers for a bystander that
+/// yields to an explicit label of the same window (see
+/// [`TrainingSet::from_demos`]): it is left out of the training set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Yield {
+    /// The inferred STAY sample's origin.
+    pub origin: Origin,
+    pub key: WindowKey,
+    /// The explicit label it yields to, and where that label is written
+    /// (the first such sample).
+    pub label: Label,
+    pub to: Origin,
+}
+
+/// What a sample is, for the precedence rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// The STAY the convention infers for a neighbour of a vacated cell.
+    InferredStay,
+    /// A move a person wrote (or the gait-aware rule's next move).
+    Move,
+    /// A decision: `A decides L`, or a move of a `decisions only`
+    /// demonstration (each of its labels is the mover's own decision).
+    Decision,
+}
+
+/// What the labelling gives: the samples, the STAY samples relabelled by
+/// the gait-aware rule and the inferred STAY samples that yield.
+struct Labelling {
+    set: TrainingSet,
+    /// Per sample of `set`: whether it is an inferred STAY.
+    inferred: Vec<bool>,
+    relabels: Vec<Relabel>,
+    yields: Vec<Yield>,
+}
+
 impl TrainingSet {
     /// The samples of every move of every demonstration, labelled as
-    /// `MODEL.md` says with one exception, the gait-aware rule: a module
-    /// in the 8-neighbourhood of the vacated cell that is itself the next
-    /// mover gets the label of its next move instead of STAY. Its window is
-    /// exactly the window of that next move (nothing happens in between),
-    /// so STAY would contradict the demonstration itself. The next move of a
-    /// demonstration's last move is the next cycle's first move when the
-    /// demonstration declares `cycle` (its end is its start translated, so
-    /// the window is that of the first move): this is the seam of a
-    /// periodic gait, where the plain rule teaches "stop" exactly where the
-    /// gait goes on.
+    /// `MODEL.md` says with three exceptions.
+    ///
+    /// - The gait-aware rule: a module in the 8-neighbourhood of the
+    ///   vacated cell that is itself the next mover gets the label of its
+    ///   next move instead of STAY. Its window is exactly the window of that
+    ///   next move (nothing happens in between), so STAY would contradict
+    ///   the demonstration itself. The next move of a demonstration's last
+    ///   move is the next cycle's first move when the demonstration declares
+    ///   `cycle` (its end is its start translated, so the window is that of
+    ///   the first move): this is the seam of a periodic gait, where the
+    ///   plain rule teaches "stop" exactly where the gait goes on.
+    /// - `decisions only` demonstrations infer no STAY at all: every label
+    ///   they give is written out (a move labels its mover, a decision its
+    ///   module).
+    /// - Precedence: an inferred STAY (the convention's guess that a
+    ///   bystander stays) yields to a decision about the same window
+    ///   anywhere in the set (`A decides L`, or a move of a `decisions
+    ///   only` demonstration) when that decision is not STAY and no
+    ///   decision of that window says STAY; the STAY sample is left out. A
+    ///   move a person wrote is never overridden, and does not override a
+    ///   person's inferred STAY either (measured: letting the narrow
+    ///   rectangles' moves override the squares' STAYs takes the gait from
+    ///   49 to 23 of 49 rectangles): explicit disagreements stay conflicts.
     pub fn from_demos(set: &DemoSet) -> TrainingSet {
-        Self::build(set, true).0
+        Self::build(set, true).set
     }
 
     /// The samples labelled exactly as `MODEL.md` says: every neighbour of
-    /// the vacated cell STAY, cycles or not (the "before" of
-    /// `lrc demos check --plain`).
+    /// the vacated cell STAY, cycles or not, `decisions only` or not, and
+    /// no precedence (the "before" of `lrc demos check --plain`).
     pub fn from_demos_plain(set: &DemoSet) -> TrainingSet {
-        Self::build(set, false).0
+        Self::build(set, false).set
     }
 
     /// The STAY samples that [`TrainingSet::from_demos`] relabels, in
     /// sample order.
     pub fn relabels(set: &DemoSet) -> Vec<Relabel> {
-        Self::build(set, true).1
+        Self::build(set, true).relabels
     }
 
-    fn build(set: &DemoSet, gait_aware: bool) -> (TrainingSet, Vec<Relabel>) {
+    /// The inferred STAY samples that [`TrainingSet::from_demos`] leaves
+    /// out because an explicit label of the same window says otherwise, in
+    /// sample order.
+    pub fn yields(set: &DemoSet) -> Vec<Yield> {
+        Self::build(set, true).yields
+    }
+
+    /// The windows that [`TrainingSet::from_demos`] labels explicitly: by
+    /// a move made in them (or the gait-aware rule's next move) or a
+    /// decision, not only by an inferred STAY.
+    pub fn explicit_keys(set: &DemoSet) -> std::collections::BTreeSet<WindowKey> {
+        let l = Self::build(set, true);
+        l.set
+            .samples
+            .iter()
+            .zip(&l.inferred)
+            .filter(|(_, &inf)| !inf)
+            .map(|(s, _)| s.key)
+            .collect()
+    }
+
+    fn build(set: &DemoSet, gait_aware: bool) -> Labelling {
         let mut samples = Vec::new();
+        // What each sample is: an inferred STAY (a bystander's), a move or
+        // another inferred label, or a decision.
+        let mut kinds = Vec::new();
         let mut relabels = Vec::new();
         for (d, demo) in set.demos.iter().enumerate() {
             let mut decisions = demo.decisions.iter().peekable();
@@ -119,6 +192,7 @@ impl TrainingSet {
                 // Decisions written before this move.
                 while let Some(st) = decisions.next_if(|st| st.after_moves <= i) {
                     samples.push(decision_sample(d, st));
+                    kinds.push(Kind::Decision);
                 }
                 samples.push(Sample {
                     key: mv.before.window(mv.from),
@@ -129,6 +203,11 @@ impl TrainingSet {
                         at: mv.from,
                     },
                 });
+                if gait_aware && demo.decisions_only {
+                    kinds.push(Kind::Decision);
+                    continue;
+                }
+                kinds.push(Kind::Move);
                 let next = if gait_aware { demo.next_move(i) } else { None };
                 let around = Label::DIRECTIONS.map(|l| mv.from.step(l));
                 let mut stayers: Vec<Pos> = around
@@ -158,9 +237,54 @@ impl TrainingSet {
                         label,
                         origin,
                     });
+                    kinds.push(if label == Label::Stay {
+                        Kind::InferredStay
+                    } else {
+                        Kind::Move
+                    });
                 }
             }
-            samples.extend(decisions.map(|st| decision_sample(d, st)));
+            for st in decisions {
+                samples.push(decision_sample(d, st));
+                kinds.push(Kind::Decision);
+            }
+        }
+        let mut yields = Vec::new();
+        if gait_aware {
+            // Per window decided anywhere: whether a decision says STAY,
+            // and the first decision that does not.
+            let mut decided: BTreeMap<WindowKey, (bool, Option<(Label, Origin)>)> = BTreeMap::new();
+            for (s, &kind) in samples.iter().zip(&kinds) {
+                if kind != Kind::Decision {
+                    continue;
+                }
+                let e = decided.entry(s.key).or_insert((false, None));
+                if s.label == Label::Stay {
+                    e.0 = true;
+                } else if e.1.is_none() {
+                    e.1 = Some((s.label, s.origin));
+                }
+            }
+            let mut kept = Vec::with_capacity(samples.len());
+            let mut kept_kinds = Vec::with_capacity(kinds.len());
+            for (s, kind) in samples.into_iter().zip(kinds) {
+                match decided.get(&s.key) {
+                    Some(&(false, Some((label, to)))) if kind == Kind::InferredStay => {
+                        yields.push(Yield {
+                            origin: s.origin,
+                            key: s.key,
+                            label,
+                            to,
+                        })
+                    }
+                    _ => {
+                        kept.push(s);
+                        kept_kinds.push(kind);
+                    }
+                }
+            }
+            samples = kept;
+            kinds = kept_kinds;
         }
         let ts = TrainingSet {
             samples,
@@ -175,7 +299,12 @@ impl TrainingSet {
                 .collect(),
             files: set.files.clone(),
         };
-        (ts, relabels)
+        Labelling {
+            set: ts,
+            inferred: kinds.iter().map(|&k| k == Kind::InferredStay).collect(),
+            relabels,
+            yields,
+        }
     }
 
     /// Samples per class, indexed by label number.
@@ -315,6 +444,34 @@ pub fn check_report(set: &DemoSet, ts: &TrainingSet, relabels: &[Relabel]) -> St
     out
 }
 
+/// The precedence rule's effect for `lrc demos check`: how many inferred
+/// STAY samples yield to an explicit label of their window, the first
+/// `show` of them listed (nothing when none yield).
+pub fn yields_report(ts: &TrainingSet, yields: &[Yield], show: usize) -> String {
+    if yields.is_empty() {
+        return String::new();
+    }
+    let mut out = format!(
+        "precedence: {} inferred STAY samples yield to an explicit label of the same window (left out)\n",
+        yields.len()
+    );
+    for y in yields.iter().take(show) {
+        out.push_str(&format!(
+            "  {} move {}: STAY inferred for the module at {} yields to {} ({} move {})\n",
+            ts.demos[y.origin.demo].name,
+            y.origin.move_index + 1,
+            y.origin.at,
+            y.label,
+            ts.demos[y.to.demo].name,
+            y.to.move_index + 1
+        ));
+    }
+    if yields.len() > show {
+        out.push_str(&format!("  … {} more\n", yields.len() - show));
+    }
+    out
+}
+
 /// Counts per class as `STAY 14  N 1  NE 2 …`, every class shown.
 pub fn format_counts(counts: &[usize; 9]) -> String {
     Label::ALL
@@ -435,6 +592,75 @@ mod tests {
             .unwrap();
         assert_eq!(b.label, Label::N);
         assert!(ts.conflicts().is_empty());
+    }
+
+    #[test]
+    fn a_decisions_only_demonstration_labels_its_movers_and_decisions_alone() {
+        let text = "demo sq\ndecisions only\nstart\n AC\n BD\n ==\nB decides STAY\nA NE\nend\n";
+        let ts = set(text);
+        let got: Vec<_> = ts.samples.iter().map(|s| (s.label, s.origin.at)).collect();
+        assert_eq!(
+            got,
+            [(Label::Stay, Pos::new(0, 0)), (Label::NE, Pos::new(0, 1))]
+        );
+        // The same moves without the line: the convention's three STAYs.
+        let plain = set(&text.replace("decisions only\n", ""));
+        assert_eq!(plain.samples.len(), 5);
+    }
+
+    #[test]
+    fn an_inferred_stay_yields_to_a_decision_and_a_move_never_does() {
+        // A 3-wide top row: A at the west end of the top row moves NE; its
+        // neighbours get the convention's STAY. A second demonstration
+        // starts in the world after that move and decides, for one of them,
+        // a legal move in that very window.
+        let people = "demo p\nstart\n AEF\n BCD\n ===\nA NE\nend\n";
+        let p = check_source(&Source::new("p.demo", people), 0).unwrap();
+        let after = p[0].moves[0].after.clone();
+        let stayers: Vec<Sample> = set(people)
+            .samples
+            .into_iter()
+            .filter(|s| s.label == Label::Stay)
+            .collect();
+        let (who, dir) = stayers
+            .iter()
+            .find_map(|s| {
+                Label::DIRECTIONS
+                    .into_iter()
+                    .find(|&d| crate::lattice::check_move(&after, s.origin.at, d).is_ok())
+                    .map(|d| (s.origin.at, d))
+            })
+            .expect("a neighbour of the vacated cell can move");
+        let names = BTreeMap::from([('X', who)]);
+        let picture: String = crate::demo::draw(&after, &names)
+            .lines()
+            .map(|l| format!(" {l}\n"))
+            .collect();
+        let decided = format!("demo d\nstart\n{picture}X decides {dir}\nend\n");
+        let load = |second: &str| {
+            let mut demos = p.clone();
+            demos.extend(check_source(&Source::new("d.demo", second), 1).unwrap());
+            DemoSet {
+                files: vec![],
+                demos,
+            }
+        };
+        let both = load(&decided);
+        let ts = TrainingSet::from_demos(&both);
+        let yields = TrainingSet::yields(&both);
+        assert_eq!(yields.len(), 1, "{yields:?}");
+        assert_eq!((yields[0].origin.at, yields[0].label), (who, dir));
+        assert_eq!(yields[0].to.demo, 1);
+        assert!(ts.conflicts().is_empty());
+        assert_eq!(ts.samples.len(), set(people).samples.len());
+        // The plain labelling keeps the STAY: a conflict.
+        assert_eq!(TrainingSet::from_demos_plain(&both).conflicts().len(), 1);
+        // A person's move in that window does not override the STAY.
+        let moved = decided.replace(" decides ", " ");
+        let both = load(&moved);
+        assert!(TrainingSet::yields(&both).is_empty());
+        assert_eq!(TrainingSet::from_demos(&both).conflicts().len(), 1);
+        assert!(TrainingSet::explicit_keys(&both).contains(&yields[0].key));
     }
 
     #[test]

@@ -80,6 +80,10 @@ pub struct Demonstration {
     /// When the demonstration declares itself one cycle of a periodic gait
     /// (`cycle`): the translation that takes its start to its end.
     pub cycle: Option<Shift>,
+    /// `decisions only`: every label is written out, so the moves give no
+    /// STAY to the neighbours of the cells they leave (a teacher's recorded
+    /// episode, each module's turn its own decision).
+    pub decisions_only: bool,
 }
 
 /// The translation of a cyclic demonstration: its end world is its start
@@ -353,6 +357,7 @@ fn replay(source: &Source, d: &DemoAst, file: usize) -> Result<Demonstration, Bo
         decisions,
         checkpoints,
         cycle,
+        decisions_only: d.decisions_only,
     })
 }
 

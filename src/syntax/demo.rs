@@ -55,6 +55,9 @@ pub struct DemoAst {
     /// The offset of `cycle`, when the demonstration declares itself one
     /// cycle of a periodic gait.
     pub cycle: Option<usize>,
+    /// Whether the demonstration declares `decisions only` (its moves
+    /// infer no STAY for their neighbours).
+    pub decisions_only: bool,
 }
 
 /// A world file: an optional goal, then a lone picture or demonstrations.
@@ -123,6 +126,7 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::start => "`start` and a picture",
         Rule::check => "`check` and a picture",
         Rule::cycle => "`cycle`",
+        Rule::decisions_only => "`decisions only`",
         Rule::picture | Rule::row => "a picture row (`o`, `A`-`Z`, `#`, `.`, `=`)",
         Rule::move_line | Rule::module => "a move (`A NE`)",
         Rule::decide_line => "a decision (`A decides NE`)",
@@ -165,7 +169,11 @@ fn only(p: Pair<'_, Rule>, rule: Rule) -> Pair<'_, Rule> {
 fn demo(p: Pair<'_, Rule>) -> DemoAst {
     let mut inner = p.into_inner().filter(|q| q.as_rule() != Rule::line_end);
     let name = word(inner.next().expect("demo has a name"));
-    let start_pair = inner.next().expect("demo has a start");
+    let mut start_pair = inner.next().expect("demo has a start");
+    let decisions_only = start_pair.as_rule() == Rule::decisions_only;
+    if decisions_only {
+        start_pair = inner.next().expect("demo has a start");
+    }
     let start = picture(only(start_pair, Rule::picture));
     let mut steps = Vec::new();
     let mut cycle = None;
@@ -200,6 +208,7 @@ fn demo(p: Pair<'_, Rule>) -> DemoAst {
         start,
         steps,
         cycle,
+        decisions_only,
     }
 }
 

@@ -134,6 +134,31 @@ fn effective(key: WindowKey, label: Label) -> Label {
     }
 }
 
+/// What the teacher says of one decision of the table.
+enum Answer {
+    /// The same effective decision.
+    Agrees,
+    /// Another move, which would disconnect the robot (not taught).
+    Cuts,
+    /// Another decision, as the step to record.
+    Lesson(Step),
+}
+
+/// Asks `teacher` about the module at `at` in `world` (window `key`), where
+/// the table's effective decision is `mine`.
+fn ask(teacher: &dyn Controller, key: WindowKey, world: &World, at: Pos, mine: Label) -> Answer {
+    let theirs = effective(key, teacher.decide(key));
+    if mine == theirs {
+        Answer::Agrees
+    } else if theirs == Label::Stay {
+        Answer::Lesson(Step::Stay { at })
+    } else if check_move(world, at, theirs).is_err() {
+        Answer::Cuts
+    } else {
+        Answer::Lesson(Step::Decide { at, dir: theirs })
+    }
+}
+
 /// Runs `table` on every episode of `matrix`; with a teacher, collects its
 /// lessons (skipping windows in `human`, which people have labelled).
 pub fn examine(
@@ -182,18 +207,14 @@ pub fn examine(
                         return;
                     }
                     let mine = effective(key, label);
-                    let theirs = effective(key, teacher.decide(key));
-                    if mine == theirs {
-                        return;
-                    }
                     let world = grid.to_world();
-                    let step = if theirs == Label::Stay {
-                        Step::Stay { at }
-                    } else if check_move(&world, at, theirs).is_err() {
-                        teacher_cuts += 1;
-                        return;
-                    } else {
-                        Step::Decide { at, dir: theirs }
+                    let step = match ask(teacher, key, &world, at, mine) {
+                        Answer::Agrees => return,
+                        Answer::Cuts => {
+                            teacher_cuts += 1;
+                            return;
+                        }
+                        Answer::Lesson(step) => step,
                     };
                     lessons.push(Lesson {
                         key,
@@ -250,6 +271,109 @@ pub fn examine(
         .map(Vec::len)
         .sum();
     ex
+}
+
+/// What the verifier says of the table on the small starts, and the
+/// teacher's lessons there.
+#[derive(Clone, Debug, Default)]
+pub struct Verified {
+    /// Starts where safety and progress are both proved.
+    pub clean: usize,
+    pub starts: usize,
+    /// Lessons on the configurations where the table goes wrong under some
+    /// turn order, one per window.
+    pub lessons: Vec<Lesson>,
+    /// Decisions there where the teacher's own move would disconnect.
+    pub teacher_cuts: usize,
+}
+
+/// Every turn order on `starts` (as `lrc verify`): the verdicts, and the
+/// teacher's answers for every module of each configuration where the table
+/// goes wrong first: one from which success is still reachable but a
+/// decision disconnects the robot or leads to a configuration from which it
+/// is not, and every deadlocked configuration. Windows in `human` are not
+/// asked.
+pub fn verify_lessons(
+    starts: &[crate::sim::Start],
+    table: &crate::rules::Table,
+    teacher: &dyn Controller,
+    human: &BTreeSet<WindowKey>,
+    max_states: usize,
+) -> Result<Verified> {
+    use crate::verify::{explore, properties, Decisions, TrapKind};
+    crate::verify::check_starts(starts)?;
+    let controller = table.controller();
+    let decisions = Decisions::new(&controller);
+    let per_start: Vec<(bool, Vec<Lesson>, usize)> = starts
+        .par_iter()
+        .map(|start| {
+            let ex = explore(&start.world, &decisions, start.goal_dx, max_states, |_| {})
+                .expect("check_starts refused starts that do not encode");
+            let props = properties(&ex);
+            let clean = ex.complete() && ex.disconnections.is_empty() && props.doomed() == 0;
+            // The configurations where the table goes wrong first.
+            let mut wrong: BTreeSet<u32> = ex
+                .disconnections
+                .iter()
+                .map(|d| d.state)
+                .filter(|&s| props.can_succeed[s as usize])
+                .collect();
+            for i in 0..ex.expanded {
+                if props.can_succeed[i]
+                    && ex.edges(i).iter().any(|&t| !props.can_succeed[t as usize])
+                {
+                    wrong.insert(i as u32);
+                }
+            }
+            for t in props.traps.iter().filter(|t| t.kind == TrapKind::Deadlock) {
+                wrong.extend(t.states.iter().copied());
+            }
+            let mut lessons = Vec::new();
+            let mut cuts = 0;
+            let mut asked = BTreeSet::new();
+            for &i in &wrong {
+                let config = ex.states[i as usize];
+                let world = config.world(&ex.space);
+                for at in config.positions() {
+                    let key = ex.space.window(config, at);
+                    if human.contains(&key) || !asked.insert(key) {
+                        continue;
+                    }
+                    let mine = effective(key, controller.decide(key));
+                    let step = match ask(teacher, key, &world, at, mine) {
+                        Answer::Agrees => continue,
+                        Answer::Cuts => {
+                            cuts += 1;
+                            continue;
+                        }
+                        Answer::Lesson(step) => step,
+                    };
+                    lessons.push(Lesson {
+                        key,
+                        world: world.clone(),
+                        at,
+                        table: mine,
+                        teacher: step,
+                        episode: format!("{} (every turn order, configuration {i})", start.name),
+                        moves: 0,
+                    });
+                }
+            }
+            (clean, lessons, cuts)
+        })
+        .collect();
+    let mut out = Verified {
+        starts: starts.len(),
+        ..Verified::default()
+    };
+    let mut seen = BTreeSet::new();
+    for (clean, lessons, cuts) in per_start {
+        out.clean += usize::from(clean);
+        out.teacher_cuts += cuts;
+        out.lessons
+            .extend(lessons.into_iter().filter(|l| seen.insert(l.key)));
+    }
+    Ok(out)
 }
 
 /// The first wrong decision of a failing episode, from its trace.
@@ -430,6 +554,7 @@ pub fn lessons_text(lessons: &[Lesson], teacher: &str, round: usize) -> Result<S
             )],
             start: l.world.clone(),
             steps: vec![l.teacher],
+            decisions_only: false,
         };
         out.push_str(&rec.to_demo_text()?);
         out.push('\n');
@@ -466,9 +591,22 @@ pub struct TeachConfig {
     /// Stop when both schedulers succeed on at least this share of their
     /// episodes. Default 0.95.
     pub target: f64,
-    /// Lessons recorded per round at most (the first in job order).
-    /// Default 400.
+    /// Lessons recorded per round at most (the first in job order, the
+    /// episodes' before the verifier's). Default 400.
     pub max_lessons: usize,
+    /// Small starts verified under every turn order each round, whose
+    /// configurations where the table goes wrong are taught too. Default
+    /// none.
+    pub verify: Vec<crate::sim::Start>,
+    /// States per start of those searches. Default 200 000.
+    pub verify_max_states: usize,
+    /// Starts whose sequential episode of the teacher is recorded before
+    /// round 0 as a `decisions only` demonstration (`base-NAME.demo`): a
+    /// base consistent with the teacher. Default none.
+    pub base: Vec<crate::sim::Start>,
+    /// Where the taught files are written (their provenance in the table).
+    /// Default `demos/taught`.
+    pub taught_dir: String,
 }
 
 impl TeachConfig {
@@ -483,6 +621,10 @@ impl TeachConfig {
             rounds: 5,
             target: 0.95,
             max_lessons: 400,
+            verify: Vec::new(),
+            verify_max_states: 200_000,
+            base: Vec::new(),
+            taught_dir: "demos/taught".to_string(),
         }
     }
 }
@@ -496,10 +638,16 @@ pub struct Round {
     pub human_labels: usize,
     pub taught_labels: usize,
     pub exam: Examination,
+    /// The verifier's verdicts on the small starts (when any are given).
+    pub verified: Option<Verified>,
+    /// Labels people gave that yield to the teacher's decisions (inferred
+    /// STAY samples, see `TrainingSet::from_demos`).
+    pub yielded: usize,
     /// Lessons recorded after this round's examination.
     pub added: usize,
-    /// The round's taught file `(name, text)`, if any.
-    pub taught: Option<(String, String)>,
+    /// The round's taught files `(name, text)`: round 0's base recordings,
+    /// then each round's lessons.
+    pub taught: Vec<(String, String)>,
 }
 
 /// Runs the loop: round 0 compiles `human`; each later round adds the
@@ -512,11 +660,41 @@ pub fn teach(
     cfg: &TeachConfig,
     mut on_round: impl FnMut(&Round),
 ) -> Result<(Vec<Round>, Compiled)> {
-    let human_set = TrainingSet::from_demos(human);
-    let human_keys: BTreeSet<WindowKey> = human_set.samples.iter().map(|s| s.key).collect();
+    // Windows people label by a move or a decision are never taught; a
+    // window only an inferred STAY labels may be (the teacher's decision
+    // then takes precedence, see `TrainingSet::from_demos`).
+    let human_keys = TrainingSet::explicit_keys(human);
     let mut demos = human.clone();
     let mut rounds = Vec::new();
     let mut round = 0;
+    let add = |demos: &mut DemoSet, name: &str, text: &str| -> Result<()> {
+        let source = Source::new(
+            format!("{}/{name}", cfg.taught_dir.trim_end_matches('/')),
+            text.to_string(),
+        );
+        let file = demos.files.len();
+        demos.files.push(crate::demo::DemoFile {
+            path: source.path.clone(),
+            sha256: crate::demo::sha256_hex(text.as_bytes()),
+        });
+        demos
+            .demos
+            .extend(crate::demo::check_source(&source, file)?);
+        Ok(())
+    };
+    let mut base_files = Vec::new();
+    for start in &cfg.base {
+        let sim = start.sim_config(
+            SimConfig::builder()
+                .scheduler(Scheduler::Sequential)
+                .record_trace(true),
+        )?;
+        let name = record::default_name(start, &sim);
+        let (text, _, _) = record::record_decisions(&name, teacher_name, teacher, start, &sim)?;
+        let file = format!("base-{name}.demo");
+        add(&mut demos, &file, &text)?;
+        base_files.push((file, text));
+    }
     loop {
         let compiled = crate::compile::compile(&demos, &cfg.compile)?;
         let set = TrainingSet::from_demos(&demos);
@@ -526,6 +704,21 @@ pub fn teach(
             .filter(|s| s.origin.demo < human.demos.len())
             .count();
         let exam = examine(&cfg.exam, &compiled.table, Some(teacher), &human_keys);
+        let verified = if cfg.verify.is_empty() {
+            None
+        } else {
+            Some(verify_lessons(
+                &cfg.verify,
+                &compiled.table,
+                teacher,
+                &human_keys,
+                cfg.verify_max_states,
+            )?)
+        };
+        let yielded = TrainingSet::yields(&demos)
+            .iter()
+            .filter(|y| y.origin.demo < human.demos.len() && y.to.demo >= human.demos.len())
+            .count();
         let share = |t: (usize, usize)| {
             if t.1 == 0 {
                 1.0
@@ -533,40 +726,36 @@ pub fn teach(
                 t.0 as f64 / t.1 as f64
             }
         };
+        // The verifier only finds lessons: the target is the episodes'
+        // (a teacher such as rules/eastward.lr is not clean under every
+        // turn order itself).
         let done = share(exam.sequential) >= cfg.target && share(exam.random) >= cfg.target;
         let mut r = Round {
             round,
             human_labels,
             taught_labels: set.samples.len() - human_labels,
             exam,
+            verified,
+            yielded,
             added: 0,
-            taught: None,
+            taught: std::mem::take(&mut base_files),
         };
-        if done || round >= cfg.rounds || r.exam.lessons.is_empty() {
+        let mut all: Vec<Lesson> = r.exam.lessons.clone();
+        if let Some(v) = &r.verified {
+            let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
+            all.extend(v.lessons.iter().filter(|l| !seen.contains(&l.key)).cloned());
+        }
+        if done || round >= cfg.rounds || all.is_empty() {
             on_round(&r);
             rounds.push(r);
             return Ok((rounds, compiled));
         }
-        let lessons: Vec<Lesson> = r
-            .exam
-            .lessons
-            .iter()
-            .take(cfg.max_lessons)
-            .cloned()
-            .collect();
+        let lessons: Vec<Lesson> = all.into_iter().take(cfg.max_lessons).collect();
         let text = lessons_text(&lessons, teacher_name, round + 1)?;
         let name = format!("round-{:02}.demo", round + 1);
-        let source = Source::new(format!("taught/{name}"), text.clone());
-        let file = demos.files.len();
-        demos.files.push(crate::demo::DemoFile {
-            path: source.path.clone(),
-            sha256: crate::demo::sha256_hex(text.as_bytes()),
-        });
-        demos
-            .demos
-            .extend(crate::demo::check_source(&source, file)?);
+        add(&mut demos, &name, &text)?;
         r.added = lessons.len();
-        r.taught = Some((name, text));
+        r.taught.push((name, text));
         on_round(&r);
         rounds.push(r);
         round += 1;

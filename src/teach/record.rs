@@ -35,6 +35,9 @@ pub struct Recording {
     pub comments: Vec<String>,
     pub start: World,
     pub steps: Vec<Step>,
+    /// Written as `decisions only`: the moves infer no STAY for their
+    /// neighbours, every label is a step (a teacher's recorded turns).
+    pub decisions_only: bool,
 }
 
 const LETTERS: u8 = 26;
@@ -97,7 +100,11 @@ impl Recording {
                 } else {
                     format!("{}-{part}", self.name)
                 };
-                out.push_str(&format!("demo {name}\n  start\n"));
+                out.push_str(&format!("demo {name}\n"));
+                if self.decisions_only {
+                    out.push_str("  decisions only\n");
+                }
+                out.push_str("  start\n");
                 out.push_str(&indent(&crate::demo::draw(&part_start, &names)));
                 for l in &lines {
                     out.push_str(l);
@@ -165,6 +172,14 @@ pub fn default_name(start: &crate::sim::Start, cfg: &crate::sim::SimConfig) -> S
     }
 }
 
+/// `sequential` or `random, seed N`, for the comments.
+fn scheduler_name(cfg: &crate::sim::SimConfig) -> String {
+    match cfg.scheduler() {
+        crate::sim::Scheduler::Sequential => "sequential".to_string(),
+        crate::sim::Scheduler::Random => format!("random, seed {}", cfg.seed()),
+    }
+}
+
 /// Runs one episode of `controller` (named `label` in the comments) and
 /// writes it as a demonstration; returns the text and the episode's report.
 pub fn record_episode(
@@ -179,10 +194,7 @@ pub fn record_episode(
         .trace
         .as_ref()
         .ok_or_else(|| Error::usage("internal error: the episode kept no trace"))?;
-    let scheduler = match cfg.scheduler() {
-        crate::sim::Scheduler::Sequential => "sequential".to_string(),
-        crate::sim::Scheduler::Random => format!("random, seed {}", cfg.seed()),
-    };
+    let scheduler = scheduler_name(cfg);
     let mut comments = vec![
         format!(
             "Recorded by `lrc demos record`: an episode of {label} on {} ({scheduler} scheduler).",
@@ -206,8 +218,86 @@ pub fn record_episode(
         comments,
         start: start.world.clone(),
         steps: steps_of(trace),
+        decisions_only: false,
     };
     Ok((rec.to_demo_text()?, report))
+}
+
+/// Runs one episode of `controller` and writes every turn as its decision,
+/// `decisions only`: an executed move as a move line (labelling its mover
+/// alone), a turn that stays (the controller says STAY, or its move is
+/// locally blocked) as `A decides STAY` the first time its window occurs in
+/// the episode. The labels are then exactly the controller's decisions,
+/// where `MODEL.md`'s convention would label every neighbour of a vacated
+/// cell STAY whatever the controller decides there. Returns the text, the
+/// report and the labels written (moves plus STAY decisions).
+pub fn record_decisions(
+    name: &str,
+    label: &str,
+    controller: &dyn crate::runtime::Controller,
+    start: &crate::sim::Start,
+    cfg: &crate::sim::SimConfig,
+) -> Result<(String, crate::sim::EpisodeReport, usize)> {
+    use crate::lattice::{check_local, Cell};
+    // Every turn in order: where the module stood and whether it moves.
+    let mut turns: Vec<(Pos, crate::runtime::WindowKey, bool)> = Vec::new();
+    let report =
+        crate::sim::run_episode_observed(&start.world, controller, cfg, |_, at, key, dir| {
+            let moves = dir != Label::Stay
+                && check_local(|dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty), dir).is_ok();
+            turns.push((at, key, moves));
+        });
+    let trace = report
+        .trace
+        .as_ref()
+        .ok_or_else(|| Error::usage("internal error: the episode kept no trace"))?;
+    // Each turn that moves is the next move of the trace (the last may be
+    // the disconnecting one, which is not written).
+    let mut executed = trace.moves.iter();
+    let mut seen = std::collections::BTreeSet::new();
+    let mut steps = Vec::new();
+    for (at, key, moves) in turns {
+        if moves {
+            match executed.next() {
+                Some(m) if !m.disconnects && m.from == at => steps.push(Step::Move {
+                    from: m.from,
+                    dir: m.dir,
+                }),
+                Some(m) if m.disconnects => break,
+                _ => {
+                    return Err(Error::usage(
+                        "internal error: a recorded turn does not match the trace",
+                    ))
+                }
+            }
+        } else if seen.insert(key) {
+            steps.push(Step::Stay { at });
+        }
+    }
+    let scheduler = scheduler_name(cfg);
+    let labels = steps.len();
+    let rec = Recording {
+        name: name.to_string(),
+        comments: vec![
+            format!(
+                "Recorded by `lrc demos record --decisions`: an episode of {label} on {} ({scheduler} scheduler),",
+                start.name
+            ),
+            "every turn its own decision: the moves it made, and `decides STAY` the first time".into(),
+            "a module stays in a window (no STAY is inferred for the neighbours of a move).".into(),
+            format!(
+                "Outcome: {} after {} moves and {} rounds (centre of mass +{:.2} cells); {labels} labels.",
+                report.outcome.name(),
+                report.moves,
+                report.rounds,
+                report.com_dx
+            ),
+        ],
+        start: start.world.clone(),
+        steps,
+        decisions_only: true,
+    };
+    Ok((rec.to_demo_text()?, report, labels))
 }
 
 #[cfg(test)]
@@ -231,6 +321,7 @@ mod tests {
                     dir: Label::SE,
                 },
             ],
+            decisions_only: false,
         };
         let text = rec.to_demo_text().unwrap();
         assert_eq!(
@@ -260,6 +351,7 @@ mod tests {
             comments: vec![],
             start,
             steps,
+            decisions_only: false,
         };
         let text = rec.to_demo_text().unwrap();
         assert!(text.contains("demo swing\n"));

@@ -56,6 +56,12 @@ enum DemosCommand {
         /// scheduler and the seed].
         #[arg(long)]
         name: Option<String>,
+        /// Write every turn as the controller's decision (`decisions
+        /// only`): its moves, and `A decides STAY` the first time a module
+        /// stays in a window, so that no STAY is inferred for neighbours of
+        /// a move (use it to record a teacher).
+        #[arg(long)]
+        decisions: bool,
         /// The `.demo` file to write.
         #[arg(short, long, required = true)]
         output: PathBuf,
@@ -78,6 +84,10 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 )
             };
             print!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
+            if !plain {
+                let yields = lrc::dataset::TrainingSet::yields(&set);
+                print!("{}", lrc::dataset::yields_report(&ts, &yields, 20));
+            }
             Ok(ExitCode::SUCCESS)
         }
         DemosCommand::Record {
@@ -88,6 +98,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             seed,
             max_moves,
             name,
+            decisions,
             output,
         } => {
             let teacher = lrc::controllers::load(&controller)?;
@@ -111,8 +122,18 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 Some(n) => n,
                 None => lrc::teach::record::default_name(&start, &cfg),
             };
-            let (text, report) =
-                lrc::teach::record::record_episode(&name, &controller, &teacher, &start, &cfg)?;
+            let (text, report) = if decisions {
+                let (text, report, _) = lrc::teach::record::record_decisions(
+                    &name,
+                    &controller,
+                    &teacher,
+                    &start,
+                    &cfg,
+                )?;
+                (text, report)
+            } else {
+                lrc::teach::record::record_episode(&name, &controller, &teacher, &start, &cfg)?
+            };
             lrc::io::write_atomic(&output, text.as_bytes())?;
             let result = lrc::sim::EvalResult::new(&start, &cfg, &report);
             print!("{}", result.to_text());

@@ -68,6 +68,24 @@ pub struct Args {
     /// Overwrite a non-empty --stubs or --taught folder.
     #[arg(long)]
     force: bool,
+    /// Also verify each round's table under every turn order (as `lrc
+    /// verify`) on these small rectangles (ROWSxCOLS, ranges allowed;
+    /// repeatable) and teach the configurations where it goes wrong first.
+    #[arg(long, value_name = "ROWSxCOLS")]
+    verify_rect: Vec<Rects>,
+    /// States per start of those searches.
+    #[arg(long, default_value_t = 200_000)]
+    verify_max_states: usize,
+    /// Before round 0, record the teacher's sequential episode on these
+    /// rectangles (ROWSxCOLS, ranges allowed; repeatable) as `decisions
+    /// only` demonstrations (`base-…demo` in --taught): a base consistent
+    /// with the teacher.
+    #[arg(long, value_name = "ROWSxCOLS")]
+    base: Vec<Rects>,
+    /// Write the last round's table here (`.lr`, as `lrc compile` of the
+    /// demonstrations and the taught files would).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
     /// Failures listed per round at most.
     #[arg(long, default_value_t = 8)]
     show: usize,
@@ -155,6 +173,19 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(svg) = &args.svg {
         lrc::io::check_output_folder(svg)?;
     }
+    if let Some(out) = &args.output {
+        lrc::io::check_output_folder(out)?;
+    }
+    let mut verify = StartSet::new();
+    for r in &args.verify_rect {
+        verify.add_rects(*r)?;
+    }
+    if !verify.is_empty() {
+        lrc::verify::check_starts(&verify)?;
+    }
+    if args.verify_max_states == 0 {
+        return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
+    }
     let demos = lrc::demo::load(&args.demos)?;
     let mut compile = CompileConfig::new(ModelKind::Svm);
     compile.grid = grid.build();
@@ -167,6 +198,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     cfg.rounds = args.rounds;
     cfg.target = args.target;
     cfg.max_lessons = args.max_lessons;
+    cfg.verify = verify.to_vec();
+    let mut base = StartSet::new();
+    for r in &args.base {
+        base.add_rects(*r)?;
+    }
+    cfg.base = base.to_vec();
+    cfg.verify_max_states = args.verify_max_states;
+    cfg.taught_dir = args.taught.display().to_string();
 
     let Some(teacher) = teacher else {
         // One examination, and stubs for a person.
@@ -183,6 +222,10 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         }
         if exam.failures.len() > args.show {
             println!("  … {} failing episodes in all", exam.failures.len());
+        }
+        if let Some(out) = &args.output {
+            lrc::io::write_atomic(out, compiled.text.as_bytes())?;
+            println!("wrote {}", out.display());
         }
         if let Some(dir) = &args.stubs {
             let stubs = teach::stubs(&exam.failures, &args.demos[0].display().to_string())?;
@@ -206,29 +249,60 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let teacher_name = args.teacher.clone().unwrap_or_default();
     let human = lrc::dataset::TrainingSet::from_demos(&demos);
     let contra = teach::contradictions(&human, &teacher);
+    let explicit = lrc::dataset::TrainingSet::explicit_keys(&demos);
+    let by_move = contra
+        .iter()
+        .filter(|(k, _, _)| explicit.contains(k))
+        .count();
     println!(
-        "teacher {teacher_name}: contradicts {} of {} human-labelled windows",
+        "teacher {teacher_name}: contradicts {} of {} human-labelled windows ({by_move} labelled by a move or decision, never taught; {} only by an inferred STAY, which the teacher's decision may override)",
         contra.len(),
         human
             .samples
             .iter()
             .map(|s| s.key)
             .collect::<std::collections::BTreeSet<_>>()
-            .len()
+            .len(),
+        contra.len() - by_move
     );
-    for (key, h, t) in contra.iter().take(3) {
+    // The explicit contradictions per demonstration (they are never taught:
+    // where they matter, the mixture walks neither gait).
+    let mut per_demo: std::collections::BTreeMap<&str, usize> = Default::default();
+    for (key, _, _) in contra.iter().filter(|(k, _, _)| explicit.contains(k)) {
+        if let Some(s) = human.samples.iter().find(|s| s.key == *key) {
+            *per_demo
+                .entry(human.demos[s.origin.demo].name.as_str())
+                .or_default() += 1;
+        }
+    }
+    if !per_demo.is_empty() {
+        let list: Vec<String> = per_demo.iter().map(|(d, n)| format!("{d} {n}")).collect();
+        println!(
+            "  labelled by a move or decision, per demonstration: {}",
+            list.join(", ")
+        );
+    }
+    for (key, h, t) in contra
+        .iter()
+        .filter(|(k, _, _)| explicit.contains(k))
+        .take(3)
+    {
         println!("  conflict: people say {h}, the teacher {t}:");
         for line in key.to_string().lines() {
             println!("    {line}");
         }
     }
-    println!("round  labels (people + teacher)  added  sequential        random            hazards  failing");
+    println!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
     let mut write_error = None;
-    let (rounds, _) = teach::teach(&demos, &teacher, &teacher_name, &cfg, |r| {
+    let (rounds, compiled) = teach::teach(&demos, &teacher, &teacher_name, &cfg, |r| {
+        let verified = match &r.verified {
+            Some(v) => format!("{}/{} clean", v.clean, v.starts),
+            None => "-".to_string(),
+        };
         println!(
-            "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {}",
+            "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {:>7}  {:<9} {}",
             r.round,
             r.human_labels,
             r.taught_labels,
@@ -236,9 +310,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             share(r.exam.sequential),
             share(r.exam.random),
             r.exam.hazards,
-            r.exam.failures.len()
+            r.exam.failures.len(),
+            verified,
+            r.yielded
         );
-        if let Some((name, text)) = &r.taught {
+        for (name, text) in &r.taught {
             if let Err(e) = lrc::io::write_atomic(&taught_dir.join(name), text.as_bytes()) {
                 write_error.get_or_insert(e);
             }
@@ -248,7 +324,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         return Err(e);
     }
     let last = rounds.last().expect("a round ran");
-    let cuts: usize = rounds.iter().map(|r| r.exam.teacher_cuts).sum();
+    if let Some(out) = &args.output {
+        lrc::io::write_atomic(out, compiled.text.as_bytes())?;
+        println!("wrote {} (the last round's table)", out.display());
+    }
+    let cuts: usize = rounds
+        .iter()
+        .map(|r| r.exam.teacher_cuts + r.verified.as_ref().map_or(0, |v| v.teacher_cuts))
+        .sum();
     if cuts > 0 {
         println!("{cuts} visited decisions where the teacher's own move would disconnect the robot were not taught");
     }
