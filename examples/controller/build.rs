@@ -1,0 +1,25 @@
+// Turns the rule tables into Rust under OUT_DIR: the hand-written gait and
+// the table compiled from demos/ (committed as rules/demos.lr, so nothing
+// is trained here), plus the small tables the tests pin, and chain-shaped
+// twins of the two gaits for the benchmark's tree-against-chain figure.
+use lrc::emit::rust::{RustSettings, Shape};
+
+fn main() {
+    lrc::build::Rules::new()
+        .file("../../rules/eastward.lr")
+        .file("../../rules/demos.lr")
+        .file("tests/tables/no_rules.lr")
+        .file("tests/tables/one_rule.lr")
+        .file("tests/tables/overlapping.lr")
+        .compile_or_exit();
+    let chain = RustSettings::builder()
+        .shape(Shape::Chain)
+        .build()
+        .expect("valid settings");
+    lrc::build::Rules::new()
+        .file("../../rules/eastward.lr")
+        .file("../../rules/demos.lr")
+        .settings(chain)
+        .suffix("_chain")
+        .compile_or_exit();
+}

@@ -1,0 +1,158 @@
+//! Generated code decides exactly as lrc's interpreter (`TableController`,
+//! first match wins, no match STAY): on every window the episodes of
+//! 2..8 × 2..8 meet under both schedulers, and on random valid keys
+//! (proptest, 128 × 1000 per table: uniform windows, and windows drawn to
+//! match a chosen rule so that every rule and its order are exercised),
+//! for both linked tables, both shapes, and the tables with no rule, one
+//! rule and overlapping rules.
+
+mod common;
+
+use lrc::rules::{Table, TableController};
+use lrc::runtime::{Cell, Controller, Label, WindowKey};
+use lrc_example_controller::{demos, eastward};
+use proptest::prelude::*;
+
+mod eastward_chain {
+    include!(concat!(env!("OUT_DIR"), "/eastward_chain.rs"));
+}
+mod demos_chain {
+    include!(concat!(env!("OUT_DIR"), "/demos_chain.rs"));
+}
+mod no_rules {
+    include!(concat!(env!("OUT_DIR"), "/no_rules.rs"));
+}
+mod one_rule {
+    include!(concat!(env!("OUT_DIR"), "/one_rule.rs"));
+}
+mod overlapping {
+    include!(concat!(env!("OUT_DIR"), "/overlapping.rs"));
+}
+
+/// Each generated table with the path of its `.lr` file.
+fn linked() -> Vec<(&'static str, fn(WindowKey) -> Label)> {
+    vec![
+        ("rules/eastward.lr", eastward::decide),
+        ("rules/eastward.lr", eastward_chain::decide),
+        ("rules/demos.lr", demos::decide),
+        ("rules/demos.lr", demos_chain::decide),
+        (
+            "examples/controller/tests/tables/no_rules.lr",
+            no_rules::decide,
+        ),
+        (
+            "examples/controller/tests/tables/one_rule.lr",
+            one_rule::decide,
+        ),
+        (
+            "examples/controller/tests/tables/overlapping.lr",
+            overlapping::decide,
+        ),
+    ]
+}
+
+#[test]
+fn generated_code_agrees_on_every_episode_window() {
+    for (path, decide) in linked() {
+        let (_, interpreted) = common::interpreted(path);
+        let windows = common::episode_windows(&interpreted);
+        assert!(windows.len() > 100, "{path}: {} windows", windows.len());
+        let mut moves = 0;
+        for key in windows {
+            let want = interpreted.decide(key);
+            assert_eq!(decide(key), want, "{path}:\n{key}");
+            moves += usize::from(want != Label::Stay);
+        }
+        if !path.ends_with("no_rules.lr") {
+            assert!(moves > 0, "{path}: every window stays");
+        }
+    }
+}
+
+fn cell_of(v: u8) -> Cell {
+    match v {
+        0 => Cell::Empty,
+        1 => Cell::Module,
+        _ => Cell::Obstacle,
+    }
+}
+
+/// A valid key: every cell uniform over empty, module, obstacle.
+fn uniform_key() -> impl Strategy<Value = WindowKey> {
+    proptest::collection::vec(0u8..3, 25)
+        .prop_map(|cells| WindowKey::from_fn(|c, r| cell_of(cells[5 * c + r])))
+}
+
+/// A valid key that rule `rule % rules` of `table` matches: its
+/// constrained cells get a value the pattern admits (`seed` picks which),
+/// the others are uniform.
+fn witness(table: &Table, rule: usize, cells: &[u8]) -> WindowKey {
+    let Some(rule) = table.rules().get(rule % table.rules().len().max(1)) else {
+        return WindowKey::from_fn(|c, r| cell_of(cells[5 * c + r]));
+    };
+    WindowKey::from_fn(|c, r| {
+        let drawn = cell_of(cells[5 * c + r]);
+        match rule.pattern.get(c, r) {
+            Some(p) if !p.admits(drawn) => [Cell::Empty, Cell::Module, Cell::Obstacle]
+                .into_iter()
+                .find(|&x| p.admits(x))
+                .expect("every cell pattern admits a cell"),
+            _ => drawn,
+        }
+    })
+}
+
+fn check_batch(
+    decide: fn(WindowKey) -> Label,
+    interpreted: &TableController,
+    keys: &[WindowKey],
+    path: &str,
+) -> Result<(), TestCaseError> {
+    for &key in keys {
+        prop_assert_eq!(decide(key), interpreted.decide(key), "{}:\n{}", path, key);
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn generated_code_agrees_on_random_keys(
+        uniform in proptest::collection::vec(uniform_key(), 500),
+        drawn in proptest::collection::vec((0usize..1000, proptest::collection::vec(0u8..3, 25)), 500),
+    ) {
+        for (path, decide) in linked() {
+            let (table, interpreted) = common::interpreted(path);
+            let witnesses: Vec<WindowKey> =
+                drawn.iter().map(|(rule, cells)| witness(&table, *rule, cells)).collect();
+            check_batch(decide, &interpreted, &uniform, path)?;
+            check_batch(decide, &interpreted, &witnesses, path)?;
+        }
+    }
+}
+
+#[test]
+fn the_small_tables_decide_as_written() {
+    let north = WindowKey::offset_index(0, 1).unwrap();
+    let east = WindowKey::offset_index(1, 0).unwrap();
+    let west = WindowKey::offset_index(-1, 0).unwrap();
+    let full = WindowKey::from_fn(|_, _| Cell::Module);
+    // No rules: everything stays.
+    assert_eq!(no_rules::decide(WindowKey::LONE), Label::Stay);
+    assert_eq!(no_rules::decide(full), Label::Stay);
+    // One rule: east onto the row below.
+    let on_row = WindowKey::LONE
+        .with_cell(WindowKey::offset_index(0, -1).unwrap(), Cell::Module)
+        .with_cell(WindowKey::offset_index(1, -1).unwrap(), Cell::Module);
+    assert_eq!(one_rule::decide(on_row), Label::E);
+    assert_eq!(one_rule::decide(WindowKey::LONE), Label::Stay);
+    // Overlapping: the first match wins, the catch-all shadows the last.
+    let free = full.with_cell(north, Cell::Empty).with_cell(east, Cell::Empty);
+    assert_eq!(overlapping::decide(free), Label::N, "north_free comes first");
+    let east_only = free.with_cell(north, Cell::Obstacle);
+    assert_eq!(overlapping::decide(east_only), Label::E);
+    let west_only = full.with_cell(west, Cell::Empty);
+    assert_eq!(overlapping::decide(west_only), Label::S, "anything shadows never");
+    assert_eq!(overlapping::decide(WindowKey::LONE), Label::N);
+}
