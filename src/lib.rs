@@ -64,5 +64,6 @@ pub mod rules;
 pub mod sim;
 pub mod svg;
 pub mod syntax;
+pub mod teach;
 
 pub use diag::{Diagnostic, Error, Result, Source};

@@ -21,7 +21,11 @@ fn demos() -> lrc::demo::DemoSet {
     // compiled with the courses in the README's "Locomotion over
     // obstacles").
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    let flat = [
+        "demos/east-4x4.demo",
+        "demos/east-narrow.demo",
+        "demos/east-small.demo",
+    ];
     relative(
         lrc::demo::load(&flat.map(|f| root.join(f))).expect("the committed demonstrations check"),
     )
@@ -158,7 +162,9 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
     cfg.matrix = matrix("3..4x3..4", 1);
     cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
     let c = compile(&demos(), &cfg).unwrap();
-    let sequential = RunMatrix::builder(cfg.matrix.starts().clone())
+    // Both schedulers weigh alike: the sequential share plus the random one.
+    let both = RunMatrix::builder(cfg.matrix.starts().clone())
+        .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
         .build()
         .unwrap();
     let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
@@ -173,7 +179,18 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .iter()
         .map(|p| {
             let m = lrc::learn::fit_model(&data, p).unwrap();
-            lrc::sim::eval(&sequential, &m).success
+            let r = lrc::sim::eval(&both, &m);
+            let (mut seq, mut rnd) = ((0, 0), (0, 0));
+            for e in &r.results {
+                let t = if e.scheduler == lrc::sim::Scheduler::Random {
+                    &mut rnd
+                } else {
+                    &mut seq
+                };
+                t.0 += usize::from(e.outcome.is_success());
+                t.1 += 1;
+            }
+            seq.0 * rnd.1 + rnd.0 * seq.1
         })
         .collect();
     assert_eq!(successes.len(), 2);

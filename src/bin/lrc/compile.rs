@@ -50,7 +50,9 @@ pub struct Args {
     #[arg(long)]
     lambda: Option<f64>,
     /// How to choose among the grid's models: fewest LOOCV errors, or the
-    /// gait that succeeds on most of the start set (LOOCV breaks ties).
+    /// gait that does best on the start set under both schedulers (the
+    /// sequential success share plus the random one, seeds 0..2; LOOCV
+    /// breaks ties).
     #[arg(long, value_enum, default_value = "loocv")]
     select: SelectArg,
     /// Start rectangles, ROWSxCOLS with inclusive ranges allowed
@@ -71,6 +73,11 @@ pub struct Args {
     /// Starts with at most this many modules get the all-orders search.
     #[arg(long, default_value_t = 12)]
     orders_max_modules: usize,
+    /// Safe by construction: wherever the model moves and the window alone
+    /// cannot prove the robot stays connected (`lrc check`'s hazard
+    /// criterion), the table stays.
+    #[arg(long)]
+    safe: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -80,7 +87,7 @@ pub struct Args {
     problems: Option<PathBuf>,
 }
 
-fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
+pub(crate) fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
     match v {
         Some(v) if !(v.is_finite() && v > 0.0) => Err(lrc::Error::usage(format!(
             "--{flag} must be a positive number, not {v}"
@@ -145,6 +152,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         SelectArg::Gait => Select::Gait,
     };
     cfg.matrix = matrix;
+    cfg.safe = args.safe;
     cfg.enumerate = EnumerateConfig::builder()
         .state_bound(args.state_bound)
         .orders_max_modules(args.orders_max_modules)

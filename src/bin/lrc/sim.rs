@@ -102,7 +102,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
 }
 
 /// One `ROWSxCOLS` rectangle, parsed as every rectangle set is.
-fn one_rect(text: &str) -> Result<(u32, u32), String> {
+pub(crate) fn one_rect(text: &str) -> Result<(u32, u32), String> {
     let rects: sim::Rects = text.parse()?;
     rects
         .single()
