@@ -45,25 +45,40 @@
 pub use lrc_runtime as runtime;
 
 pub mod build;
+#[cfg(feature = "full")]
 pub mod check;
+#[cfg(feature = "full")]
 pub mod compile;
+#[cfg(feature = "full")]
 pub mod controllers;
+#[cfg(feature = "full")]
 pub mod dataset;
+#[cfg(feature = "full")]
 pub mod demo;
 pub mod diag;
+#[cfg(feature = "full")]
 pub mod diff;
 pub mod emit;
+#[cfg(feature = "full")]
 pub mod enumerate;
 pub mod io;
+#[cfg(feature = "full")]
 pub mod lattice;
+#[cfg(feature = "full")]
 pub mod learn;
+#[cfg(feature = "full")]
 pub mod memo;
+#[cfg(feature = "full")]
 pub mod minimise;
+#[cfg(feature = "full")]
 pub mod progress;
 pub mod rules;
+#[cfg(feature = "full")]
 pub mod sim;
+#[cfg(feature = "full")]
 pub mod svg;
 pub mod syntax;
+#[cfg(feature = "full")]
 pub mod teach;
 
 pub use diag::{Diagnostic, Error, Result, Source};

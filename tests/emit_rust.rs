@@ -25,11 +25,19 @@ fn chain() -> RustSettings {
     RustSettings::builder().shape(Shape::Chain).build().unwrap()
 }
 
+fn tree() -> RustSettings {
+    RustSettings::builder().shape(Shape::Tree).build().unwrap()
+}
+
 #[test]
 fn the_generated_modules_are_pinned() {
     let eastward = table("rules/eastward.lr");
-    let tree = generate(&eastward, "rules/eastward.lr", &RustSettings::default());
-    insta::assert_snapshot!("eastward_tree", tree);
+    // The chain is the default shape.
+    assert_eq!(RustSettings::default().shape(), Shape::Chain);
+    insta::assert_snapshot!(
+        "eastward_tree",
+        generate(&eastward, "rules/eastward.lr", &tree())
+    );
     insta::assert_snapshot!(
         "eastward_chain",
         generate(&eastward, "rules/eastward.lr", &chain())
@@ -38,7 +46,7 @@ fn the_generated_modules_are_pinned() {
     insta::assert_snapshot!("demos_chain", generate(&demos, "rules/demos.lr", &chain()));
     // The compiled table's tree is too long to read as a snapshot; pin
     // its size and its opening instead.
-    let demos_tree = generate(&demos, "rules/demos.lr", &RustSettings::default());
+    let demos_tree = generate(&demos, "rules/demos.lr", &tree());
     let decide = &demos_tree[demos_tree.find("pub fn decide").unwrap()..];
     insta::assert_snapshot!(
         "demos_tree_opening",
@@ -50,7 +58,7 @@ fn the_generated_modules_are_pinned() {
 fn generation_is_deterministic() {
     for path in ["rules/eastward.lr", "rules/demos.lr"] {
         let t = table(path);
-        for settings in [RustSettings::default(), chain()] {
+        for settings in [tree(), chain()] {
             assert_eq!(generate(&t, path, &settings), generate(&t, path, &settings));
         }
     }
@@ -65,6 +73,12 @@ fn generation_is_deterministic() {
             "rules/eastward.lr",
             &RustSettings::default()
         )
+    );
+    let (code, t, _) = lrc(&["emit", "rules/eastward.lr", "--rust", "--shape", "tree"]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        t,
+        generate(&table("rules/eastward.lr"), "rules/eastward.lr", &tree())
     );
 }
 
@@ -103,7 +117,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
         (small[0].clone(), "one.lr"),
         (small[1].clone(), "none.lr"),
     ] {
-        for settings in [RustSettings::default(), chain()] {
+        for settings in [tree(), chain()] {
             let code = generate(&t, path, &settings);
             let Some(formatted) = rustfmt(&code) else {
                 eprintln!("rustfmt is not installed; layout not checked");

@@ -1,7 +1,8 @@
 // Turns the rule tables into Rust under OUT_DIR: the hand-written gait and
 // the table compiled from demos/ (committed as rules/demos.lr, so nothing
-// is trained here), plus the small tables the tests pin, and chain-shaped
-// twins of the two gaits for the benchmark's tree-against-chain figure.
+// is trained here), plus the small tables the tests pin, all in the default
+// shape (the chain), and decision-tree twins of the two gaits for the
+// tests and the benchmark's tree-against-chain figure.
 use lrc::emit::rust::{RustSettings, Shape};
 
 fn main() {
@@ -12,14 +13,14 @@ fn main() {
         .file("tests/tables/one_rule.lr")
         .file("tests/tables/overlapping.lr")
         .compile_or_exit();
-    let chain = RustSettings::builder()
-        .shape(Shape::Chain)
+    let tree = RustSettings::builder()
+        .shape(Shape::Tree)
         .build()
         .expect("valid settings");
     lrc::build::Rules::new()
         .file("../../rules/eastward.lr")
         .file("../../rules/demos.lr")
-        .settings(chain)
-        .suffix("_chain")
+        .settings(tree)
+        .suffix("_tree")
         .compile_or_exit();
 }

@@ -10,11 +10,16 @@
 
 pub mod rust;
 
+#[cfg(feature = "full")]
 use std::collections::BTreeMap;
 
+#[cfg(feature = "full")]
 use crate::diag::Result;
+#[cfg(feature = "full")]
 use crate::minimise::{Cube, Minimised};
+#[cfg(feature = "full")]
 use crate::rules::{CellPattern, Header, Pattern, Rule, Table};
+#[cfg(feature = "full")]
 use crate::runtime::{Label, WindowKey};
 
 /// Where a compiled table came from.
@@ -82,6 +87,7 @@ pub fn meta(p: &Provenance) -> Vec<(String, String)> {
 }
 
 /// The pattern of a minimiser cube, cell by cell.
+#[cfg(feature = "full")]
 pub fn pattern(cube: Cube) -> Pattern {
     Pattern::from_fn(|dx, dy| {
         let k = WindowKey::offset_index(dx, dy).expect("a pattern cell is in the window");
@@ -99,6 +105,7 @@ pub fn pattern(cube: Cube) -> Pattern {
 /// The rule table of a minimisation: one rule per cube, label by label,
 /// named after its action (`ne_1`, `ne_2`, …) and commented with the share
 /// of the label's collected windows it decides; the provenance as `meta`.
+#[cfg(feature = "full")]
 pub fn table(
     name: &str,
     minimised: &Minimised,

@@ -4,7 +4,9 @@
 //! The module exposes `pub fn decide(key: WindowKey) -> Label` and a unit
 //! struct `Rules` implementing the runtime's `Controller`. Two shapes of
 //! body exist, both exactly first match wins, no match STAY:
-//! - [`Shape::Tree`] (the default): a decision tree of nested `match`es on
+//! - [`Shape::Chain`] (the default): one `match` on the key with a guard
+//!   per rule, `k if k & MASK == VALUE`, in table order.
+//! - [`Shape::Tree`]: a decision tree of nested `match`es on
 //!   the two bits of one cell at a time. Each node holds the rules that can
 //!   still match, in table order; it tests a cell the first of them
 //!   constrains (the one most of them constrain), drops in each arm the
@@ -12,8 +14,12 @@
 //!   rule has nothing left to test. Arms that keep the same rules are one
 //!   arm. A node budget bounds the code: past it a node tests its
 //!   remaining rules in order, like the chain.
-//! - [`Shape::Chain`]: one `match` on the key with a guard per rule,
-//!   `k if k & MASK == VALUE`, in table order.
+//!
+//! The chain is the default because it measured faster: on the windows the
+//! episodes of 2..8 × 2..8 meet, in the order they meet them, as fast as
+//! the tree for the 89 rules of `rules/demos.lr` and faster for
+//! `rules/eastward.lr`, and far faster on uniform random keys, where the
+//! tree's branches mispredict (`cargo bench -p lrc-example-controller`).
 //!
 //! A key design decision is that the text is laid out exactly as rustfmt
 //! lays it out (a test runs rustfmt on it), carries the table's provenance,
@@ -33,9 +39,9 @@ use crate::runtime::{Label, CENTRE, SIDE};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Shape {
     /// Nested `match`es on one cell at a time (module doc).
-    #[default]
     Tree,
-    /// One `match` with a guard per rule, in table order.
+    /// One `match` with a guard per rule, in table order (module doc).
+    #[default]
     Chain,
 }
 
@@ -49,14 +55,14 @@ pub struct RustSettings {
 impl Default for RustSettings {
     fn default() -> Self {
         RustSettings {
-            shape: Shape::Tree,
+            shape: Shape::Chain,
             max_nodes: 4096,
         }
     }
 }
 
 impl RustSettings {
-    /// Default: a tree of at most 4096 matches.
+    /// Default: the chain; a tree would have at most 4096 matches.
     pub fn builder() -> RustSettingsBuilder {
         RustSettingsBuilder(RustSettings::default())
     }
@@ -75,7 +81,7 @@ impl RustSettings {
 pub struct RustSettingsBuilder(RustSettings);
 
 impl RustSettingsBuilder {
-    /// Default [`Shape::Tree`].
+    /// Default [`Shape::Chain`].
     pub fn shape(mut self, shape: Shape) -> Self {
         self.0.shape = shape;
         self

@@ -1,5 +1,6 @@
 //! Decisions per second on the windows the episodes of 2..8 × 2..8 meet
-//! (both schedulers): the generated code (decision tree and chain shapes),
+//! (both schedulers, every decision in the order the episodes make it),
+//! and on 100,000 uniform random valid keys: the generated code (decision tree and chain shapes),
 //! lrc's interpreter (`TableController` over the parsed `.lr` file) and,
 //! for the compiled table, the SVM it was compiled from (C and gamma from
 //! the table's provenance, fitted on `demos/`). Run with
@@ -12,14 +13,41 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use lrc::runtime::{Controller, Label, WindowKey};
+use lrc::runtime::{Cell, Controller, Label, WindowKey};
 use lrc_example_controller::{demos, eastward};
 
-mod eastward_chain {
-    include!(concat!(env!("OUT_DIR"), "/eastward_chain.rs"));
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod eastward_tree {
+    include!(concat!(env!("OUT_DIR"), "/eastward_tree.rs"));
 }
-mod demos_chain {
-    include!(concat!(env!("OUT_DIR"), "/demos_chain.rs"));
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod demos_tree {
+    include!(concat!(env!("OUT_DIR"), "/demos_tree.rs"));
+}
+
+/// A linked table in both shapes, with the `.lr` file it was made from.
+struct Subject {
+    name: &'static str,
+    path: &'static str,
+    tree: fn(WindowKey) -> Label,
+    chain: fn(WindowKey) -> Label,
+}
+
+/// `n` valid keys, every cell uniform over empty, module and obstacle
+/// (the centre a module), from a fixed seed (splitmix64).
+fn uniform_keys(n: usize) -> Vec<WindowKey> {
+    let mut state = 0x5eed_u64;
+    let mut next = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    };
+    let cells = [Cell::Empty, Cell::Module, Cell::Obstacle];
+    (0..n)
+        .map(|_| WindowKey::from_fn(|_, _| cells[(next() % 3) as usize]))
+        .collect()
 }
 
 /// Decides every window once; the sum keeps the work from being dropped.
@@ -54,36 +82,47 @@ fn svm_of(table: &lrc::rules::Table) -> lrc::learn::SvmModel {
 }
 
 fn decisions(c: &mut Criterion) {
-    let tables: [(&str, &str, fn(WindowKey) -> Label, fn(WindowKey) -> Label); 2] = [
-        (
-            "eastward",
-            "rules/eastward.lr",
-            eastward::decide,
-            eastward_chain::decide,
-        ),
-        (
-            "demos",
-            "rules/demos.lr",
-            demos::decide,
-            demos_chain::decide,
-        ),
+    let subjects = [
+        Subject {
+            name: "eastward",
+            path: "rules/eastward.lr",
+            tree: eastward_tree::decide,
+            chain: eastward::decide,
+        },
+        Subject {
+            name: "demos",
+            path: "rules/demos.lr",
+            tree: demos_tree::decide,
+            chain: demos::decide,
+        },
     ];
-    for (name, path, tree, chain) in tables {
+    for Subject {
+        name,
+        path,
+        tree,
+        chain,
+    } in subjects
+    {
         let (table, interpreted) = common::interpreted(path);
-        let windows = common::episode_windows(&interpreted);
-        let mut group = c.benchmark_group(format!("decide/{name}"));
-        group.throughput(Throughput::Elements(windows.len() as u64));
-        group.bench_function("generated tree", |b| b.iter(|| run(tree, &windows)));
-        group.bench_function("generated chain", |b| b.iter(|| run(chain, &windows)));
-        group.bench_function("interpreted", |b| {
-            b.iter(|| run(|k| interpreted.decide(k), &windows))
-        });
-        if table.header().meta("model") == Some("svm") {
-            let svm = svm_of(&table);
-            group.sample_size(10);
-            group.bench_function("svm", |b| b.iter(|| run(|k| svm.decide(k), &windows)));
+        let svm = (table.header().meta("model") == Some("svm")).then(|| svm_of(&table));
+        let inputs = [
+            ("episodes", common::episode_stream(&interpreted)),
+            ("uniform", uniform_keys(100_000)),
+        ];
+        for (input, windows) in inputs {
+            let mut group = c.benchmark_group(format!("decide/{name}/{input}"));
+            group.throughput(Throughput::Elements(windows.len() as u64));
+            group.bench_function("generated tree", |b| b.iter(|| run(tree, &windows)));
+            group.bench_function("generated chain", |b| b.iter(|| run(chain, &windows)));
+            group.bench_function("interpreted", |b| {
+                b.iter(|| run(|k| interpreted.decide(k), &windows))
+            });
+            if let Some(svm) = &svm {
+                group.sample_size(10);
+                group.bench_function("svm", |b| b.iter(|| run(|k| svm.decide(k), &windows)));
+            }
+            group.finish();
         }
-        group.finish();
     }
 }
 

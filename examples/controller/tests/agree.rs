@@ -4,20 +4,23 @@
 //! (proptest, 128 × 1000 per table: uniform windows, and windows drawn to
 //! match a chosen rule so that every rule and its order are exercised),
 //! for both linked tables, both shapes, and the tables with no rule, one
-//! rule and overlapping rules.
+//! rule and overlapping rules; the small tables in the default shape (the
+//! chain) and the two gaits in both shapes.
 
 mod common;
+
+use std::collections::BTreeSet;
 
 use lrc::rules::{Table, TableController};
 use lrc::runtime::{Cell, Controller, Label, WindowKey};
 use lrc_example_controller::{demos, eastward};
 use proptest::prelude::*;
 
-mod eastward_chain {
-    include!(concat!(env!("OUT_DIR"), "/eastward_chain.rs"));
+mod eastward_tree {
+    include!(concat!(env!("OUT_DIR"), "/eastward_tree.rs"));
 }
-mod demos_chain {
-    include!(concat!(env!("OUT_DIR"), "/demos_chain.rs"));
+mod demos_tree {
+    include!(concat!(env!("OUT_DIR"), "/demos_tree.rs"));
 }
 mod no_rules {
     include!(concat!(env!("OUT_DIR"), "/no_rules.rs"));
@@ -29,38 +32,64 @@ mod overlapping {
     include!(concat!(env!("OUT_DIR"), "/overlapping.rs"));
 }
 
+/// A generated module: its `decide`, and its `Rules` as a `Controller`.
+type Linked = (
+    &'static str,
+    fn(WindowKey) -> Label,
+    &'static dyn Controller,
+);
+
 /// Each generated table with the path of its `.lr` file.
-fn linked() -> Vec<(&'static str, fn(WindowKey) -> Label)> {
+fn linked() -> Vec<Linked> {
     vec![
-        ("rules/eastward.lr", eastward::decide),
-        ("rules/eastward.lr", eastward_chain::decide),
-        ("rules/demos.lr", demos::decide),
-        ("rules/demos.lr", demos_chain::decide),
+        ("rules/eastward.lr", eastward::decide, &eastward::Rules),
+        (
+            "rules/eastward.lr",
+            eastward_tree::decide,
+            &eastward_tree::Rules,
+        ),
+        ("rules/demos.lr", demos::decide, &demos::Rules),
+        ("rules/demos.lr", demos_tree::decide, &demos_tree::Rules),
         (
             "examples/controller/tests/tables/no_rules.lr",
             no_rules::decide,
+            &no_rules::Rules,
         ),
         (
             "examples/controller/tests/tables/one_rule.lr",
             one_rule::decide,
+            &one_rule::Rules,
         ),
         (
             "examples/controller/tests/tables/overlapping.lr",
             overlapping::decide,
+            &overlapping::Rules,
         ),
     ]
 }
 
 #[test]
 fn generated_code_agrees_on_every_episode_window() {
-    for (path, decide) in linked() {
+    // The small tables barely move, so they are also checked on the
+    // windows the two gaits' episodes meet.
+    let mut gait_windows = BTreeSet::new();
+    for path in ["rules/eastward.lr", "rules/demos.lr"] {
+        gait_windows.extend(common::episode_windows(&common::interpreted(path).1));
+    }
+    assert!(
+        gait_windows.len() > 1000,
+        "{} gait windows",
+        gait_windows.len()
+    );
+    for (path, decide, rules) in linked() {
         let (_, interpreted) = common::interpreted(path);
-        let windows = common::episode_windows(&interpreted);
-        assert!(windows.len() > 100, "{path}: {} windows", windows.len());
+        let own = common::episode_windows(&interpreted);
+        assert!(!own.is_empty(), "{path}: its episodes meet no window");
         let mut moves = 0;
-        for key in windows {
+        for &key in own.iter().chain(&gait_windows) {
             let want = interpreted.decide(key);
             assert_eq!(decide(key), want, "{path}:\n{key}");
+            assert_eq!(rules.decide(key), want, "{path} as a Controller:\n{key}");
             moves += usize::from(want != Label::Stay);
         }
         if !path.ends_with("no_rules.lr") {
@@ -122,7 +151,7 @@ proptest! {
         uniform in proptest::collection::vec(uniform_key(), 500),
         drawn in proptest::collection::vec((0usize..1000, proptest::collection::vec(0u8..3, 25)), 500),
     ) {
-        for (path, decide) in linked() {
+        for (path, decide, _) in linked() {
             let (table, interpreted) = common::interpreted(path);
             let witnesses: Vec<WindowKey> =
                 drawn.iter().map(|(rule, cells)| witness(&table, *rule, cells)).collect();
@@ -148,11 +177,21 @@ fn the_small_tables_decide_as_written() {
     assert_eq!(one_rule::decide(on_row), Label::E);
     assert_eq!(one_rule::decide(WindowKey::LONE), Label::Stay);
     // Overlapping: the first match wins, the catch-all shadows the last.
-    let free = full.with_cell(north, Cell::Empty).with_cell(east, Cell::Empty);
-    assert_eq!(overlapping::decide(free), Label::N, "north_free comes first");
+    let free = full
+        .with_cell(north, Cell::Empty)
+        .with_cell(east, Cell::Empty);
+    assert_eq!(
+        overlapping::decide(free),
+        Label::N,
+        "north_free comes first"
+    );
     let east_only = free.with_cell(north, Cell::Obstacle);
     assert_eq!(overlapping::decide(east_only), Label::E);
     let west_only = full.with_cell(west, Cell::Empty);
-    assert_eq!(overlapping::decide(west_only), Label::S, "anything shadows never");
+    assert_eq!(
+        overlapping::decide(west_only),
+        Label::S,
+        "anything shadows never"
+    );
     assert_eq!(overlapping::decide(WindowKey::LONE), Label::N);
 }

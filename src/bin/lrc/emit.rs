@@ -27,9 +27,9 @@ pub struct Args {
     /// The file to write (its folder must exist).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// The shape of `decide`: a decision tree over the tested cells, or
-    /// one match arm per rule in table order.
-    #[arg(long, value_enum, default_value = "tree")]
+    /// The shape of `decide`: one match arm per rule in table order (the
+    /// faster one measured), or a decision tree over the tested cells.
+    #[arg(long, value_enum, default_value = "chain")]
     shape: ShapeArg,
 }
 

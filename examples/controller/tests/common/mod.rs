@@ -1,6 +1,7 @@
 //! What the controller's tests and benchmark share: the interpreted tables
 //! (lrc's parser and `TableController`), the episode matrix 2..8 × 2..8
-//! under both schedulers, and the windows those episodes meet.
+//! under both schedulers, and the windows those episodes meet (sorted and
+//! once each for the tests, in order and with repeats for the benchmark).
 
 #![allow(dead_code, reason = "each test binary uses a different part")]
 
@@ -42,6 +43,17 @@ pub fn episodes() -> Vec<(Start, SimConfig)> {
             (run.start.clone(), cfg)
         })
         .collect()
+}
+
+/// Every decision the interpreted table's episodes make, in the order
+/// they make it (repeats kept): the windows a module actually meets, for
+/// the benchmark.
+pub fn episode_stream(table: &TableController) -> Vec<WindowKey> {
+    let mut stream = Vec::new();
+    for (start, cfg) in episodes() {
+        run_episode_observed(&start.world, table, &cfg, |_, _, key, _| stream.push(key));
+    }
+    stream
 }
 
 /// The windows the interpreted table's episodes meet, sorted, once each.
