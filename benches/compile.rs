@@ -43,13 +43,20 @@ fn end_to_end(c: &mut Criterion) {
         .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
         .gamma(Grid::single(0.01, Spacing::Linear).unwrap())
         .build();
-    let once = compile(&demos, &cfg).unwrap();
+    let once = compile(&demos, &cfg, &lrc::progress::Silent).unwrap();
     for s in &once.report.stages {
         eprintln!("stage {:>10}: {:.3}s", s.name, s.time.as_secs_f64());
     }
     c.bench_function(
         "compile/end to end (svm C=1000 gamma=0.01, 2..8x2..8)",
-        |b| b.iter(|| compile(&demos, &cfg).unwrap().text.len()),
+        |b| {
+            b.iter(|| {
+                compile(&demos, &cfg, &lrc::progress::Silent)
+                    .unwrap()
+                    .text
+                    .len()
+            })
+        },
     );
 }
 

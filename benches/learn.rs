@@ -42,9 +42,13 @@ fn grids(c: &mut Criterion) {
     let mut g = c.benchmark_group("loocv grid 10x10");
     g.sample_size(10);
     let rls = GridSettings::builder(ModelKind::Rls).build();
-    g.bench_function("rls", |b| b.iter(|| loocv_grid(&data, &rls).unwrap()));
+    g.bench_function("rls", |b| {
+        b.iter(|| loocv_grid(&data, &rls, &lrc::progress::Silent).unwrap())
+    });
     let svm = GridSettings::builder(ModelKind::Svm).build();
-    g.bench_function("svm", |b| b.iter(|| loocv_grid(&data, &svm).unwrap()));
+    g.bench_function("svm", |b| {
+        b.iter(|| loocv_grid(&data, &svm, &lrc::progress::Silent).unwrap())
+    });
     g.finish();
 }
 

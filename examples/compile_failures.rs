@@ -20,7 +20,7 @@ fn main() {
         .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
         .gamma(Grid::single(0.01, Spacing::Linear).unwrap())
         .build();
-    let compiled = compile(&demos, &cfg).unwrap();
+    let compiled = compile(&demos, &cfg, &lrc::progress::Silent).unwrap();
     let table = compiled.table.controller();
     for arg in std::env::args().skip(1) {
         let mut parts = arg.split(':');

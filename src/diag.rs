@@ -4,7 +4,8 @@
 //! such as the world drawn around a rejected move); only the binary renders
 //! them. The rendering is plain text in the `file:line:col: error: …` form
 //! that editors and CI logs understand, and it is stable, because the
-//! bad-input corpus pins it with snapshots.
+//! bad-input corpus pins it with snapshots. [`Error`] tells bad input
+//! (exit 2) from failures of lrc itself (solver, exit 3; internal, exit 4).
 
 use std::fmt;
 
@@ -120,7 +121,9 @@ impl Source {
     }
 }
 
-/// Bad input or usage: everything that makes lrc exit with code 2.
+/// Why a command could not finish: bad input or usage (exit 2), or a
+/// failure of lrc itself (exit 3 or 4). A command that ran and found a
+/// failure (a failed episode, a difference) returns a value, not an error.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// One or more complaints about input files.
@@ -132,6 +135,13 @@ pub enum Error {
     /// A bad flag or parameter, not tied to a file.
     #[error("{0}")]
     Usage(String),
+    /// A numerical solver gave up on valid input (clarabel did not solve a
+    /// dual, faer found a system not positive definite).
+    #[error("solver failure: {0}")]
+    Solver(String),
+    /// A broken invariant of lrc itself: a bug, never the input's fault.
+    #[error("internal error (a bug in lrc): {0}")]
+    Internal(String),
 }
 
 impl From<Diagnostic> for Error {
@@ -140,9 +150,35 @@ impl From<Diagnostic> for Error {
     }
 }
 
+/// The exit code of bad input or usage.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// The exit code of a numerical solver failure.
+pub const EXIT_SOLVER: u8 = 3;
+/// The exit code of an internal error.
+pub const EXIT_INTERNAL: u8 = 4;
+
 impl Error {
     pub fn usage(message: impl Into<String>) -> Error {
         Error::Usage(message.into())
+    }
+
+    pub fn solver(message: impl Into<String>) -> Error {
+        Error::Solver(message.into())
+    }
+
+    pub fn internal(message: impl Into<String>) -> Error {
+        Error::Internal(message.into())
+    }
+
+    /// The process exit code for this error: 2 for bad input, usage and
+    /// files that cannot be read or written; 3 for a solver failure; 4 for
+    /// an internal error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Input(_) | Error::Io { .. } | Error::Usage(_) => EXIT_BAD_INPUT,
+            Error::Solver(_) => EXIT_SOLVER,
+            Error::Internal(_) => EXIT_INTERNAL,
+        }
     }
 }
 
@@ -159,6 +195,18 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exit_codes_tell_bad_input_from_failures_of_lrc() {
+        assert_eq!(Error::usage("x").exit_code(), 2);
+        assert_eq!(Error::from(Diagnostic::file("a", "b")).exit_code(), 2);
+        assert_eq!(Error::solver("no").exit_code(), 3);
+        assert_eq!(Error::internal("bug").exit_code(), 4);
+        assert_eq!(
+            Error::solver("the dual did not solve").to_string(),
+            "solver failure: the dual did not solve"
+        );
+    }
 
     #[test]
     fn line_and_column_count_characters() {

@@ -1,25 +1,35 @@
-//! Progress bars for long work: shown on a terminal, silent in pipes.
+//! Progress of long passes, as a sink the caller passes in.
 //!
-//! indicatif already draws nothing when its target is not a terminal; this
-//! module fixes the style once so every pass's bar looks alike, and hides
-//! bars when `LRC_NO_PROGRESS` is set (tests, CI logs).
+//! A key design decision is that library passes never draw anything or
+//! read the environment: each long pass takes a `&dyn Progress` and reports
+//! its stages to it. [`Silent`] (the default of every caller but the
+//! binary) does nothing; the binary passes a sink that draws indicatif
+//! bars on a terminal and stays quiet in pipes and under
+//! `LRC_NO_PROGRESS`.
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
+/// Where a pass reports how far it is.
+pub trait Progress: Sync {
+    /// Starts a stage of `len` steps named `what` (such as `episodes`). The
+    /// stage ends when the returned counter is dropped.
+    fn stage(&self, what: &str, len: u64) -> Box<dyn Counter + '_>;
+}
 
-/// A bar over `len` steps, labelled `what`, on standard error.
-pub fn bar(len: u64, what: &str) -> ProgressBar {
-    let visible = std::io::stderr().is_terminal() && std::env::var_os("LRC_NO_PROGRESS").is_none();
-    let target = if visible {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let bar = ProgressBar::with_draw_target(Some(len), target);
-    let style = ProgressStyle::with_template("{msg:>12} [{bar:30}] {pos}/{len} {elapsed_precise}")
-        .expect("the template is valid")
-        .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_message(what.to_string());
-    bar
+/// The steps done in one stage; shared by the threads of a parallel pass.
+pub trait Counter: Sync {
+    /// `n` more steps are done.
+    fn inc(&self, n: u64);
+}
+
+/// Reports nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Silent;
+
+impl Progress for Silent {
+    fn stage(&self, _what: &str, _len: u64) -> Box<dyn Counter + '_> {
+        Box::new(Silent)
+    }
+}
+
+impl Counter for Silent {
+    fn inc(&self, _n: u64) {}
 }

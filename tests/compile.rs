@@ -108,7 +108,12 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
 fn the_default_run_is_byte_identical_to_the_baseline() {
     let mut cfg = CompileConfig::new(ModelKind::Svm);
     cfg.grid = config(ModelKind::Svm).grid;
-    let c = compile(&demos_in("tests/fixtures/compile/baseline"), &cfg).unwrap();
+    let c = compile(
+        &demos_in("tests/fixtures/compile/baseline"),
+        &cfg,
+        &lrc::progress::Silent,
+    )
+    .unwrap();
     let expected = std::fs::read_to_string(
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/compile/baseline-rules.lr"),
     )
@@ -119,7 +124,7 @@ fn the_default_run_is_byte_identical_to_the_baseline() {
 #[test]
 fn svm_table() {
     let cfg = config(ModelKind::Svm);
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     check(&c, &cfg);
     insta::assert_snapshot!(c.text);
 }
@@ -127,10 +132,12 @@ fn svm_table() {
 #[test]
 fn rls_table() {
     let cfg = config(ModelKind::Rls);
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     check(&c, &cfg);
     assert_eq!(
-        compile(&demos(), &cfg).unwrap().text,
+        compile(&demos(), &cfg, &lrc::progress::Silent)
+            .unwrap()
+            .text,
         c.text,
         "byte-identical"
     );
@@ -147,7 +154,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
     cfg.select = lrc::compile::Select::Gait;
     cfg.matrix = matrix("3..4x3..4", 1);
     cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     let sequential = RunMatrix::builder(cfg.matrix.starts().clone())
         .build()
         .unwrap();
@@ -163,7 +170,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .iter()
         .map(|p| {
             let m = lrc::learn::fit_model(&data, p).unwrap();
-            lrc::sim::eval(&sequential, &m).success
+            lrc::sim::eval(&sequential, &m, &lrc::progress::Silent).success
         })
         .collect();
     assert_eq!(successes.len(), 2);

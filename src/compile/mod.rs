@@ -26,6 +26,7 @@ use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
+use crate::progress::{Progress, Silent};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
 use crate::sim::{self, EvalReport, RunMatrix, StartSet};
@@ -143,7 +144,8 @@ pub struct Compiled {
 }
 
 /// Runs the pipeline on checked demonstrations.
-pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
+/// Reports each stage's steps to `progress`.
+pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) -> Result<Compiled> {
     let mut stages = Vec::new();
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<Stage>| {
@@ -156,11 +158,12 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     };
     let set = TrainingSet::from_demos(demos);
     let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
-    let (grid, chosen, model) = train(&data, cfg)?;
+    let (grid, chosen, model) = train(&data, cfg, progress)?;
     lap("train", &mut stages);
 
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.matrix, &model, &training, &cfg.enumerate);
+    let enumeration =
+        enumerate::enumerate(&cfg.matrix, &model, &training, &cfg.enumerate, progress);
     lap("enumerate", &mut stages);
 
     let decisions = enumerate::label_all(&enumeration.windows, &model);
@@ -188,7 +191,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let agreement = agree(&cfg.matrix, &table, &model);
+    let agreement = agree(&cfg.matrix, &table, &model, progress);
     lap("evaluate", &mut stages);
 
     let report = CompileReport {
@@ -225,8 +228,12 @@ fn params(p: &GridPoint) -> Vec<(String, String)> {
 }
 
 /// The grid search and the chosen model.
-fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport, usize, Model)> {
-    let grid = learn::loocv_grid(data, &cfg.grid)?;
+fn train(
+    data: &[(WindowKey, Label)],
+    cfg: &CompileConfig,
+    progress: &dyn Progress,
+) -> Result<(GridReport, usize, Model)> {
+    let grid = learn::loocv_grid(data, &cfg.grid, progress)?;
     match cfg.select {
         Select::Loocv => {
             let chosen = grid.chosen;
@@ -235,11 +242,11 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
         }
         Select::Gait => {
             let sequential = RunMatrix::builder(cfg.matrix.starts().clone()).build()?;
-            let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
+            let bar = progress.stage("gait select", grid.points.len() as u64);
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = sim::eval(&sequential, &model).success;
+                let success = sim::eval(&sequential, &model, &Silent).success;
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -254,7 +261,7 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
                     best = Some((i, success, model));
                 }
             }
-            bar.finish_and_clear();
+            drop(bar);
             let (chosen, _, model) = best.expect("a grid has a point");
             Ok((grid, chosen, model))
         }
@@ -263,10 +270,15 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
 
 /// Evaluates the table and the model on the matrix (the enumeration's own
 /// episodes) and lists the episodes where they differ.
-fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement {
+fn agree(
+    matrix: &RunMatrix,
+    table: &Table,
+    model: &dyn Controller,
+    progress: &dyn Progress,
+) -> Agreement {
     let controller = table.controller();
-    let t = sim::eval(matrix, &controller);
-    let m = sim::eval(matrix, model);
+    let t = sim::eval(matrix, &controller, progress);
+    let m = sim::eval(matrix, model, progress);
     let differing = t
         .results
         .iter()

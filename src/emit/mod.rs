@@ -25,7 +25,7 @@ pub struct Provenance {
     /// The model's parameters, in a fixed order (`c`, `gamma` or `lambda`,
     /// `gamma`), with their values as text.
     pub params: Vec<(String, String)>,
-    /// How the parameters were chosen (`loocv`, `given`, `gait`).
+    /// How the parameters were chosen (`loocv` or `gait`, as `compile::Select::name`).
     pub select: String,
     /// LOOCV error: wrong / total.
     pub loocv: (usize, usize),

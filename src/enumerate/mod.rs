@@ -21,6 +21,7 @@ use std::collections::{BTreeMap, BTreeSet};
 pub use orders::{explore_orders, OrdersReport};
 
 use crate::memo::Memoized;
+use crate::progress::Progress;
 use crate::runtime::{Controller, Label, WindowKey};
 use crate::sim::{run_episode_observed, Run, RunMatrix, Start};
 
@@ -124,9 +125,10 @@ pub fn enumerate(
     controller: &dyn Controller,
     training: &[WindowKey],
     cfg: &EnumerateConfig,
+    progress: &dyn Progress,
 ) -> Enumeration {
     let memo = Memoized::new(controller);
-    let seen = episode_windows(matrix, &[&memo]);
+    let seen = episode_windows(matrix, &[&memo], progress);
     let mut out = enumerate_orders(matrix.starts(), &memo, training, cfg);
     out.windows.extend(seen);
     out.episodes = matrix.runs().len();
@@ -136,14 +138,18 @@ pub fn enumerate(
 /// Every window a module reads in its turn, in the matrix's episodes of
 /// each controller (through the simulator's observer, so the episode rules
 /// are the simulator's own). `diff` and `check` collect their windows here.
-pub fn episode_windows(matrix: &RunMatrix, controllers: &[&dyn Controller]) -> BTreeSet<WindowKey> {
+pub fn episode_windows(
+    matrix: &RunMatrix,
+    controllers: &[&dyn Controller],
+    progress: &dyn Progress,
+) -> BTreeSet<WindowKey> {
     use rayon::prelude::*;
     let runs = matrix.runs();
     let jobs: Vec<(&Run<'_>, &dyn Controller)> = runs
         .iter()
         .flat_map(|run| controllers.iter().map(move |&c| (run, c)))
         .collect();
-    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
+    let bar = progress.stage("episodes", jobs.len() as u64);
     let seen: Vec<BTreeSet<WindowKey>> = jobs
         .par_iter()
         .map(|&(run, controller)| {
@@ -155,7 +161,7 @@ pub fn episode_windows(matrix: &RunMatrix, controllers: &[&dyn Controller]) -> B
             windows
         })
         .collect();
-    bar.finish_and_clear();
+    drop(bar);
     seen.into_iter().flatten().collect()
 }
 
@@ -212,6 +218,7 @@ pub fn label_all(
 mod tests {
     use super::*;
     use crate::lattice::{check_local, Cell};
+    use crate::progress::Silent;
     use crate::runtime::FnController;
     use crate::sim::{Scheduler, SimConfig, StartSet};
 
@@ -263,7 +270,7 @@ mod tests {
             .build()
             .unwrap();
         let cfg = EnumerateConfig::builder().orders_max_modules(0).build();
-        let e = enumerate(&matrix, &c, &[], &cfg);
+        let e = enumerate(&matrix, &c, &[], &cfg, &Silent);
         assert_eq!(e.episodes, 2 * (1 + 3));
         assert!(e.orders.is_empty());
         // The first turn of the sequential order is the south-west corner's,
@@ -281,6 +288,10 @@ mod tests {
         run_episode_observed(&starts[1].world, &c, &sim, |_, _, k, _| {
             assert!(e.windows.contains(&k));
         });
-        assert_eq!(e, enumerate(&matrix, &c, &[], &cfg), "deterministic");
+        assert_eq!(
+            e,
+            enumerate(&matrix, &c, &[], &cfg, &Silent),
+            "deterministic"
+        );
     }
 }

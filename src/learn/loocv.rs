@@ -32,6 +32,7 @@ use super::svm::{
 };
 use super::{fit_model, Model, ModelKind};
 use crate::diag::{Error, Result};
+use crate::progress::Progress;
 use crate::runtime::{Controller, Label, WindowKey};
 
 /// How a grid's values are spaced between its ends.
@@ -320,8 +321,12 @@ fn choose(points: &[GridPoint]) -> usize {
     best
 }
 
-/// Runs LOOCV at every grid point, with a progress bar on a terminal.
-pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Result<GridReport> {
+/// Runs LOOCV at every grid point, reporting each γ done to `progress`.
+pub fn loocv_grid(
+    data: &[(WindowKey, Label)],
+    settings: &GridSettings,
+    progress: &dyn Progress,
+) -> Result<GridReport> {
     let classes = check_training_set(data)?;
     let n = data.len();
     let gamma_values = settings.gamma.values();
@@ -333,7 +338,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
         ModelKind::Svm => {
             // One job per γ: its C column is solved in increasing C so the
             // duals can be reused (see [`svm_loocv_errors_over_c`]).
-            let bar = crate::progress::bar(gamma_values.len() as u64, "LOOCV svm");
+            let bar = progress.stage("LOOCV svm", gamma_values.len() as u64);
             let per_gamma = gamma_values
                 .par_iter()
                 .map(|&gamma| {
@@ -342,7 +347,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
                     Ok(errors)
                 })
                 .collect::<Result<Vec<_>>>()?;
-            bar.finish_and_clear();
+            drop(bar);
             let mut pts = Vec::new();
             for (ci, &c) in c_values.iter().enumerate() {
                 for (gi, &gamma) in gamma_values.iter().enumerate() {
@@ -358,7 +363,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
             pts
         }
         ModelKind::Rls => {
-            let bar = crate::progress::bar(gamma_values.len() as u64, "LOOCV rls");
+            let bar = progress.stage("LOOCV rls", gamma_values.len() as u64);
             let per_gamma = gamma_values
                 .par_iter()
                 .map(|&gamma| {
@@ -373,7 +378,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
                     Ok(errors)
                 })
                 .collect::<Result<Vec<_>>>()?;
-            bar.finish_and_clear();
+            drop(bar);
             let mut pts = Vec::new();
             for (li, &lambda) in lambda_values.iter().enumerate() {
                 for (gi, &gamma) in gamma_values.iter().enumerate() {
@@ -401,8 +406,12 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
 }
 
 /// Runs the grid and fits the chosen point.
-pub fn train(data: &[(WindowKey, Label)], settings: &GridSettings) -> Result<(GridReport, Model)> {
-    let report = loocv_grid(data, settings)?;
+pub fn train(
+    data: &[(WindowKey, Label)],
+    settings: &GridSettings,
+    progress: &dyn Progress,
+) -> Result<(GridReport, Model)> {
+    let report = loocv_grid(data, settings, progress)?;
     let model = fit_model(data, report.chosen())?;
     Ok((report, model))
 }
@@ -603,6 +612,7 @@ pub fn rls_loocv_errors_by_refit(data: &[(WindowKey, Label)], params: &RlsParams
 mod tests {
     use super::*;
     use crate::learn::svm::tests::synthetic;
+    use crate::progress::Silent;
 
     #[test]
     fn grids_parse_and_space() {
@@ -699,7 +709,7 @@ mod tests {
             .gamma(Grid::parse("0.05..0.2:4", Spacing::Linear, "g").unwrap())
             .lambda(Grid::parse("1e-4..1e-1:3", Spacing::Geometric, "l").unwrap())
             .build();
-        let report = loocv_grid(&data, &s).unwrap();
+        let report = loocv_grid(&data, &s, &Silent).unwrap();
         assert_eq!(report.points.len(), 12);
         assert!(report.points.iter().all(|p| p.n == data.len()));
         let best = report.chosen().loocv_errors;

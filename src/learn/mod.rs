@@ -5,7 +5,7 @@
 //! Learning functions take the training set as `&[(WindowKey, Label)]`;
 //! the features are the 50 key bits, so the kernel is exact and cheap
 //! ([`kernel`]). A key design decision is that a trained [`Model`] is itself
-//! a [`Controller`]: the simulator, the distiller and `lrc predict` use it
+//! a [`Controller`]: the simulator, enumeration and `lrc predict` use it
 //! directly, and deciding allocates nothing. The model file ([`model`]) is a
 //! versioned serde JSON format, the one stable interface of this module.
 //!
@@ -149,7 +149,7 @@ pub fn fit_model(data: &[(WindowKey, Label)], point: &GridPoint) -> Result<Model
     if let Some(p) = point.rls_params() {
         return Ok(Model::new(Classifier::Rls(fit_rls(data, &p)?)));
     }
-    Err(Error::usage(
+    Err(Error::internal(
         "a grid point needs C or lambda, and a positive gamma",
     ))
 }

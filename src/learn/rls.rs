@@ -202,7 +202,7 @@ pub(crate) fn fit_with_alpha(
     let y = targets(data, classes);
     let rhs = Mat::from_fn(n, m, |i, k| y[i * m + k]);
     let llt = g.llt(Side::Lower).map_err(|_| {
-        Error::usage(format!(
+        Error::solver(format!(
             "the RLS system is not positive definite at lambda = {}, gamma = {}",
             params.lambda, params.gamma
         ))
@@ -249,7 +249,7 @@ impl LooBasis {
         let m = classes.len();
         let k = gram(&keys, &table);
         let evd = k.self_adjoint_eigen(Side::Lower).map_err(|_| {
-            Error::usage(format!("the eigen-decomposition failed at gamma = {gamma}"))
+            Error::solver(format!("the eigen-decomposition failed at gamma = {gamma}"))
         })?;
         let um = evd.U();
         let s = evd.S().column_vector();

@@ -562,9 +562,9 @@ fn solve_members(
         .direct_solve_method("faer".to_owned())
         .max_threads(1)
         .build()
-        .map_err(|e| Error::usage(format!("clarabel settings: {e}")))?;
+        .map_err(|e| Error::internal(format!("clarabel settings: {e}")))?;
     let failed = |what: String| {
-        Error::usage(format!(
+        Error::solver(format!(
             "the SVM dual of {positive} against {negative} did not solve ({what}) at C = {}, gamma = {}",
             params.c, params.gamma
         ))

@@ -12,6 +12,7 @@ use std::fmt::Write;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::progress::Progress;
 use crate::runtime::Controller;
 
 use super::{
@@ -115,10 +116,14 @@ pub struct EvalReport {
     pub total: usize,
 }
 
-/// Runs every episode of the matrix.
-pub fn eval(matrix: &RunMatrix, controller: &dyn Controller) -> EvalReport {
+/// Runs every episode of the matrix, reporting each to `progress`.
+pub fn eval(
+    matrix: &RunMatrix,
+    controller: &dyn Controller,
+    progress: &dyn Progress,
+) -> EvalReport {
     let runs = matrix.runs();
-    let bar = crate::progress::bar(runs.len() as u64, "episodes");
+    let bar = progress.stage("episodes", runs.len() as u64);
     let results: Vec<EvalResult> = runs
         .par_iter()
         .map(|run| {
@@ -127,7 +132,7 @@ pub fn eval(matrix: &RunMatrix, controller: &dyn Controller) -> EvalReport {
             EvalResult::new(run.start, &run.sim, &r)
         })
         .collect();
-    bar.finish_and_clear();
+    drop(bar);
     let success = results.iter().filter(|r| r.outcome.is_success()).count();
     EvalReport {
         total: results.len(),
@@ -263,7 +268,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| eval(&cfg, &busy))
+            pool.install(|| eval(&cfg, &busy, &crate::progress::Silent))
         };
         let one = run(1);
         assert_eq!(one.total, 9 * 4);

@@ -28,7 +28,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let matrix = RunMatrix::builder(StartSet::rectangles(args.rect)?)
         .sequential_and_random(args.seeds)
         .build()?;
-    let windows = lrc::enumerate::episode_windows(&matrix, &[&controller]);
+    let windows =
+        lrc::enumerate::episode_windows(&matrix, &[&controller], &crate::bars::Bars::from_env());
     let report = lrc::check::check(&table, &windows);
     print!("{}", report.to_text(args.show));
     Ok(if report.is_clean() {

@@ -145,7 +145,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .state_bound(args.state_bound)
         .orders_max_modules(args.orders_max_modules)
         .build();
-    let compiled = lrc::compile::compile(&demos, &cfg)?;
+    let compiled = lrc::compile::compile(&demos, &cfg, &crate::bars::Bars::from_env())?;
     if let Some(path) = &args.problems {
         let source = format!(
             "lrc compile {}: the model's decisions on the collected windows",

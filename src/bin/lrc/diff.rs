@@ -41,7 +41,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let matrix = RunMatrix::builder(StartSet::rectangles(args.rect)?)
         .sequential_and_random(args.seeds)
         .build()?;
-    let mut windows = lrc::enumerate::episode_windows(&matrix, &[&a, &b]);
+    let mut windows =
+        lrc::enumerate::episode_windows(&matrix, &[&a, &b], &crate::bars::Bars::from_env());
     if let Some(dir) = &args.demos {
         let files = lrc::io::collect_files(std::slice::from_ref(dir), "demo")?;
         let set = lrc::demo::load(&files)?;

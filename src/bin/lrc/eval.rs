@@ -52,7 +52,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         b = b.max_moves(m);
     }
     let matrix = b.build()?;
-    let report = sim::eval(&matrix, &controller);
+    let report = sim::eval(&matrix, &controller, &crate::bars::Bars::from_env());
     if let Some(path) = &args.svg {
         lrc::io::write_atomic(path, sim::matrix_svg(&report).as_bytes())?;
     }

@@ -3,12 +3,15 @@
 //! Each subcommand lives in its own module with its flags (`Args`) and a
 //! `run` that parses the flags into built values, calls the library and
 //! picks the exit code: 0 success, 1 the command ran and found a failure,
-//! 2 bad input or usage (including clap's own usage errors).
+//! 2 bad input or usage (including clap's own usage errors), 3 a numerical
+//! solver failed on valid input, 4 an internal error (a bug in lrc); see
+//! `lrc::Error::exit_code`.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bars;
 mod check;
 mod compile;
 mod demos;
@@ -121,7 +124,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("{e}");
-            ExitCode::from(2)
+            ExitCode::from(e.exit_code())
         }
     }
 }

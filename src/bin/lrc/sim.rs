@@ -63,7 +63,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let cfg = start.sim_config(b)?;
     // A bar over the move budget, updated every few thousand decisions.
-    let bar = lrc::progress::bar(cfg.move_budget(start.world.modules().len()), "moves");
+    let bar =
+        crate::bars::Bars::from_env().bar(cfg.move_budget(start.world.modules().len()), "moves");
     let mut decisions = 0u64;
     let report = sim::run_episode_observed(&start.world, &controller, &cfg, |grid, _, _, _| {
         decisions += 1;

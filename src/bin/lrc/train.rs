@@ -109,7 +109,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let settings = settings.build();
     let (data, provenance) = super::learn_input::training_data(&args.inputs)?;
-    let (report, model) = lrc::learn::train(&data, &settings)?;
+    let (report, model) = lrc::learn::train(&data, &settings, &crate::bars::Bars::from_env())?;
     let model = model.with_provenance(provenance);
     if let Some(path) = &args.heatmap {
         lrc::io::write_atomic(path, lrc::learn::heatmap_svg(&report).as_bytes())?;
