@@ -2,18 +2,14 @@
 //! `lrc demos check` with exit code 2 and the message pinned in its
 //! snapshot (`tests/snapshots/bad_input__<file>.snap`).
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 
 /// Runs `lrc` in the crate root (so paths show as `tests/bad_input/…`) and
 /// returns exit code, stdout and stderr as one text.
 fn lrc(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("lrc runs");
+    let out = common::output(args);
     format!(
         "exit: {:?}\n--- stdout\n{}--- stderr\n{}",
         out.status.code(),

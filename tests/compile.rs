@@ -66,10 +66,19 @@ fn config(kind: ModelKind) -> CompileConfig {
 /// The checks every compiled table must pass.
 fn check(c: &Compiled, cfg: &CompileConfig) {
     let table = c.table.controller();
-    // Every collected window: the table decides as the model.
+    // The labels are a model's own decisions, not an artefact of the
+    // pipeline's memoised, parallel labelling: a model fitted afresh at the
+    // chosen parameters decides every collected window so.
+    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
+        .samples
+        .iter()
+        .map(|s| (s.key, s.label))
+        .collect();
+    let refit = lrc::learn::fit_model(&data, c.report.chosen()).unwrap();
+    // Every collected window: the table decides as that model.
     for (&k, &l) in &c.decisions {
+        assert_eq!(refit.decide(k), l, "the refit model, window\n{k}");
         assert_eq!(table.decide(k), l, "window\n{k}");
-        assert_eq!(c.model.decide(k), l);
     }
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
     // Every episode of the start set: the same trace, move for move.

@@ -2,17 +2,11 @@
 //! a small run writes a table that `lrc fmt --check` accepts and prints the
 //! report.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn lrc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("the binary runs")
-}
+use std::path::Path;
+
+use common::output as lrc;
 
 /// Runs a bad compile, checks exit 2 and no output file; returns stderr.
 fn refused(args: &[&str], out: &Path) -> String {

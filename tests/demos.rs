@@ -4,12 +4,14 @@
 
 use std::fmt::Write;
 use std::path::PathBuf;
-use std::process::Command;
 
 use lrc::dataset::{read_libsvm, write_json, write_libsvm, TrainingSet};
 use lrc::demo::{draw, DemoSet};
 use lrc::lattice::{Pos, World};
 use lrc::Source;
+
+mod common;
+use common::lrc;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -23,20 +25,6 @@ fn demos() -> DemoSet {
         f.path = rel.strip_prefix(root()).unwrap().display().to_string();
     }
     set
-}
-
-fn lrc(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(root())
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("lrc runs");
-    (
-        out.status.code(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
 }
 
 /// The replay as text: each demonstration's start, its moves and its end.
@@ -148,7 +136,7 @@ fn libsvm_reads_back_to_the_same_pairs() {
 #[test]
 fn demos_check_exits_0_and_prints_the_report() {
     let (code, out, err) = lrc(&["demos", "check", "demos/"]);
-    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(
         out.contains("east-2x2 (demos/east-small.demo): moves 6"),
         "{out}"
@@ -158,18 +146,22 @@ fn demos_check_exits_0_and_prints_the_report() {
 
 #[test]
 fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
-    let (code, stdout, err) = lrc(&["samples", "demos/"]);
-    assert_eq!(code, Some(0), "{err}");
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("s.json");
-    let file_arg = file.display().to_string();
-    let (code, _, err) = lrc(&["samples", "demos", "--format", "json", "-o", &file_arg]);
-    assert_eq!(code, Some(0), "{err}");
-    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
-    assert_eq!(
-        json["samples"].as_array().unwrap().len(),
-        stdout.lines().count()
-    );
+    for format in ["libsvm", "json"] {
+        let (code, stdout, err) = lrc(&["samples", "demos/", "--format", format]);
+        assert_eq!(code, 0, "{err}");
+        let file = dir.path().join(format!("s.{format}"));
+        let file_arg = file.display().to_string();
+        let (code, printed, err) = lrc(&["samples", "demos/", "--format", format, "-o", &file_arg]);
+        assert_eq!(code, 0, "{err}");
+        assert!(printed.is_empty(), "-o writes the file, not stdout");
+        assert_eq!(
+            std::fs::read(&file).unwrap(),
+            stdout.as_bytes(),
+            "{format}: the file holds exactly what stdout shows"
+        );
+    }
+    let (_, stdout, _) = lrc(&["samples", "demos/"]);
     let (_, again, _) = lrc(&["samples", "demos/east-4x4.demo", "demos/east-small.demo"]);
     assert_eq!(again, stdout, "files given one by one in the same order");
 }

@@ -1,19 +1,14 @@
 //! `lrc train`, `lrc predict` and `lrc svs` run as a user runs them, and
 //! their refusals of bad input (exit 2, a clear message).
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use common::output as lrc;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn lrc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(ROOT)
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .unwrap()
-}
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

@@ -1,28 +1,10 @@
 //! `lrc sim` and `lrc eval` through the binary: outputs, exit codes, files
 //! written, and bad input.
 
+mod common;
 mod plain;
 
-use std::process::Command;
-
-/// Runs `lrc` with `args` in `dir`; returns (exit code, stdout, stderr).
-fn lrc_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(dir)
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn lrc(args: &[&str]) -> (i32, String, String) {
-    lrc_in(std::path::Path::new("."), args)
-}
+use common::{lrc, lrc_in};
 
 /// A bad command line: exit 2 and the message, pinned.
 fn refused(name: &str, args: &[&str]) {
