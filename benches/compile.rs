@@ -19,6 +19,7 @@ use lrc::enumerate::{enumerate, enumerate_orders, label_all, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::learn::{fit_model, loocv_grid, Grid, GridSettings, ModelKind, Spacing};
 use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
+use lrc::progress::Silent;
 use lrc::runtime::FnController;
 use lrc::sim::{eval, StartSet};
 
@@ -72,19 +73,23 @@ fn demos_stages(c: &mut Criterion) {
     let settings = GridSettings::builder(ModelKind::Svm).build();
     c.bench_function("demos/train (default LOOCV grid and fit)", |b| {
         b.iter(|| {
-            let grid = loocv_grid(&data, &settings).unwrap();
+            let grid = loocv_grid(&data, &settings, &lrc::progress::Silent).unwrap();
             fit_model(&data, &grid.points[grid.chosen]).unwrap()
         })
     });
-    let grid = loocv_grid(&data, &settings).unwrap();
+    let grid = loocv_grid(&data, &settings, &lrc::progress::Silent).unwrap();
     let model = fit_model(&data, &grid.points[grid.chosen]).unwrap();
     let matrix = default_matrix();
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
     let cfg = EnumerateConfig::default();
     c.bench_function("demos/enumerate (2..8x2..8, 8 seeds)", |b| {
-        b.iter(|| enumerate(&matrix, &model, &training, &cfg).windows.len())
+        b.iter(|| {
+            enumerate(&matrix, &model, &training, &cfg, &lrc::progress::Silent)
+                .windows
+                .len()
+        })
     });
-    let enumeration = enumerate(&matrix, &model, &training, &cfg);
+    let enumeration = enumerate(&matrix, &model, &training, &cfg, &lrc::progress::Silent);
     c.bench_function("demos/label", |b| {
         b.iter(|| label_all(&enumeration.windows, &model).len())
     });
@@ -97,7 +102,12 @@ fn demos_stages(c: &mut Criterion) {
     // gives).
     let table = lrc::runtime::RuleSet::new(&minimised.rules);
     c.bench_function("demos/evaluate (table and model)", |b| {
-        b.iter(|| (eval(&matrix, &table).success, eval(&matrix, &model).success))
+        b.iter(|| {
+            (
+                eval(&matrix, &table, &Silent).success,
+                eval(&matrix, &model, &Silent).success,
+            )
+        })
     });
 }
 
