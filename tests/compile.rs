@@ -17,15 +17,25 @@ use lrc::runtime::Controller;
 use lrc::sim::{run_episode, RunMatrix, Scheduler, SimConfig, StartSet};
 
 fn demos() -> lrc::demo::DemoSet {
-    demos_in("demos")
+    // The flat-floor demonstrations (`demos/` also holds the obstacle one,
+    // compiled with the courses in the README's "Locomotion over
+    // obstacles").
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
+    relative(
+        lrc::demo::load(&flat.map(|f| root.join(f))).expect("the committed demonstrations check"),
+    )
 }
 
 /// The demonstrations of a folder of the repository, their paths as
 /// `lrc compile demos/` shows them.
 fn demos_in(folder: &str) -> lrc::demo::DemoSet {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(folder);
-    let mut set = lrc::demo::load(&[dir]).expect("the committed demonstrations check");
-    // Paths relative to the repository, as `lrc compile demos/` shows them.
+    relative(lrc::demo::load(&[dir]).expect("the committed demonstrations check"))
+}
+
+/// Paths relative to the repository, as `lrc compile demos/` shows them.
+fn relative(mut set: lrc::demo::DemoSet) -> lrc::demo::DemoSet {
     for f in &mut set.files {
         if let Some(name) = f.path.rsplit('/').next() {
             f.path = format!("demos/{name}");
