@@ -19,9 +19,13 @@
 //! - **minimise**: a rule table with don't-care cells that reproduces the
 //!   model on every reached window.
 //! - **emit**: the `.lr` text with provenance ([`emit`], printed by
-//!   [`rules::print`]); generated Rust is not built yet.
+//!   [`rules::print`]), and any table as generated Rust `match` code
+//!   ([`emit::rust`], for build scripts through [`build`]).
 //! - **check**: dead rules, overlapping rules and disconnection hazards of a
 //!   table ([`check::check`]).
+//! - **verify**: every configuration reachable under every turn order from
+//!   small starts, with verdicts on safety and progress and the shortest
+//!   counterexamples ([`verify::verify`]).
 //! - **diff**: how two controllers decide on the same windows, and how two
 //!   tables differ rule by rule ([`diff::semantic`], [`diff::structural`]).
 //!
@@ -43,6 +47,7 @@
 
 pub use lrc_runtime as runtime;
 
+pub mod build;
 pub mod check;
 pub mod compile;
 pub mod controllers;
@@ -62,5 +67,7 @@ pub mod rules;
 pub mod sim;
 pub mod svg;
 pub mod syntax;
+pub mod teach;
+pub mod verify;
 
 pub use diag::{Diagnostic, Error, Result, Source};
