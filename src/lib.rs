@@ -23,6 +23,9 @@
 //!   ([`emit::rust`], for build scripts through [`build`]).
 //! - **check**: dead rules, overlapping rules and disconnection hazards of a
 //!   table ([`check::check`]).
+//! - **verify**: every configuration reachable under every turn order from
+//!   small starts, with verdicts on safety and progress and the shortest
+//!   counterexamples ([`verify::verify`]).
 //! - **diff**: how two controllers decide on the same windows, and how two
 //!   tables differ rule by rule ([`diff::semantic`], [`diff::structural`]).
 //!
@@ -80,5 +83,6 @@ pub mod svg;
 pub mod syntax;
 #[cfg(feature = "full")]
 pub mod teach;
+pub mod verify;
 
 pub use diag::{Diagnostic, Error, Result, Source};

@@ -80,10 +80,19 @@ fn config(kind: ModelKind) -> CompileConfig {
 /// The checks every compiled table must pass.
 fn check(c: &Compiled, cfg: &CompileConfig) {
     let table = c.table.controller();
-    // Every collected window: the table decides as the model.
+    // The labels are a model's own decisions, not an artefact of the
+    // pipeline's memoised, parallel labelling: a model fitted afresh at the
+    // chosen parameters decides every collected window so.
+    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
+        .samples
+        .iter()
+        .map(|s| (s.key, s.label))
+        .collect();
+    let refit = lrc::learn::fit_model(&data, c.report.chosen()).unwrap();
+    // Every collected window: the table decides as that model.
     for (&k, &l) in &c.decisions {
+        assert_eq!(refit.decide(k), l, "the refit model, window\n{k}");
         assert_eq!(table.decide(k), l, "window\n{k}");
-        assert_eq!(c.model.decide(k), l);
     }
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
     // Every episode of the start set: the same trace, move for move.
@@ -122,7 +131,12 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
 fn the_default_run_is_byte_identical_to_the_baseline() {
     let mut cfg = CompileConfig::new(ModelKind::Svm);
     cfg.grid = config(ModelKind::Svm).grid;
-    let c = compile(&demos_in("tests/fixtures/compile/baseline"), &cfg).unwrap();
+    let c = compile(
+        &demos_in("tests/fixtures/compile/baseline"),
+        &cfg,
+        &lrc::progress::Silent,
+    )
+    .unwrap();
     let expected = std::fs::read_to_string(
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/compile/baseline-rules.lr"),
     )
@@ -133,7 +147,7 @@ fn the_default_run_is_byte_identical_to_the_baseline() {
 #[test]
 fn svm_table() {
     let cfg = config(ModelKind::Svm);
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     check(&c, &cfg);
     insta::assert_snapshot!(c.text);
 }
@@ -141,10 +155,12 @@ fn svm_table() {
 #[test]
 fn rls_table() {
     let cfg = config(ModelKind::Rls);
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     check(&c, &cfg);
     assert_eq!(
-        compile(&demos(), &cfg).unwrap().text,
+        compile(&demos(), &cfg, &lrc::progress::Silent)
+            .unwrap()
+            .text,
         c.text,
         "byte-identical"
     );
@@ -161,7 +177,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
     cfg.select = lrc::compile::Select::Gait;
     cfg.matrix = matrix("3..4x3..4", 1);
     cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     // Both schedulers weigh alike: the sequential share plus the random one.
     let both = RunMatrix::builder(cfg.matrix.starts().clone())
         .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
@@ -179,7 +195,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .iter()
         .map(|p| {
             let m = lrc::learn::fit_model(&data, p).unwrap();
-            let r = lrc::sim::eval(&both, &m);
+            let r = lrc::sim::eval(&both, &m, &lrc::progress::Silent);
             let (mut seq, mut rnd) = ((0, 0), (0, 0));
             for e in &r.results {
                 let t = if e.scheduler == lrc::sim::Scheduler::Random {

@@ -26,6 +26,7 @@ use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
+use crate::progress::{Progress, Silent};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
 use crate::sim::{self, EvalReport, RunMatrix, Scheduler, StartSet};
@@ -69,6 +70,12 @@ pub struct CompileConfig {
     pub minimise: MinimiseConfig,
     /// The table's name in its header. Default `compiled`.
     pub name: String,
+    /// Verify the compiled table (`lrc verify`) on the starts with at most
+    /// [`VERIFY_MAX_MODULES`] modules. Default: `None` (not verified).
+    pub verify: Option<crate::verify::VerifySettings>,
+    /// Compare the table with the model on episodes the enumeration did not
+    /// run (other seeds, larger rectangles). Default: true.
+    pub held_out: bool,
     /// Safe by construction: every collected window where the model's
     /// move may disconnect the robot as far as the window can tell
     /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
@@ -76,6 +83,10 @@ pub struct CompileConfig {
     /// alike. Default false.
     pub safe: bool,
 }
+
+/// The largest start `--verify` verifies: every start up to 3 × 4 searches
+/// completely in well under a second for the compiled tables.
+pub const VERIFY_MAX_MODULES: usize = 12;
 
 impl CompileConfig {
     /// The defaults for a model kind.
@@ -87,6 +98,8 @@ impl CompileConfig {
             enumerate: EnumerateConfig::default(),
             minimise: MinimiseConfig::default(),
             name: "compiled".to_string(),
+            verify: None,
+            held_out: true,
             safe: false,
         }
     }
@@ -117,6 +130,24 @@ pub struct Agreement {
     pub model: EvalReport,
     /// Episodes whose outcome, moves and rounds differ.
     pub differing: Vec<String>,
+    /// The same comparison on episodes the enumeration never ran.
+    pub held_out: Option<HeldOut>,
+}
+
+/// The table against the model on episodes the enumeration did not run:
+/// the random scheduler with seeds `seeds..2·seeds` on the start set, and
+/// both schedulers on the rectangles one row and one column larger than
+/// the start set's largest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeldOut {
+    /// What was run, in words.
+    pub what: String,
+    pub episodes: usize,
+    /// Episodes the table wins / the model wins.
+    pub table_success: usize,
+    pub model_success: usize,
+    /// Episodes whose outcome, moves or rounds differ.
+    pub differing: Vec<String>,
 }
 
 /// What a compile run did.
@@ -131,6 +162,8 @@ pub struct CompileReport {
     pub enumeration: Enumeration,
     pub minimised: Minimised,
     pub agreement: Agreement,
+    /// The verifier's verdicts on the small starts, with `--verify`.
+    pub verification: Option<crate::verify::Report>,
     pub stages: Vec<Stage>,
     /// With `safe`: how many collected windows the model moves in and the
     /// table stays in, because the move may disconnect the robot.
@@ -156,7 +189,8 @@ pub struct Compiled {
 }
 
 /// Runs the pipeline on checked demonstrations.
-pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
+/// Reports each stage's steps to `progress`.
+pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) -> Result<Compiled> {
     let mut stages = Vec::new();
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<Stage>| {
@@ -169,7 +203,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     };
     let set = TrainingSet::from_demos(demos);
     let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
-    let (grid, chosen, model) = train(&data, cfg)?;
+    let (grid, chosen, model) = train(&data, cfg, progress)?;
     lap("train", &mut stages);
 
     // The gait the table must reproduce: the model's, or with `safe` the
@@ -177,7 +211,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let safe_model = crate::check::Safe(&model);
     let gait: &dyn Controller = if cfg.safe { &safe_model } else { &model };
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.matrix, gait, &training, &cfg.enumerate);
+    let enumeration = enumerate::enumerate(&cfg.matrix, gait, &training, &cfg.enumerate, progress);
     lap("enumerate", &mut stages);
 
     let decisions = enumerate::label_all(&enumeration.windows, gait);
@@ -213,8 +247,37 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let agreement = agree(&cfg.matrix, &table, gait);
+    let mut agreement = agree(&cfg.matrix, &table, gait, progress);
+    if cfg.held_out {
+        agreement.held_out = Some(held_out(&cfg.matrix, &table, gait, progress)?);
+    }
     lap("evaluate", &mut stages);
+
+    let verification = match &cfg.verify {
+        Some(settings) => {
+            let small: Vec<sim::Start> = cfg
+                .matrix
+                .starts()
+                .iter()
+                .filter(|s| s.world.modules().len() <= VERIFY_MAX_MODULES)
+                .cloned()
+                .collect();
+            if small.is_empty() {
+                None
+            } else {
+                Some(crate::verify::verify(
+                    &table.controller(),
+                    &small,
+                    settings,
+                    progress,
+                )?)
+            }
+        }
+        None => None,
+    };
+    if cfg.verify.is_some() {
+        lap("verify", &mut stages);
+    }
 
     let report = CompileReport {
         samples: data.len(),
@@ -225,6 +288,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
         enumeration,
         minimised,
         agreement,
+        verification,
         stages,
         made_safe,
     };
@@ -251,8 +315,12 @@ fn params(p: &GridPoint) -> Vec<(String, String)> {
 }
 
 /// The grid search and the chosen model.
-fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport, usize, Model)> {
-    let grid = learn::loocv_grid(data, &cfg.grid)?;
+fn train(
+    data: &[(WindowKey, Label)],
+    cfg: &CompileConfig,
+    progress: &dyn Progress,
+) -> Result<(GridReport, usize, Model)> {
+    let grid = learn::loocv_grid(data, &cfg.grid, progress)?;
     match cfg.select {
         Select::Loocv => {
             let chosen = grid.chosen;
@@ -263,11 +331,11 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             let both = RunMatrix::builder(cfg.matrix.starts().clone())
                 .sequential_and_random(GAIT_SELECT_SEEDS)
                 .build()?;
-            let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
+            let bar = progress.stage("gait select", grid.points.len() as u64);
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = gait_score(&sim::eval(&both, &model));
+                let success = gait_score(&sim::eval(&both, &model, &Silent));
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -282,7 +350,7 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
                     best = Some((i, success, model));
                 }
             }
-            bar.finish_and_clear();
+            drop(bar);
             let (chosen, _, model) = best.expect("a grid has a point");
             Ok((grid, chosen, model))
         }
@@ -309,10 +377,15 @@ fn gait_score(report: &EvalReport) -> usize {
 
 /// Evaluates the table and the model on the matrix (the enumeration's own
 /// episodes) and lists the episodes where they differ.
-fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement {
+fn agree(
+    matrix: &RunMatrix,
+    table: &Table,
+    model: &dyn Controller,
+    progress: &dyn Progress,
+) -> Agreement {
     let controller = table.controller();
-    let t = sim::eval(matrix, &controller);
-    let m = sim::eval(matrix, model);
+    let t = sim::eval(matrix, &controller, progress);
+    let m = sim::eval(matrix, model, progress);
     let differing = t
         .results
         .iter()
@@ -324,5 +397,86 @@ fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement
         table: t,
         model: m,
         differing,
+        held_out: None,
     }
+}
+
+/// The table against the model on held-out episodes ([`HeldOut`]).
+fn held_out(
+    matrix: &RunMatrix,
+    table: &Table,
+    model: &dyn Controller,
+    progress: &dyn Progress,
+) -> Result<HeldOut> {
+    use crate::sim::Scheduler;
+    use rayon::prelude::*;
+    let starts: &[sim::Start] = matrix.starts();
+    let seeds = if matrix.schedulers().contains(&Scheduler::Random) {
+        matrix.seeds()
+    } else {
+        0
+    };
+    let mut jobs: Vec<(sim::Start, Scheduler, u64)> = Vec::new();
+    for s in starts {
+        for seed in seeds..2 * seeds {
+            jobs.push((s.clone(), Scheduler::Random, seed));
+        }
+    }
+    let rects: Vec<(u32, u32)> = starts.iter().filter_map(|s| s.rect).collect();
+    let mut larger = Vec::new();
+    if let (Some(r_max), Some(c_max)) = (
+        rects.iter().map(|r| r.0).max(),
+        rects.iter().map(|r| r.1).max(),
+    ) {
+        let r_min = rects.iter().map(|r| r.0).min().unwrap_or(r_max);
+        let c_min = rects.iter().map(|r| r.1).min().unwrap_or(c_max);
+        for c in c_min..=c_max + 1 {
+            larger.push((r_max + 1, c));
+        }
+        for r in r_min..=r_max {
+            larger.push((r, c_max + 1));
+        }
+    }
+    for &(r, c) in &larger {
+        let s = sim::Start::rectangle(r, c);
+        jobs.push((s.clone(), Scheduler::Sequential, 0));
+        for seed in 0..seeds {
+            jobs.push((s.clone(), Scheduler::Random, seed));
+        }
+    }
+    let controller = table.controller();
+    let bar = progress.stage("held out", jobs.len() as u64);
+    let runs: Vec<(String, bool, bool, bool)> = jobs
+        .par_iter()
+        .map(|(start, scheduler, seed)| {
+            let sim_cfg =
+                start.sim_config(sim::SimConfig::builder().scheduler(*scheduler).seed(*seed))?;
+            let a = sim::run_episode(&start.world, &controller, &sim_cfg);
+            let b = sim::run_episode(&start.world, model, &sim_cfg);
+            let same = (a.outcome, a.moves, a.rounds) == (b.outcome, b.moves, b.rounds);
+            let name = format!("{} {} seed {}", start.name, scheduler.name(), seed);
+            bar.inc(1);
+            Ok((name, same, a.outcome.is_success(), b.outcome.is_success()))
+        })
+        .collect::<Result<_>>()?;
+    let what = format!(
+        "random seeds {}..{} on the start set{}",
+        seeds,
+        2 * seeds,
+        if larger.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", and {} larger rectangles (one more row or column) under both schedulers",
+                larger.len()
+            )
+        }
+    );
+    Ok(HeldOut {
+        what,
+        episodes: runs.len(),
+        table_success: runs.iter().filter(|r| r.2).count(),
+        model_success: runs.iter().filter(|r| r.3).count(),
+        differing: runs.into_iter().filter(|r| !r.1).map(|r| r.0).collect(),
+    })
 }

@@ -36,6 +36,7 @@ use super::svm::{
 };
 use super::{fit_model, Model, ModelKind};
 use crate::diag::{Error, Result};
+use crate::progress::Progress;
 use crate::runtime::{Controller, Label, WindowKey};
 
 /// How a grid's values are spaced between its ends.
@@ -390,9 +391,13 @@ fn choose(points: &[GridPoint]) -> usize {
     best
 }
 
-/// Runs cross-validation at every grid point, with a progress bar on a
-/// terminal.
-pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Result<GridReport> {
+/// Runs cross-validation at every grid point, reporting each γ done to
+/// `progress`.
+pub fn loocv_grid(
+    data: &[(WindowKey, Label)],
+    settings: &GridSettings,
+    progress: &dyn Progress,
+) -> Result<GridReport> {
     let classes = check_training_set(data)?;
     let n = data.len();
     let gamma_values = settings.gamma.values();
@@ -404,7 +409,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
         ModelKind::Svm => {
             let folds = folds(data, settings.validation)?;
             let solver = DecompositionSettings::default();
-            grid_points(&c_values, &gamma_values, n, "svm", |gamma| {
+            grid_points(&c_values, &gamma_values, n, "svm", progress, |gamma| {
                 let errors = svm_cv_errors_over_c(data, &folds, &c_values, gamma, &solver)?;
                 c_values
                     .iter()
@@ -423,7 +428,7 @@ pub fn loocv_grid(data: &[(WindowKey, Label)], settings: &GridSettings) -> Resul
                 ));
             }
             super::rls::check_loo_size(n)?;
-            grid_points(&lambda_values, &gamma_values, n, "rls", |gamma| {
+            grid_points(&lambda_values, &gamma_values, n, "rls", progress, |gamma| {
                 let basis = LooBasis::new(data, &classes, gamma)?;
                 lambda_values
                     .iter()
@@ -456,9 +461,10 @@ fn grid_points(
     gamma_values: &[f64],
     n: usize,
     what: &str,
+    progress: &dyn Progress,
     column: impl Fn(f64) -> Result<Vec<(PointParams, usize)>> + Sync,
 ) -> Result<Vec<GridPoint>> {
-    let bar = crate::progress::bar(gamma_values.len() as u64, &format!("LOOCV {what}"));
+    let bar = progress.stage(&format!("LOOCV {what}"), gamma_values.len() as u64);
     let columns = gamma_values
         .par_iter()
         .map(|&gamma| {
@@ -467,7 +473,7 @@ fn grid_points(
             Ok(col)
         })
         .collect::<Result<Vec<_>>>()?;
-    bar.finish_and_clear();
+    drop(bar);
     let mut points = Vec::with_capacity(outer.len() * gamma_values.len());
     for oi in 0..outer.len() {
         for col in &columns {
@@ -483,8 +489,12 @@ fn grid_points(
 }
 
 /// Runs the grid and fits the chosen point.
-pub fn train(data: &[(WindowKey, Label)], settings: &GridSettings) -> Result<(GridReport, Model)> {
-    let report = loocv_grid(data, settings)?;
+pub fn train(
+    data: &[(WindowKey, Label)],
+    settings: &GridSettings,
+    progress: &dyn Progress,
+) -> Result<(GridReport, Model)> {
+    let report = loocv_grid(data, settings, progress)?;
     let model = fit_model(data, report.chosen())?;
     Ok((report, model))
 }
@@ -865,7 +875,7 @@ mod tests {
             .gamma(Grid::parse("0.05..0.2:4", Spacing::Linear, "g").unwrap())
             .lambda(Grid::parse("1e-4..1e-1:3", Spacing::Geometric, "l").unwrap())
             .build();
-        let report = loocv_grid(&data, &s).unwrap();
+        let report = loocv_grid(&data, &s, &crate::progress::Silent).unwrap();
         assert_eq!(report.points.len(), 12);
         assert!(report.points.iter().all(|p| p.n == data.len()));
         let best = report.chosen().loocv_errors;

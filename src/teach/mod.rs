@@ -29,6 +29,7 @@ use crate::dataset::TrainingSet;
 use crate::demo::DemoSet;
 use crate::diag::{Result, Source};
 use crate::lattice::{check_local, check_move, Cell, Label, Pos, World};
+use crate::progress::Progress;
 use crate::runtime::{Controller, WindowKey};
 use crate::sim::{run_episode_observed, Outcome, RunMatrix, Scheduler, SimConfig};
 
@@ -141,6 +142,7 @@ pub fn examine(
     table: &crate::rules::Table,
     teacher: Option<&dyn Controller>,
     human: &BTreeSet<WindowKey>,
+    progress: &dyn Progress,
 ) -> Examination {
     let controller = table.controller();
     let jobs = matrix.runs();
@@ -152,7 +154,7 @@ pub fn examine(
         lessons: Vec<Lesson>,
         teacher_cuts: usize,
     }
-    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
+    let bar = progress.stage("episodes", jobs.len() as u64);
     let done: Vec<Job> = jobs
         .par_iter()
         .map(|run| {
@@ -224,7 +226,7 @@ pub fn examine(
             }
         })
         .collect();
-    bar.finish_and_clear();
+    drop(bar);
     let mut ex = Examination::default();
     let mut windows = BTreeSet::new();
     let mut taught = BTreeSet::new();
@@ -510,6 +512,7 @@ pub fn teach(
     teacher: &dyn Controller,
     teacher_name: &str,
     cfg: &TeachConfig,
+    progress: &dyn Progress,
     mut on_round: impl FnMut(&Round),
 ) -> Result<(Vec<Round>, Compiled)> {
     let human_set = TrainingSet::from_demos(human);
@@ -518,14 +521,20 @@ pub fn teach(
     let mut rounds = Vec::new();
     let mut round = 0;
     loop {
-        let compiled = crate::compile::compile(&demos, &cfg.compile)?;
+        let compiled = crate::compile::compile(&demos, &cfg.compile, progress)?;
         let set = TrainingSet::from_demos(&demos);
         let human_labels = set
             .samples
             .iter()
             .filter(|s| s.origin.demo < human.demos.len())
             .count();
-        let exam = examine(&cfg.exam, &compiled.table, Some(teacher), &human_keys);
+        let exam = examine(
+            &cfg.exam,
+            &compiled.table,
+            Some(teacher),
+            &human_keys,
+            progress,
+        );
         let share = |t: (usize, usize)| {
             if t.1 == 0 {
                 1.0

@@ -85,6 +85,17 @@ pub struct Args {
     /// here as JSON, the input of `scripts/espresso_reference.py`.
     #[arg(long, value_name = "FILE")]
     problems: Option<PathBuf>,
+    /// Verify the compiled table (every turn order, as `lrc verify`) on the
+    /// starts of at most 12 modules; the verdicts go into the report.
+    #[arg(long)]
+    verify: bool,
+    /// States per start of `--verify`'s searches.
+    #[arg(long, default_value_t = 200_000)]
+    verify_max_states: usize,
+    /// Skip the held-out comparison (table against model on episodes the
+    /// enumeration did not run).
+    #[arg(long)]
+    no_held_out: bool,
 }
 
 pub(crate) fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
@@ -157,7 +168,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .state_bound(args.state_bound)
         .orders_max_modules(args.orders_max_modules)
         .build();
-    let compiled = lrc::compile::compile(&demos, &cfg)?;
+    cfg.held_out = !args.no_held_out;
+    if args.verify {
+        cfg.verify = Some(
+            lrc::verify::VerifySettings::builder()
+                .max_states(args.verify_max_states)
+                .build()?,
+        );
+    }
+    let compiled = lrc::compile::compile(&demos, &cfg, &crate::bars::Bars::from_env())?;
     if let Some(path) = &args.problems {
         let source = format!(
             "lrc compile {}: the model's decisions on the collected windows",

@@ -3,12 +3,15 @@
 //! Each subcommand lives in its own module with its flags (`Args`) and a
 //! `run` that parses the flags into built values, calls the library and
 //! picks the exit code: 0 success, 1 the command ran and found a failure,
-//! 2 bad input or usage (including clap's own usage errors).
+//! 2 bad input or usage (including clap's own usage errors), 3 a numerical
+//! solver failed on valid input, 4 an internal error (a bug in lrc); see
+//! `lrc::Error::exit_code`.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bars;
 mod check;
 mod compile;
 mod demos;
@@ -23,6 +26,7 @@ mod sim;
 mod svs;
 mod teach;
 mod train;
+mod verify;
 
 /// The lattice rule compiler: learn local rules for lattice modular robots
 /// from demonstrations and compile them into checked rule tables.
@@ -63,6 +67,9 @@ enum Command {
     Predict(predict::Args),
     /// The support vectors of an SVM model per class (and their picture).
     Svs(svs::Args),
+    /// Every turn order on small start worlds: disconnections, deadlocks,
+    /// livelocks, with the shortest counterexamples.
+    Verify(verify::Args),
 }
 
 /// Runs one subcommand.
@@ -81,6 +88,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Train(args) => train::run(args),
         Command::Predict(args) => predict::run(args),
         Command::Svs(args) => svs::run(args),
+        Command::Verify(args) => verify::run(args),
     }
 }
 
@@ -130,7 +138,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("{e}");
-            ExitCode::from(2)
+            ExitCode::from(e.exit_code())
         }
     }
 }

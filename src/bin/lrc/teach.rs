@@ -167,11 +167,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     cfg.rounds = args.rounds;
     cfg.target = args.target;
     cfg.max_lessons = args.max_lessons;
+    let bars = crate::bars::Bars::from_env();
 
     let Some(teacher) = teacher else {
         // One examination, and stubs for a person.
-        let compiled = lrc::compile::compile(&demos, &cfg.compile)?;
-        let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default());
+        let compiled = lrc::compile::compile(&demos, &cfg.compile, &bars)?;
+        let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default(), &bars);
         println!(
             "table: sequential {}, random {}, hazard windows {}",
             share(exam.sequential),
@@ -226,7 +227,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
     let mut write_error = None;
-    let (rounds, _) = teach::teach(&demos, &teacher, &teacher_name, &cfg, |r| {
+    let (rounds, _) = teach::teach(&demos, &teacher, &teacher_name, &cfg, &bars, |r| {
         println!(
             "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {}",
             r.round,
