@@ -47,42 +47,38 @@
 
 pub use lrc_runtime as runtime;
 
+// The build-script API and what it reads and writes: all that a
+// controller's build.rs gets with `default-features = false`.
 pub mod build;
-#[cfg(feature = "full")]
-pub mod check;
-#[cfg(feature = "full")]
-pub mod compile;
-#[cfg(feature = "full")]
-pub mod controllers;
-#[cfg(feature = "full")]
-pub mod dataset;
-#[cfg(feature = "full")]
-pub mod demo;
 pub mod diag;
-#[cfg(feature = "full")]
-pub mod diff;
 pub mod emit;
-#[cfg(feature = "full")]
-pub mod enumerate;
 pub mod io;
-#[cfg(feature = "full")]
-pub mod lattice;
-#[cfg(feature = "full")]
-pub mod learn;
-#[cfg(feature = "full")]
-pub mod memo;
-#[cfg(feature = "full")]
-pub mod minimise;
-#[cfg(feature = "full")]
-pub mod progress;
 pub mod rules;
-#[cfg(feature = "full")]
-pub mod sim;
-#[cfg(feature = "full")]
-pub mod svg;
 pub mod syntax;
-#[cfg(feature = "full")]
-pub mod teach;
-pub mod verify;
+
+/// Declares modules that exist with the `full` feature (the default) only.
+macro_rules! with_full_feature {
+    ($($module:item)*) => { $( #[cfg(feature = "full")] $module )* };
+}
+
+// The learner, the simulator, the checks and what the binary uses.
+with_full_feature! {
+    pub mod check;
+    pub mod compile;
+    pub mod controllers;
+    pub mod dataset;
+    pub mod demo;
+    pub mod diff;
+    pub mod enumerate;
+    pub mod lattice;
+    pub mod learn;
+    pub mod memo;
+    pub mod minimise;
+    pub mod progress;
+    pub mod sim;
+    pub mod svg;
+    pub mod teach;
+    pub mod verify;
+}
 
 pub use diag::{Diagnostic, Error, Result, Source};

@@ -15,11 +15,12 @@
 //!   arm. A node budget bounds the code: past it a node tests its
 //!   remaining rules in order, like the chain.
 //!
-//! The chain is the default because it measured faster: on the windows the
-//! episodes of 2..8 × 2..8 meet, in the order they meet them, as fast as
-//! the tree for the 89 rules of `rules/demos.lr` and faster for
-//! `rules/eastward.lr`, and far faster on uniform random keys, where the
-//! tree's branches mispredict (`cargo bench -p lrc-example-controller`).
+//! The chain is the default because it measured faster on three of the
+//! four inputs of `cargo bench -p lrc-example-controller` (1.7× the tree on
+//! the decisions `rules/eastward.lr` makes in its episodes, 3.6× on
+//! uniform random keys, where the tree's branches mispredict) and is far
+//! smaller (1.6 KB against 52 KB for `rules/demos.lr`); the tree is 1.4×
+//! faster on the decisions the 60 rules of `rules/demos.lr` make.
 //!
 //! A key design decision is that the text is laid out exactly as rustfmt
 //! lays it out (a test runs rustfmt on it), carries the table's provenance,
