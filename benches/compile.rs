@@ -46,11 +46,15 @@ fn end_to_end(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
     let demos = lrc::demo::load(&flat.map(|f| root.join(f))).unwrap();
-    let mut cfg = CompileConfig::new(ModelKind::Svm);
-    cfg.grid = GridSettings::builder(ModelKind::Svm)
-        .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
-        .gamma(Grid::single(0.01, Spacing::Linear).unwrap())
-        .build();
+    let cfg = CompileConfig::builder(ModelKind::Svm)
+        .grid(
+            GridSettings::builder(ModelKind::Svm)
+                .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+                .gamma(Grid::single(0.01, Spacing::Linear).unwrap())
+                .build(),
+        )
+        .build()
+        .unwrap();
     let once = compile(&demos, &cfg, &lrc::progress::Silent).unwrap();
     for s in &once.report.stages {
         eprintln!("stage {:>10}: {:.3}s", s.name, s.time.as_secs_f64());

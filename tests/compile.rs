@@ -66,15 +66,18 @@ fn config(kind: ModelKind) -> CompileConfig {
             .lambda(Grid::single(1e-3, Spacing::Geometric).unwrap())
             .gamma(Grid::single(0.05, Spacing::Linear).unwrap()),
     };
-    let mut cfg = CompileConfig::new(kind);
-    cfg.grid = grid.build();
-    cfg.matrix = matrix("2..4x2..5", 2);
-    cfg.enumerate = EnumerateConfig::builder()
-        .state_bound(300)
-        .orders_max_modules(9)
-        .build();
-    cfg.name = format!("{}-test", kind.name());
-    cfg
+    CompileConfig::builder(kind)
+        .grid(grid.build())
+        .matrix(matrix("2..4x2..5", 2))
+        .enumerate(
+            EnumerateConfig::builder()
+                .state_bound(300)
+                .orders_max_modules(9)
+                .build(),
+        )
+        .name(format!("{}-test", kind.name()))
+        .build()
+        .unwrap()
 }
 
 /// The checks every compiled table must pass.
@@ -97,7 +100,7 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
     // Every episode of the start set: the same trace, move for move.
     assert!(c.report.agreement.differing.is_empty());
-    for s in cfg.matrix.starts().iter() {
+    for s in cfg.matrix().starts().iter() {
         for (scheduler, seed) in [
             (Scheduler::Sequential, 0),
             (Scheduler::Random, 0),
@@ -129,8 +132,10 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
 /// writes the new table to that file and says why in its commit.
 #[test]
 fn the_default_run_is_byte_identical_to_the_baseline() {
-    let mut cfg = CompileConfig::new(ModelKind::Svm);
-    cfg.grid = config(ModelKind::Svm).grid;
+    let cfg = CompileConfig::builder(ModelKind::Svm)
+        .grid(config(ModelKind::Svm).grid().clone())
+        .build()
+        .unwrap();
     let c = compile(
         &demos_in("tests/fixtures/compile/baseline"),
         &cfg,
@@ -169,17 +174,22 @@ fn rls_table() {
 
 #[test]
 fn gait_selection_takes_the_grid_model_that_succeeds_most() {
-    let mut cfg = config(ModelKind::Svm);
-    cfg.grid = GridSettings::builder(ModelKind::Svm)
-        .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
-        .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
-        .build();
-    cfg.select = lrc::compile::Select::Gait;
-    cfg.matrix = matrix("3..4x3..4", 1);
-    cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
+    let cfg = config(ModelKind::Svm)
+        .to_builder()
+        .grid(
+            GridSettings::builder(ModelKind::Svm)
+                .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+                .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
+                .build(),
+        )
+        .select(lrc::compile::Select::Gait)
+        .matrix(matrix("3..4x3..4", 1))
+        .enumerate(EnumerateConfig::builder().orders_max_modules(0).build())
+        .build()
+        .unwrap();
     let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     // Both schedulers weigh alike: the sequential share plus the random one.
-    let both = RunMatrix::builder(cfg.matrix.starts().clone())
+    let both = RunMatrix::builder(cfg.matrix().starts().clone())
         .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
         .build()
         .unwrap();

@@ -144,3 +144,66 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
     assert_eq!(json["evaluation"]["differing"].as_array().unwrap().len(), 0);
     assert!(json["rules"].as_u64().unwrap() > 0);
 }
+
+/// `--verify` adds the verifier's verdicts on the small starts to the
+/// report and the JSON, and a verdict that fails makes the exit code 1 with
+/// the table still written; the held-out line names its episodes. (A
+/// frozen copy of the flat demonstrations, so the verdicts stay put while
+/// `demos/` grows.)
+#[test]
+fn verify_and_held_out_go_into_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rules.lr");
+    let args = [
+        "compile",
+        "tests/fixtures/compile/baseline/",
+        "-o",
+        out.to_str().unwrap(),
+        "--c",
+        "1000",
+        "--gamma",
+        "0.01",
+        "--rect",
+        "2..3x2..3",
+        "--seeds",
+        "2",
+        "--state-bound",
+        "200",
+        "--verify",
+    ];
+    let o = lrc(&args);
+    let report = String::from_utf8(o.stdout).unwrap();
+    assert!(out.exists());
+    assert!(
+        report.contains("held out   23 episodes the enumeration never ran (random seeds 2..4"),
+        "{report}"
+    );
+    assert!(
+        report.contains("verify     every turn order from 4 small starts"),
+        "{report}"
+    );
+    for start in ["2x2", "2x3", "3x2", "3x3"] {
+        assert!(
+            report.contains(&format!("\n           {start} ")),
+            "no verdict for {start} in\n{report}"
+        );
+    }
+    // This table disconnects the 3x3 under some turn order (the verifier's
+    // own counterexamples say so), so the compile reports a failure.
+    assert!(
+        report.contains("3x3") && report.contains("safety fails"),
+        "{report}"
+    );
+    assert_eq!(o.status.code(), Some(1), "{report}");
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let o = lrc(&json_args);
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["verify"]["clean"], false);
+    assert_eq!(doc["verify"]["starts"].as_array().unwrap().len(), 4);
+    assert_eq!(doc["evaluation"]["held_out"]["episodes"], 23);
+    // Without --verify the same compile has no verdicts and exits 0.
+    let o = lrc(&args[..args.len() - 1]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(!String::from_utf8(o.stdout).unwrap().contains("verify "));
+}

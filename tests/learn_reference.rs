@@ -230,3 +230,38 @@ fn rls_loocv_closed_form_equals_full_refits_on_the_demos() {
         );
     }
 }
+
+/// The default SVM grid (what `lrc compile` and `lrc train` run) reuses
+/// each γ's solutions across its C column; every one of its 100 counts must
+/// equal the same point's leave-one-out counted alone, and the grid's four
+/// corners must equal full refits (the shortcut itself is exact).
+#[test]
+fn the_default_svm_grid_equals_point_by_point_loocv_and_refits_at_its_corners() {
+    use lrc::learn::{loocv_grid, GridSettings, ModelKind, PointParams};
+    let d = data();
+    let grid = loocv_grid(
+        &d.train,
+        &GridSettings::builder(ModelKind::Svm).build(),
+        &lrc::progress::Silent,
+    )
+    .unwrap();
+    assert_eq!(grid.points.len(), 100);
+    let (c_first, c_last) = (grid.c_values[0], *grid.c_values.last().unwrap());
+    let (g_first, g_last) = (grid.gamma_values[0], *grid.gamma_values.last().unwrap());
+    let mut refits = 0;
+    for point in &grid.points {
+        let PointParams::Svm(params) = point.params else {
+            panic!("an SVM grid holds SVM points")
+        };
+        let alone = svm_loocv_errors(&d.train, &params).unwrap();
+        assert_eq!(point.loocv_errors, alone, "{params:?}: grid vs alone");
+        let corner =
+            [c_first, c_last].contains(&params.c()) && [g_first, g_last].contains(&params.gamma());
+        if corner {
+            let refit = svm_loocv_errors_by_refit(&d.train, &params).unwrap();
+            assert_eq!(alone, refit, "{params:?}: shortcut vs refit");
+            refits += 1;
+        }
+    }
+    assert_eq!(refits, 4);
+}

@@ -306,3 +306,29 @@ fn an_unwritable_output_is_refused() {
     assert_eq!(code, 2);
     assert!(stderr.contains("does not exist"), "{stderr}");
 }
+
+/// A reader that stops early (`lrc eval … | head`) closes the pipe: lrc
+/// ends quietly with exit 0 instead of panicking on the write.
+#[test]
+fn a_closed_output_pipe_ends_lrc_quietly() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args([
+            "eval",
+            "rules/eastward.lr",
+            "--rows",
+            "2..8",
+            "--cols",
+            "2..8",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("LRC_NO_PROGRESS", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("lrc runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+}

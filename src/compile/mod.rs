@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 
 use crate::dataset::TrainingSet;
 use crate::demo::DemoSet;
-use crate::diag::Result;
+use crate::diag::{Error, Result};
 use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
@@ -53,35 +53,19 @@ impl Select {
     }
 }
 
-/// Everything `compile` needs besides the demonstrations.
+/// Everything `compile` needs besides the demonstrations. Build with
+/// [`CompileConfig::builder`]; every part has a documented default.
 #[derive(Clone, Debug)]
 pub struct CompileConfig {
-    /// The classifier and its grids (a given parameter is a grid of one).
-    pub grid: GridSettings,
-    /// Default: [`Select::Loocv`].
-    pub select: Select,
-    /// The episodes of enumeration and of the agreement check (and the
-    /// start set of `Select::Gait`). Default: rectangles 2..8 × 2..8 on a
-    /// floor, the sequential scheduler and the random one with seeds 0..8.
-    pub matrix: RunMatrix,
-    /// Default: [`EnumerateConfig::default`].
-    pub enumerate: EnumerateConfig,
-    /// Default: [`MinimiseConfig::default`].
-    pub minimise: MinimiseConfig,
-    /// The table's name in its header. Default `compiled`.
-    pub name: String,
-    /// Verify the compiled table (`lrc verify`) on the starts with at most
-    /// [`VERIFY_MAX_MODULES`] modules. Default: `None` (not verified).
-    pub verify: Option<crate::verify::VerifySettings>,
-    /// Compare the table with the model on episodes the enumeration did not
-    /// run (other seeds, larger rectangles). Default: true.
-    pub held_out: bool,
-    /// Safe by construction: every collected window where the model's
-    /// move may disconnect the robot as far as the window can tell
-    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
-    /// is STAY, for the enumeration, the minimiser and the evaluation
-    /// alike. Default false.
-    pub safe: bool,
+    grid: GridSettings,
+    select: Select,
+    matrix: RunMatrix,
+    enumerate: EnumerateConfig,
+    minimise: MinimiseConfig,
+    name: String,
+    verify: Option<crate::verify::VerifySettings>,
+    held_out: bool,
+    safe: bool,
 }
 
 /// The largest start `--verify` verifies: every start up to 3 × 4 searches
@@ -89,9 +73,10 @@ pub struct CompileConfig {
 pub const VERIFY_MAX_MODULES: usize = 12;
 
 impl CompileConfig {
-    /// The defaults for a model kind.
-    pub fn new(kind: ModelKind) -> CompileConfig {
-        CompileConfig {
+    /// The defaults for a model kind (see each setter of
+    /// [`CompileConfigBuilder`]).
+    pub fn builder(kind: ModelKind) -> CompileConfigBuilder {
+        CompileConfigBuilder(CompileConfig {
             grid: GridSettings::builder(kind).build(),
             select: Select::Loocv,
             matrix: default_matrix(),
@@ -101,7 +86,135 @@ impl CompileConfig {
             verify: None,
             held_out: true,
             safe: false,
+        })
+    }
+
+    /// The classifier and its grids.
+    pub fn grid(&self) -> &GridSettings {
+        &self.grid
+    }
+
+    pub fn select(&self) -> Select {
+        self.select
+    }
+
+    /// The episodes of enumeration and of the agreement check.
+    pub fn matrix(&self) -> &RunMatrix {
+        &self.matrix
+    }
+
+    pub fn enumerate(&self) -> &EnumerateConfig {
+        &self.enumerate
+    }
+
+    pub fn minimise(&self) -> &MinimiseConfig {
+        &self.minimise
+    }
+
+    /// The table's name in its header.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn verify(&self) -> Option<&crate::verify::VerifySettings> {
+        self.verify.as_ref()
+    }
+
+    pub fn held_out(&self) -> bool {
+        self.held_out
+    }
+
+    pub fn safe(&self) -> bool {
+        self.safe
+    }
+
+    /// This configuration as a builder, to change a part of it.
+    pub fn to_builder(&self) -> CompileConfigBuilder {
+        CompileConfigBuilder(self.clone())
+    }
+}
+
+/// Builds a [`CompileConfig`]; [`CompileConfigBuilder::build`] checks the
+/// table name.
+#[derive(Clone, Debug)]
+pub struct CompileConfigBuilder(CompileConfig);
+
+impl CompileConfigBuilder {
+    /// The classifier and its grids (a given parameter is a grid of one).
+    /// Default: the kind's default grids ([`GridSettings::builder`]).
+    pub fn grid(mut self, grid: GridSettings) -> Self {
+        self.0.grid = grid;
+        self
+    }
+
+    /// How the grid point is chosen. Default: [`Select::Loocv`].
+    pub fn select(mut self, select: Select) -> Self {
+        self.0.select = select;
+        self
+    }
+
+    /// The episodes of enumeration and of the agreement check (and the
+    /// start set of `Select::Gait`). Default: rectangles 2..8 × 2..8 on a
+    /// floor, the sequential scheduler and the random one with seeds 0..8
+    /// ([`default_matrix`]).
+    pub fn matrix(mut self, matrix: RunMatrix) -> Self {
+        self.0.matrix = matrix;
+        self
+    }
+
+    /// Default: [`EnumerateConfig::default`].
+    pub fn enumerate(mut self, enumerate: EnumerateConfig) -> Self {
+        self.0.enumerate = enumerate;
+        self
+    }
+
+    /// Default: [`MinimiseConfig::default`].
+    pub fn minimise(mut self, minimise: MinimiseConfig) -> Self {
+        self.0.minimise = minimise;
+        self
+    }
+
+    /// The table's name in its header, one line, not empty. Default
+    /// `compiled`.
+    pub fn name(mut self, name: impl Into<String>) -> Self {
+        self.0.name = name.into();
+        self
+    }
+
+    /// Verify the compiled table (`lrc verify`) on the starts with at most
+    /// [`VERIFY_MAX_MODULES`] modules. Default: `None` (not verified).
+    pub fn verify(mut self, verify: Option<crate::verify::VerifySettings>) -> Self {
+        self.0.verify = verify;
+        self
+    }
+
+    /// Compare the table with the model on episodes the enumeration did not
+    /// run (other seeds, larger rectangles). Default: true.
+    pub fn held_out(mut self, held_out: bool) -> Self {
+        self.0.held_out = held_out;
+        self
+    }
+
+    /// Safe by construction: every collected window where the model's
+    /// move may disconnect the robot as far as the window can tell
+    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
+    /// is STAY, for the enumeration, the minimiser and the evaluation
+    /// alike. Default false.
+    pub fn safe(mut self, safe: bool) -> Self {
+        self.0.safe = safe;
+        self
+    }
+
+    /// The configuration, or a usage error when the name is empty or not
+    /// one line (a table header could not hold it).
+    pub fn build(self) -> Result<CompileConfig> {
+        let name = &self.0.name;
+        if name.trim().is_empty() || name.contains(['\n', '\r']) {
+            return Err(Error::usage(format!(
+                "the table name {name:?} must be one line of text"
+            )));
         }
+        Ok(self.0)
     }
 }
 

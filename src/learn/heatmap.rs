@@ -43,7 +43,11 @@ pub fn heatmap_svg(report: &GridReport) -> String {
         13.0,
         "middle",
         &format!(
-            "LOOCV errors of the {} over {n} samples (chosen: red)",
+            "{} errors of the {} over {n} samples (chosen: red)",
+            match report.validation {
+                crate::learn::Validation::LeaveOneOut => "LOOCV".to_string(),
+                v => format!("{} cross-validation", v.name()),
+            },
             report.kind.name().to_uppercase()
         ),
     );
@@ -142,5 +146,16 @@ mod tests {
         assert!(svg.contains(">gamma<") && svg.contains("rotate(-90)\">C<"));
         assert!(svg.contains(">60000<") && svg.contains(">0.01<"));
         assert_eq!(tick(1e-5), "1.0e-5");
+        assert!(svg.contains(">LOOCV errors of the SVM over 20 samples"));
+        let kfold = GridReport {
+            validation: crate::learn::Validation::KFold(5),
+            ..report
+        };
+        let svg = heatmap_svg(&kfold);
+        assert!(
+            svg.contains(">5-fold cross-validation errors of the SVM"),
+            "{svg}"
+        );
+        assert!(!svg.contains("LOOCV"));
     }
 }

@@ -237,7 +237,7 @@ pub const FIT_LIMIT: usize = 8000;
 pub(crate) fn check_loo_size(n: usize) -> Result<()> {
     if n > LOO_LIMIT {
         return Err(Error::usage(format!(
-            "the training set has {n} samples: the RLS leave-one-out (one dense eigen-decomposition of the {n} x {n} kernel matrix per gamma) is limited to {LOO_LIMIT}; use the SVM instead (--model svm, with --folds K for k-fold cross-validation on large sets)"
+            "the training set has {n} samples: the RLS leave-one-out (one dense eigen-decomposition of the {n} x {n} kernel matrix per gamma) is limited to {LOO_LIMIT}; use the SVM instead, with k-fold cross-validation on large sets"
         )));
     }
     Ok(())
@@ -249,7 +249,7 @@ pub fn fit_rls(data: &[(WindowKey, Label)], params: &RlsParams) -> Result<RlsMod
     let classes = check_training_set(data)?;
     if data.len() > FIT_LIMIT {
         return Err(Error::usage(format!(
-            "the training set has {} samples: an RLS fit (a dense {n} x {n} solve) is limited to {FIT_LIMIT}; use the SVM (--model svm)",
+            "the training set has {} samples: an RLS fit (a dense {n} x {n} solve) is limited to {FIT_LIMIT}; use the SVM instead",
             data.len(),
             n = data.len()
         )));
@@ -390,6 +390,7 @@ mod tests {
         assert!(check_loo_size(LOO_LIMIT).is_ok());
         let e = check_loo_size(LOO_LIMIT + 1).unwrap_err().to_string();
         assert!(e.contains(&format!("{} samples", LOO_LIMIT + 1)), "{e}");
-        assert!(e.contains("--model svm") && e.contains("--folds K"), "{e}");
+        assert!(e.contains("use the SVM") && e.contains("k-fold"), "{e}");
+        assert!(!e.contains("--"), "library errors name no flags: {e}");
     }
 }

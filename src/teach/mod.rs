@@ -475,7 +475,7 @@ pub struct TeachConfig {
 
 impl TeachConfig {
     pub fn new(compile: CompileConfig) -> TeachConfig {
-        let exam = RunMatrix::builder(compile.matrix.starts().clone())
+        let exam = RunMatrix::builder(compile.matrix().starts().clone())
             .sequential_and_random(10)
             .build()
             .expect("ten seeds are valid");

@@ -31,7 +31,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let windows =
         lrc::enumerate::episode_windows(&matrix, &[&controller], &crate::bars::Bars::from_env());
     let report = lrc::check::check(&table, &windows);
-    print!("{}", report.to_text(args.show));
+    out!("{}", report.to_text(args.show));
     Ok(if report.is_clean() {
         ExitCode::SUCCESS
     } else {

@@ -86,7 +86,9 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     problems: Option<PathBuf>,
     /// Verify the compiled table (every turn order, as `lrc verify`) on the
-    /// starts of at most 12 modules; the verdicts go into the report.
+    /// starts of at most 12 modules; the verdicts go into the report, and a
+    /// verdict that is not clean makes the exit code 1 (the table is still
+    /// written).
     #[arg(long)]
     verify: bool,
     /// States per start of `--verify`'s searches.
@@ -156,26 +158,32 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         lrc::io::check_output_folder(out)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
-    let mut cfg = CompileConfig::new(kind);
-    cfg.grid = grid.build();
-    cfg.select = match args.select {
-        SelectArg::Loocv => Select::Loocv,
-        SelectArg::Gait => Select::Gait,
-    };
-    cfg.matrix = matrix;
-    cfg.safe = args.safe;
-    cfg.enumerate = EnumerateConfig::builder()
-        .state_bound(args.state_bound)
-        .orders_max_modules(args.orders_max_modules)
-        .build();
-    cfg.held_out = !args.no_held_out;
-    if args.verify {
-        cfg.verify = Some(
+    let verify = if args.verify {
+        Some(
             lrc::verify::VerifySettings::builder()
                 .max_states(args.verify_max_states)
                 .build()?,
-        );
-    }
+        )
+    } else {
+        None
+    };
+    let cfg = CompileConfig::builder(kind)
+        .grid(grid.build())
+        .select(match args.select {
+            SelectArg::Loocv => Select::Loocv,
+            SelectArg::Gait => Select::Gait,
+        })
+        .matrix(matrix)
+        .safe(args.safe)
+        .enumerate(
+            EnumerateConfig::builder()
+                .state_bound(args.state_bound)
+                .orders_max_modules(args.orders_max_modules)
+                .build(),
+        )
+        .held_out(!args.no_held_out)
+        .verify(verify)
+        .build()?;
     let compiled = lrc::compile::compile(&demos, &cfg, &crate::bars::Bars::from_env())?;
     if let Some(path) = &args.problems {
         let source = format!(
@@ -200,19 +208,26 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     match &args.output {
         Some(out) => lrc::io::write_atomic(out, compiled.text.as_bytes())?,
-        None if !args.json => print!("{}", compiled.text),
+        None if !args.json => out!("{}", compiled.text),
         None => {}
     }
     if args.json {
-        print!("{}", compiled.report.to_json());
+        out!("{}", compiled.report.to_json());
     } else if args.output.is_some() {
-        print!("{}", compiled.report.text());
+        out!("{}", compiled.report.text());
     } else {
         eprint!("{}", compiled.report.text());
     }
-    Ok(if compiled.report.agreement.differing.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    let verified = compiled
+        .report
+        .verification
+        .as_ref()
+        .is_none_or(|v| v.is_clean());
+    Ok(
+        if compiled.report.agreement.differing.is_empty() && verified {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
 }

@@ -77,7 +77,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                     lrc::dataset::TrainingSet::relabels(&set),
                 )
             };
-            print!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
+            out!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
             Ok(ExitCode::SUCCESS)
         }
         DemosCommand::Record {
@@ -115,8 +115,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 lrc::teach::record::record_episode(&name, &controller, &teacher, &start, &cfg)?;
             lrc::io::write_atomic(&output, text.as_bytes())?;
             let result = lrc::sim::EvalResult::new(&start, &cfg, &report);
-            print!("{}", result.to_text());
-            println!("wrote {}", output.display());
+            out!("{}", result.to_text());
+            outln!("wrote {}", output.display());
             Ok(if report.outcome.is_success() {
                 ExitCode::SUCCESS
             } else {

@@ -59,9 +59,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         },
     };
     if args.json {
-        print!("{}", report.to_json());
+        out!("{}", report.to_json());
     } else {
-        print!("{}", report.to_text(args.show));
+        out!("{}", report.to_text(args.show));
     }
     Ok(if report.is_same() {
         ExitCode::SUCCESS

@@ -57,9 +57,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         lrc::io::write_atomic(path, sim::matrix_svg(&report).as_bytes())?;
     }
     if args.json {
-        println!("{}", report.to_json());
+        outln!("{}", report.to_json());
     } else {
-        print!("{}", report.table());
+        out!("{}", report.table());
     }
     Ok(if report.success == report.total {
         ExitCode::SUCCESS

@@ -25,6 +25,6 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         out.push_str(model.decide(key).name());
         out.push('\n');
     }
-    print!("{out}");
+    out!("{out}");
     Ok(ExitCode::SUCCESS)
 }

@@ -53,7 +53,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         let text = lrc::dataset::libsvm_text(samples);
         match args.output {
             Some(path) => lrc::io::write_atomic(&path, text.as_bytes())?,
-            None => print!("{text}"),
+            None => out!("{text}"),
         }
         return Ok(ExitCode::SUCCESS);
     }
@@ -65,7 +65,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     };
     match args.output {
         Some(path) => lrc::io::write_atomic(&path, text.as_bytes())?,
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     Ok(ExitCode::SUCCESS)
 }

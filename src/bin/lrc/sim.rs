@@ -91,9 +91,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let result = sim::EvalResult::new(&start, &cfg, &report);
     if args.json {
-        println!("{}", result.to_json());
+        outln!("{}", result.to_json());
     } else {
-        print!("{}", result.to_text());
+        out!("{}", result.to_text());
     }
     Ok(if report.outcome.is_success() {
         ExitCode::SUCCESS

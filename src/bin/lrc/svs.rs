@@ -25,11 +25,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         )
         .into());
     };
-    print!("{}", model.summary());
+    out!("{}", model.summary());
     for class in lrc::learn::superpose(svm) {
-        println!(
+        outln!(
             "{:>4}: {} support vectors",
-            class.label, class.support_vectors
+            class.label,
+            class.support_vectors
         );
     }
     if let Some(path) = &args.svg {

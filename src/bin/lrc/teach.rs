@@ -156,12 +156,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         lrc::io::check_output_folder(svg)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
-    let mut compile = CompileConfig::new(ModelKind::Svm);
-    compile.grid = grid.build();
-    compile.matrix = RunMatrix::builder(starts)
-        .sequential_and_random(8)
+    let compile = CompileConfig::builder(ModelKind::Svm)
+        .grid(grid.build())
+        .matrix(
+            RunMatrix::builder(starts)
+                .sequential_and_random(8)
+                .build()?,
+        )
+        .safe(args.safe)
         .build()?;
-    compile.safe = args.safe;
     let mut cfg = TeachConfig::new(compile);
     cfg.exam = exam;
     cfg.rounds = args.rounds;
@@ -173,17 +176,17 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         // One examination, and stubs for a person.
         let compiled = lrc::compile::compile(&demos, &cfg.compile, &bars)?;
         let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default(), &bars);
-        println!(
+        outln!(
             "table: sequential {}, random {}, hazard windows {}",
             share(exam.sequential),
             share(exam.random),
             exam.hazards
         );
         for f in exam.failures.iter().take(args.show) {
-            println!("  {}", f.describe());
+            outln!("  {}", f.describe());
         }
         if exam.failures.len() > args.show {
-            println!("  … {} failing episodes in all", exam.failures.len());
+            outln!("  … {} failing episodes in all", exam.failures.len());
         }
         if let Some(dir) = &args.stubs {
             let stubs = teach::stubs(&exam.failures, &args.demos[0].display().to_string())?;
@@ -191,7 +194,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             for (name, text) in &stubs {
                 lrc::io::write_atomic(&dir.join(name), text.as_bytes())?;
             }
-            println!(
+            outln!(
                 "wrote {} stubs (one per distinct failure) to {}",
                 stubs.len(),
                 dir.display()
@@ -207,7 +210,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let teacher_name = args.teacher.clone().unwrap_or_default();
     let human = lrc::dataset::TrainingSet::from_demos(&demos);
     let contra = teach::contradictions(&human, &teacher);
-    println!(
+    outln!(
         "teacher {teacher_name}: contradicts {} of {} human-labelled windows",
         contra.len(),
         human
@@ -218,17 +221,17 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             .len()
     );
     for (key, h, t) in contra.iter().take(3) {
-        println!("  conflict: people say {h}, the teacher {t}:");
+        outln!("  conflict: people say {h}, the teacher {t}:");
         for line in key.to_string().lines() {
-            println!("    {line}");
+            outln!("    {line}");
         }
     }
-    println!("round  labels (people + teacher)  added  sequential        random            hazards  failing");
+    outln!("round  labels (people + teacher)  added  sequential        random            hazards  failing");
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
     let mut write_error = None;
     let (rounds, _) = teach::teach(&demos, &teacher, &teacher_name, &cfg, &bars, |r| {
-        println!(
+        outln!(
             "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {}",
             r.round,
             r.human_labels,
@@ -251,7 +254,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let last = rounds.last().expect("a round ran");
     let cuts: usize = rounds.iter().map(|r| r.exam.teacher_cuts).sum();
     if cuts > 0 {
-        println!("{cuts} visited decisions where the teacher's own move would disconnect the robot were not taught");
+        outln!("{cuts} visited decisions where the teacher's own move would disconnect the robot were not taught");
     }
     if let Some(svg) = &args.svg {
         lrc::io::write_atomic(svg, teach::curve_svg(&rounds).as_bytes())?;

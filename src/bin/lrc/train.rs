@@ -128,11 +128,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     lrc::io::write_atomic(&args.output, model.to_json().as_bytes())?;
     if args.json {
-        print!("{}", report.to_json());
+        out!("{}", report.to_json());
     } else {
-        print!("{}", report.table());
-        print!("{}", model.summary());
-        println!("wrote {}", args.output.display());
+        out!("{}", report.table());
+        out!("{}", model.summary());
+        outln!("wrote {}", args.output.display());
     }
     Ok(ExitCode::SUCCESS)
 }
