@@ -29,6 +29,14 @@ fn tree() -> RustSettings {
     RustSettings::builder().shape(Shape::Tree).build().unwrap()
 }
 
+fn tree3() -> RustSettings {
+    RustSettings::builder()
+        .shape(Shape::Tree)
+        .max_depth(3)
+        .build()
+        .unwrap()
+}
+
 #[test]
 fn the_generated_modules_are_pinned() {
     let eastward = table("rules/eastward.lr");
@@ -58,7 +66,7 @@ fn the_generated_modules_are_pinned() {
 fn generation_is_deterministic() {
     for path in ["rules/eastward.lr", "rules/demos.lr"] {
         let t = table(path);
-        for settings in [tree(), chain()] {
+        for settings in [tree(), tree3(), chain()] {
             assert_eq!(generate(&t, path, &settings), generate(&t, path, &settings));
         }
     }
@@ -80,6 +88,24 @@ fn generation_is_deterministic() {
         t,
         generate(&table("rules/eastward.lr"), "rules/eastward.lr", &tree())
     );
+    let args = [
+        "emit",
+        "rules/demos.lr",
+        "--rust",
+        "--shape",
+        "tree",
+        "--max-depth",
+        "3",
+    ];
+    let (code, t3, _) = lrc(&args);
+    assert_eq!(code, 0);
+    assert_eq!(
+        t3,
+        generate(&table("rules/demos.lr"), "rules/demos.lr", &tree3())
+    );
+    assert!(t3.contains(
+        "// Shape of `decide`: a decision tree over the cells the rules test, at most 3 deep."
+    ));
 }
 
 /// rustfmt's layout of `code`, or `None` when rustfmt is not installed.
@@ -117,7 +143,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
         (small[0].clone(), "one.lr"),
         (small[1].clone(), "none.lr"),
     ] {
-        for settings in [tree(), chain()] {
+        for settings in [tree(), tree3(), chain()] {
             let code = generate(&t, path, &settings);
             let Some(formatted) = rustfmt(&code) else {
                 eprintln!("rustfmt is not installed; layout not checked");
@@ -131,7 +157,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 8);
+    assert_eq!(checked, 12);
 }
 
 #[test]
@@ -176,6 +202,24 @@ fn emit_writes_the_module_and_refuses_bad_input() {
     // Without --rust the command does not know what to make.
     let (code, _, _) = lrc(&["emit", "rules/eastward.lr"]);
     assert_eq!(code, 2);
+    // A depth is for a tree, and at least 1; nothing is written.
+    for bad_depth in [
+        &["--max-depth", "3"][..],
+        &["--shape", "tree", "--max-depth", "0"],
+    ] {
+        let never = dir.path().join("never.rs");
+        let mut args = vec![
+            "emit",
+            "rules/eastward.lr",
+            "--rust",
+            "-o",
+            never.to_str().unwrap(),
+        ];
+        args.extend_from_slice(bad_depth);
+        let (code, _, stderr) = lrc(&args);
+        assert_eq!(code, 2, "{bad_depth:?}: {stderr}");
+        assert!(stderr.contains("depth"), "{stderr}");
+    }
     assert_eq!(
         std::fs::read_dir(dir.path()).unwrap().count(),
         1,

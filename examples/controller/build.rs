@@ -1,8 +1,8 @@
 // Turns the rule tables into Rust under OUT_DIR: the hand-written gait and
 // the table compiled from demos/ (committed as rules/demos.lr, so nothing
 // is trained here), plus the small tables the tests pin, all in the default
-// shape (the chain), and decision-tree twins of the two gaits for the
-// tests and the benchmark's tree-against-chain figure.
+// shape (the chain), and decision-tree twins of the two gaits (unbounded,
+// and three cells deep) for the tests and the benchmark's shape figures.
 use lrc::emit::rust::{RustSettings, Shape};
 
 fn main() {
@@ -22,5 +22,16 @@ fn main() {
         .file("../../rules/demos.lr")
         .settings(tree)
         .suffix("_tree")
+        .compile_or_exit();
+    let shallow_tree = RustSettings::builder()
+        .shape(Shape::Tree)
+        .max_depth(3)
+        .build()
+        .expect("valid settings");
+    lrc::build::Rules::new()
+        .file("../../rules/eastward.lr")
+        .file("../../rules/demos.lr")
+        .settings(shallow_tree)
+        .suffix("_tree3")
         .compile_or_exit();
 }

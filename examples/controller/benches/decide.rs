@@ -1,6 +1,7 @@
 //! Decisions per second on the windows the episodes of 2..8 × 2..8 meet
 //! (both schedulers, every decision in the order the episodes make it),
-//! and on 100,000 uniform random valid keys: the generated code (decision tree and chain shapes),
+//! and on 100,000 uniform random valid keys: the generated code (the chain,
+//! the decision tree, and the tree at most three cells deep),
 //! lrc's interpreter (`TableController` over the parsed `.lr` file) and,
 //! for the compiled table, the SVM it was compiled from (C and gamma from
 //! the table's provenance, fitted on `demos/`). Run with
@@ -25,12 +26,23 @@ mod demos_tree {
     include!(concat!(env!("OUT_DIR"), "/demos_tree.rs"));
 }
 
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod eastward_tree3 {
+    include!(concat!(env!("OUT_DIR"), "/eastward_tree3.rs"));
+}
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod demos_tree3 {
+    include!(concat!(env!("OUT_DIR"), "/demos_tree3.rs"));
+}
+
 /// A linked table in both shapes, with the `.lr` file it was made from.
 struct Subject {
     name: &'static str,
     path: &'static str,
     tree: fn(WindowKey) -> Label,
     chain: fn(WindowKey) -> Label,
+    /// The tree at most three cells deep, then chains.
+    tree3: fn(WindowKey) -> Label,
 }
 
 /// `n` valid keys, every cell uniform over empty, module and obstacle
@@ -88,12 +100,14 @@ fn decisions(c: &mut Criterion) {
             path: "rules/eastward.lr",
             tree: eastward_tree::decide,
             chain: eastward::decide,
+            tree3: eastward_tree3::decide,
         },
         Subject {
             name: "demos",
             path: "rules/demos.lr",
             tree: demos_tree::decide,
             chain: demos::decide,
+            tree3: demos_tree3::decide,
         },
     ];
     for Subject {
@@ -101,6 +115,7 @@ fn decisions(c: &mut Criterion) {
         path,
         tree,
         chain,
+        tree3,
     } in subjects
     {
         let (table, interpreted) = common::interpreted(path);
@@ -114,6 +129,9 @@ fn decisions(c: &mut Criterion) {
             group.throughput(Throughput::Elements(windows.len() as u64));
             group.bench_function("generated tree", |b| b.iter(|| run(tree, &windows)));
             group.bench_function("generated chain", |b| b.iter(|| run(chain, &windows)));
+            group.bench_function("generated tree depth 3", |b| {
+                b.iter(|| run(tree3, &windows))
+            });
             group.bench_function("interpreted", |b| {
                 b.iter(|| run(|k| interpreted.decide(k), &windows))
             });

@@ -5,7 +5,8 @@
 //! match a chosen rule so that every rule and its order are exercised),
 //! for both linked tables, both shapes, and the tables with no rule, one
 //! rule and overlapping rules; the small tables in the default shape (the
-//! chain) and the two gaits in both shapes.
+//! chain) and the two gaits in both shapes (the tree unbounded and at most
+//! three cells deep).
 
 mod common;
 
@@ -21,6 +22,12 @@ mod eastward_tree {
 }
 mod demos_tree {
     include!(concat!(env!("OUT_DIR"), "/demos_tree.rs"));
+}
+mod eastward_tree3 {
+    include!(concat!(env!("OUT_DIR"), "/eastward_tree3.rs"));
+}
+mod demos_tree3 {
+    include!(concat!(env!("OUT_DIR"), "/demos_tree3.rs"));
 }
 mod no_rules {
     include!(concat!(env!("OUT_DIR"), "/no_rules.rs"));
@@ -50,6 +57,12 @@ fn linked() -> Vec<Linked> {
         ),
         ("rules/demos.lr", demos::decide, &demos::Rules),
         ("rules/demos.lr", demos_tree::decide, &demos_tree::Rules),
+        (
+            "rules/eastward.lr",
+            eastward_tree3::decide,
+            &eastward_tree3::Rules,
+        ),
+        ("rules/demos.lr", demos_tree3::decide, &demos_tree3::Rules),
         (
             "examples/controller/tests/tables/no_rules.lr",
             no_rules::decide,

@@ -31,19 +31,30 @@ pub struct Args {
     /// faster one measured), or a decision tree over the tested cells.
     #[arg(long, value_enum, default_value = "chain")]
     shape: ShapeArg,
+    /// With --shape tree: the most cells tested on the way to a node
+    /// before it tests its remaining rules in order (default: no limit).
+    #[arg(long, value_name = "N")]
+    max_depth: Option<usize>,
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    let shape = match args.shape {
+        ShapeArg::Tree => Shape::Tree,
+        ShapeArg::Chain => Shape::Chain,
+    };
+    let mut settings = RustSettings::builder().shape(shape);
+    if let Some(depth) = args.max_depth {
+        if shape != Shape::Tree {
+            return Err(lrc::Error::usage("--max-depth needs --shape tree"));
+        }
+        settings = settings.max_depth(depth);
+    }
+    let settings = settings.build()?;
     if let Some(out) = &args.output {
         lrc::io::check_output_folder(out)?;
     }
     let source = lrc::io::read_source(&args.file)?;
     let table = lrc::rules::parse(&source)?;
-    let shape = match args.shape {
-        ShapeArg::Tree => Shape::Tree,
-        ShapeArg::Chain => Shape::Chain,
-    };
-    let settings = RustSettings::builder().shape(shape).build()?;
     let code = lrc::emit::rust::generate(&table, &source.path, &settings);
     match &args.output {
         Some(out) => lrc::io::write_atomic(out, code.as_bytes())?,
