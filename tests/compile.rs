@@ -6,7 +6,8 @@
 //! The parameters are fixed (`--c`/`--gamma`/`--lambda`) and the start set
 //! is the rectangles 2..4 × 2..5 so the suite stays fast; the full default
 //! run is the README's main command, and one test pins its output on a
-//! frozen copy of the demonstrations byte for byte.
+//! frozen copy of the demonstrations byte for byte; another requires the
+//! committed `rules/demos.lr` to be today's output for `demos/`.
 
 use std::path::PathBuf;
 
@@ -224,4 +225,36 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
     assert_eq!(successes[c.report.chosen], best, "{successes:?}");
     assert!(c.text.contains("meta model.select \"gait\""));
     check(&c, &cfg);
+}
+
+/// `rules/demos.lr`, the table the example controller links, is what
+/// `lrc compile demos/ -o rules/demos.lr` writes from today's `demos/`,
+/// with the grid fixed at the point the file records (so the test does not
+/// run the grid search; that the search picks this point is left to the
+/// command). When `demos/` changes, make the file again with
+/// `cargo run --release -- compile demos/ -o rules/demos.lr`.
+#[test]
+fn rules_demos_lr_is_compiled_from_demos() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let committed = std::fs::read_to_string(root.join("rules/demos.lr")).unwrap();
+    let table = lrc::rules::parse(&lrc::Source::new("rules/demos.lr", committed.clone())).unwrap();
+    let param = |k: &str| -> f64 { table.header().meta(k).unwrap().parse().unwrap() };
+    let grid = GridSettings::builder(ModelKind::Svm)
+        .c(Grid::single(param("model.c"), Spacing::Geometric).unwrap())
+        .gamma(Grid::single(param("model.gamma"), Spacing::Linear).unwrap());
+    let cfg = CompileConfig::builder(ModelKind::Svm)
+        .grid(grid.build())
+        .build()
+        .unwrap();
+    let mut set =
+        lrc::demo::load(&[root.join("demos")]).expect("the committed demonstrations check");
+    let prefix = format!("{}/", root.display());
+    for f in &mut set.files {
+        f.path = f.path.strip_prefix(&prefix).unwrap_or(&f.path).to_string();
+    }
+    let c = compile(&set, &cfg, &lrc::progress::Silent).unwrap();
+    assert!(
+        c.text == committed,
+        "rules/demos.lr is stale: run `cargo run --release -- compile demos/ -o rules/demos.lr`"
+    );
 }
