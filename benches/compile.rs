@@ -19,6 +19,7 @@ use lrc::enumerate::{enumerate, enumerate_orders, label_all, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::learn::{fit_model, loocv_grid, Grid, GridSettings, ModelKind, Spacing};
 use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
+use lrc::progress::Silent;
 use lrc::runtime::FnController;
 use lrc::sim::{eval, StartSet};
 
@@ -45,18 +46,29 @@ fn end_to_end(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let flat = ["demos/east-4x4.demo", "demos/east-small.demo"];
     let demos = lrc::demo::load(&flat.map(|f| root.join(f))).unwrap();
-    let mut cfg = CompileConfig::new(ModelKind::Svm);
-    cfg.grid = GridSettings::builder(ModelKind::Svm)
-        .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
-        .gamma(Grid::single(0.01, Spacing::Linear).unwrap())
-        .build();
-    let once = compile(&demos, &cfg).unwrap();
+    let cfg = CompileConfig::builder(ModelKind::Svm)
+        .grid(
+            GridSettings::builder(ModelKind::Svm)
+                .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+                .gamma(Grid::single(0.01, Spacing::Linear).unwrap())
+                .build(),
+        )
+        .build()
+        .unwrap();
+    let once = compile(&demos, &cfg, &lrc::progress::Silent).unwrap();
     for s in &once.report.stages {
         eprintln!("stage {:>10}: {:.3}s", s.name, s.time.as_secs_f64());
     }
     c.bench_function(
         "compile/end to end (svm C=1000 gamma=0.01, 2..8x2..8)",
-        |b| b.iter(|| compile(&demos, &cfg).unwrap().text.len()),
+        |b| {
+            b.iter(|| {
+                compile(&demos, &cfg, &lrc::progress::Silent)
+                    .unwrap()
+                    .text
+                    .len()
+            })
+        },
     );
 }
 
@@ -69,19 +81,23 @@ fn demos_stages(c: &mut Criterion) {
     let settings = GridSettings::builder(ModelKind::Svm).build();
     c.bench_function("demos/train (default LOOCV grid and fit)", |b| {
         b.iter(|| {
-            let grid = loocv_grid(&data, &settings).unwrap();
+            let grid = loocv_grid(&data, &settings, &lrc::progress::Silent).unwrap();
             fit_model(&data, &grid.points[grid.chosen]).unwrap()
         })
     });
-    let grid = loocv_grid(&data, &settings).unwrap();
+    let grid = loocv_grid(&data, &settings, &lrc::progress::Silent).unwrap();
     let model = fit_model(&data, &grid.points[grid.chosen]).unwrap();
     let matrix = default_matrix();
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
     let cfg = EnumerateConfig::default();
     c.bench_function("demos/enumerate (2..8x2..8, 8 seeds)", |b| {
-        b.iter(|| enumerate(&matrix, &model, &training, &cfg).windows.len())
+        b.iter(|| {
+            enumerate(&matrix, &model, &training, &cfg, &lrc::progress::Silent)
+                .windows
+                .len()
+        })
     });
-    let enumeration = enumerate(&matrix, &model, &training, &cfg);
+    let enumeration = enumerate(&matrix, &model, &training, &cfg, &lrc::progress::Silent);
     c.bench_function("demos/label", |b| {
         b.iter(|| label_all(&enumeration.windows, &model).len())
     });
@@ -94,7 +110,12 @@ fn demos_stages(c: &mut Criterion) {
     // gives).
     let table = lrc::runtime::RuleSet::new(&minimised.rules);
     c.bench_function("demos/evaluate (table and model)", |b| {
-        b.iter(|| (eval(&matrix, &table).success, eval(&matrix, &model).success))
+        b.iter(|| {
+            (
+                eval(&matrix, &table, &Silent).success,
+                eval(&matrix, &model, &Silent).success,
+            )
+        })
     });
 }
 

@@ -64,9 +64,13 @@ fn grids(c: &mut Criterion) {
     let mut g = c.benchmark_group("loocv grid 10x10");
     g.sample_size(10);
     let rls = GridSettings::builder(ModelKind::Rls).build();
-    g.bench_function("rls", |b| b.iter(|| loocv_grid(&data, &rls).unwrap()));
+    g.bench_function("rls", |b| {
+        b.iter(|| loocv_grid(&data, &rls, &lrc::progress::Silent).unwrap())
+    });
     let svm = GridSettings::builder(ModelKind::Svm).build();
-    g.bench_function("svm", |b| b.iter(|| loocv_grid(&data, &svm).unwrap()));
+    g.bench_function("svm", |b| {
+        b.iter(|| loocv_grid(&data, &svm, &lrc::progress::Silent).unwrap())
+    });
     g.finish();
     let data = episode_data(4000);
     let mut g = c.benchmark_group("5-fold grid 10x10 episodes");
@@ -74,7 +78,9 @@ fn grids(c: &mut Criterion) {
     let svm = GridSettings::builder(ModelKind::Svm)
         .validation(Validation::KFold(5))
         .build();
-    g.bench_function("svm 4000", |b| b.iter(|| loocv_grid(&data, &svm).unwrap()));
+    g.bench_function("svm 4000", |b| {
+        b.iter(|| loocv_grid(&data, &svm, &lrc::progress::Silent).unwrap())
+    });
     g.finish();
 }
 

@@ -55,12 +55,20 @@ fn whole(c: &mut Criterion) {
     group.sample_size(10);
     for (rows, cols) in STARTS {
         let starts = [Start::rectangle(rows, cols)];
-        let states = verify(&table, &starts, &settings).unwrap().states();
+        let states = verify(&table, &starts, &settings, &lrc::progress::Silent)
+            .unwrap()
+            .states();
         group.throughput(Throughput::Elements(states as u64));
         group.bench_with_input(
             BenchmarkId::from_parameter(format!("{rows}x{cols}")),
             &starts,
-            |b, s| b.iter(|| verify(&table, black_box(s), &settings).unwrap().states()),
+            |b, s| {
+                b.iter(|| {
+                    verify(&table, black_box(s), &settings, &lrc::progress::Silent)
+                        .unwrap()
+                        .states()
+                })
+            },
         );
     }
     group.finish();

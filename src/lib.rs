@@ -47,27 +47,38 @@
 
 pub use lrc_runtime as runtime;
 
+// The build-script API and what it reads and writes: all that a
+// controller's build.rs gets with `default-features = false`.
 pub mod build;
-pub mod check;
-pub mod compile;
-pub mod controllers;
-pub mod dataset;
-pub mod demo;
 pub mod diag;
-pub mod diff;
 pub mod emit;
-pub mod enumerate;
 pub mod io;
-pub mod lattice;
-pub mod learn;
-pub mod memo;
-pub mod minimise;
-pub mod progress;
 pub mod rules;
-pub mod sim;
-pub mod svg;
 pub mod syntax;
-pub mod teach;
-pub mod verify;
+
+/// Declares modules that exist with the `full` feature (the default) only.
+macro_rules! with_full_feature {
+    ($($module:item)*) => { $( #[cfg(feature = "full")] $module )* };
+}
+
+// The learner, the simulator, the checks and what the binary uses.
+with_full_feature! {
+    pub mod check;
+    pub mod compile;
+    pub mod controllers;
+    pub mod dataset;
+    pub mod demo;
+    pub mod diff;
+    pub mod enumerate;
+    pub mod lattice;
+    pub mod learn;
+    pub mod memo;
+    pub mod minimise;
+    pub mod progress;
+    pub mod sim;
+    pub mod svg;
+    pub mod teach;
+    pub mod verify;
+}
 
 pub use diag::{Diagnostic, Error, Result, Source};

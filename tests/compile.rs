@@ -6,7 +6,8 @@
 //! The parameters are fixed (`--c`/`--gamma`/`--lambda`) and the start set
 //! is the rectangles 2..4 × 2..5 so the suite stays fast; the full default
 //! run is the README's main command, and one test pins its output on a
-//! frozen copy of the demonstrations byte for byte.
+//! frozen copy of the demonstrations byte for byte; another requires the
+//! committed `rules/demos.lr` to be today's output for `demos/`.
 
 use std::path::PathBuf;
 
@@ -66,29 +67,41 @@ fn config(kind: ModelKind) -> CompileConfig {
             .lambda(Grid::single(1e-3, Spacing::Geometric).unwrap())
             .gamma(Grid::single(0.05, Spacing::Linear).unwrap()),
     };
-    let mut cfg = CompileConfig::new(kind);
-    cfg.grid = grid.build();
-    cfg.matrix = matrix("2..4x2..5", 2);
-    cfg.enumerate = EnumerateConfig::builder()
-        .state_bound(300)
-        .orders_max_modules(9)
-        .build();
-    cfg.name = format!("{}-test", kind.name());
-    cfg
+    CompileConfig::builder(kind)
+        .grid(grid.build())
+        .matrix(matrix("2..4x2..5", 2))
+        .enumerate(
+            EnumerateConfig::builder()
+                .state_bound(300)
+                .orders_max_modules(9)
+                .build(),
+        )
+        .name(format!("{}-test", kind.name()))
+        .build()
+        .unwrap()
 }
 
 /// The checks every compiled table must pass.
 fn check(c: &Compiled, cfg: &CompileConfig) {
     let table = c.table.controller();
-    // Every collected window: the table decides as the model.
+    // The labels are a model's own decisions, not an artefact of the
+    // pipeline's memoised, parallel labelling: a model fitted afresh at the
+    // chosen parameters decides every collected window so.
+    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
+        .samples
+        .iter()
+        .map(|s| (s.key, s.label))
+        .collect();
+    let refit = lrc::learn::fit_model(&data, c.report.chosen()).unwrap();
+    // Every collected window: the table decides as that model.
     for (&k, &l) in &c.decisions {
+        assert_eq!(refit.decide(k), l, "the refit model, window\n{k}");
         assert_eq!(table.decide(k), l, "window\n{k}");
-        assert_eq!(c.model.decide(k), l);
     }
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
     // Every episode of the start set: the same trace, move for move.
     assert!(c.report.agreement.differing.is_empty());
-    for s in cfg.matrix.starts().iter() {
+    for s in cfg.matrix().starts().iter() {
         for (scheduler, seed) in [
             (Scheduler::Sequential, 0),
             (Scheduler::Random, 0),
@@ -120,9 +133,16 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
 /// writes the new table to that file and says why in its commit.
 #[test]
 fn the_default_run_is_byte_identical_to_the_baseline() {
-    let mut cfg = CompileConfig::new(ModelKind::Svm);
-    cfg.grid = config(ModelKind::Svm).grid;
-    let c = compile(&demos_in("tests/fixtures/compile/baseline"), &cfg).unwrap();
+    let cfg = CompileConfig::builder(ModelKind::Svm)
+        .grid(config(ModelKind::Svm).grid().clone())
+        .build()
+        .unwrap();
+    let c = compile(
+        &demos_in("tests/fixtures/compile/baseline"),
+        &cfg,
+        &lrc::progress::Silent,
+    )
+    .unwrap();
     let expected = std::fs::read_to_string(
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/compile/baseline-rules.lr"),
     )
@@ -133,7 +153,7 @@ fn the_default_run_is_byte_identical_to_the_baseline() {
 #[test]
 fn svm_table() {
     let cfg = config(ModelKind::Svm);
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     check(&c, &cfg);
     insta::assert_snapshot!(c.text);
 }
@@ -141,10 +161,12 @@ fn svm_table() {
 #[test]
 fn rls_table() {
     let cfg = config(ModelKind::Rls);
-    let c = compile(&demos(), &cfg).unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     check(&c, &cfg);
     assert_eq!(
-        compile(&demos(), &cfg).unwrap().text,
+        compile(&demos(), &cfg, &lrc::progress::Silent)
+            .unwrap()
+            .text,
         c.text,
         "byte-identical"
     );
@@ -153,17 +175,22 @@ fn rls_table() {
 
 #[test]
 fn gait_selection_takes_the_grid_model_that_succeeds_most() {
-    let mut cfg = config(ModelKind::Svm);
-    cfg.grid = GridSettings::builder(ModelKind::Svm)
-        .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
-        .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
-        .build();
-    cfg.select = lrc::compile::Select::Gait;
-    cfg.matrix = matrix("3..4x3..4", 1);
-    cfg.enumerate = EnumerateConfig::builder().orders_max_modules(0).build();
-    let c = compile(&demos(), &cfg).unwrap();
+    let cfg = config(ModelKind::Svm)
+        .to_builder()
+        .grid(
+            GridSettings::builder(ModelKind::Svm)
+                .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+                .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
+                .build(),
+        )
+        .select(lrc::compile::Select::Gait)
+        .matrix(matrix("3..4x3..4", 1))
+        .enumerate(EnumerateConfig::builder().orders_max_modules(0).build())
+        .build()
+        .unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
     // Both schedulers weigh alike: the sequential share plus the random one.
-    let both = RunMatrix::builder(cfg.matrix.starts().clone())
+    let both = RunMatrix::builder(cfg.matrix().starts().clone())
         .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
         .build()
         .unwrap();
@@ -179,7 +206,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
         .iter()
         .map(|p| {
             let m = lrc::learn::fit_model(&data, p).unwrap();
-            let r = lrc::sim::eval(&both, &m);
+            let r = lrc::sim::eval(&both, &m, &lrc::progress::Silent);
             let (mut seq, mut rnd) = ((0, 0), (0, 0));
             for e in &r.results {
                 let t = if e.scheduler == lrc::sim::Scheduler::Random {
@@ -198,4 +225,36 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
     assert_eq!(successes[c.report.chosen], best, "{successes:?}");
     assert!(c.text.contains("meta model.select \"gait\""));
     check(&c, &cfg);
+}
+
+/// `rules/demos.lr`, the table the example controller links, is what
+/// `lrc compile demos/ -o rules/demos.lr` writes from today's `demos/`,
+/// with the grid fixed at the point the file records (so the test does not
+/// run the grid search; that the search picks this point is left to the
+/// command). When `demos/` changes, make the file again with
+/// `cargo run --release -- compile demos/ -o rules/demos.lr`.
+#[test]
+fn rules_demos_lr_is_compiled_from_demos() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let committed = std::fs::read_to_string(root.join("rules/demos.lr")).unwrap();
+    let table = lrc::rules::parse(&lrc::Source::new("rules/demos.lr", committed.clone())).unwrap();
+    let param = |k: &str| -> f64 { table.header().meta(k).unwrap().parse().unwrap() };
+    let grid = GridSettings::builder(ModelKind::Svm)
+        .c(Grid::single(param("model.c"), Spacing::Geometric).unwrap())
+        .gamma(Grid::single(param("model.gamma"), Spacing::Linear).unwrap());
+    let cfg = CompileConfig::builder(ModelKind::Svm)
+        .grid(grid.build())
+        .build()
+        .unwrap();
+    let mut set =
+        lrc::demo::load(&[root.join("demos")]).expect("the committed demonstrations check");
+    let prefix = format!("{}/", root.display());
+    for f in &mut set.files {
+        f.path = f.path.strip_prefix(&prefix).unwrap_or(&f.path).to_string();
+    }
+    let c = compile(&set, &cfg, &lrc::progress::Silent).unwrap();
+    assert!(
+        c.text == committed,
+        "rules/demos.lr is stale: run `cargo run --release -- compile demos/ -o rules/demos.lr`"
+    );
 }

@@ -1,28 +1,10 @@
 //! `lrc sim` and `lrc eval` through the binary: outputs, exit codes, files
 //! written, and bad input.
 
+mod common;
 mod plain;
 
-use std::process::Command;
-
-/// Runs `lrc` with `args` in `dir`; returns (exit code, stdout, stderr).
-fn lrc_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args(args)
-        .current_dir(dir)
-        .env("LRC_NO_PROGRESS", "1")
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn lrc(args: &[&str]) -> (i32, String, String) {
-    lrc_in(std::path::Path::new("."), args)
-}
+use common::{lrc, lrc_in};
 
 /// A bad command line: exit 2 and the message, pinned.
 fn refused(name: &str, args: &[&str]) {
@@ -323,4 +305,30 @@ fn an_unwritable_output_is_refused() {
     ]);
     assert_eq!(code, 2);
     assert!(stderr.contains("does not exist"), "{stderr}");
+}
+
+/// A reader that stops early (`lrc eval … | head`) closes the pipe: lrc
+/// ends quietly with exit 0 instead of panicking on the write.
+#[test]
+fn a_closed_output_pipe_ends_lrc_quietly() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lrc"))
+        .args([
+            "eval",
+            "rules/eastward.lr",
+            "--rows",
+            "2..8",
+            "--cols",
+            "2..8",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("LRC_NO_PROGRESS", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("lrc runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
 }

@@ -149,7 +149,13 @@ fn replays(c: &dyn Controller, ce: &Counterexample) {
 }
 
 fn run(c: &dyn Controller, starts: &[Start]) -> verify::Report {
-    verify::verify(c, starts, &VerifySettings::default()).expect("verifies")
+    verify::verify(
+        c,
+        starts,
+        &VerifySettings::default(),
+        &lrc::progress::Silent,
+    )
+    .expect("verifies")
 }
 
 fn first(report: &verify::Report, kind: Kind) -> &Counterexample {
@@ -226,7 +232,7 @@ fn a_clean_gait_is_proved_and_an_incomplete_search_proves_nothing() {
     assert!(report.is_clean(), "{}", report.to_text(3));
     assert_eq!(report.starts[0].states, 11);
     let tiny = VerifySettings::builder().max_states(3).build().unwrap();
-    let capped = verify::verify(&roll, &starts, &tiny).unwrap();
+    let capped = verify::verify(&roll, &starts, &tiny, &lrc::progress::Silent).unwrap();
     let s = &capped.starts[0];
     assert!(!s.complete);
     assert_eq!((s.safety, s.progress), (Verdict::Unknown, Verdict::Unknown));

@@ -21,11 +21,12 @@ use std::time::{Duration, Instant};
 
 use crate::dataset::TrainingSet;
 use crate::demo::DemoSet;
-use crate::diag::Result;
+use crate::diag::{Error, Result};
 use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
+use crate::progress::{Progress, Silent};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
 use crate::sim::{self, EvalReport, RunMatrix, Scheduler, StartSet};
@@ -52,35 +53,19 @@ impl Select {
     }
 }
 
-/// Everything `compile` needs besides the demonstrations.
+/// Everything `compile` needs besides the demonstrations. Build with
+/// [`CompileConfig::builder`]; every part has a documented default.
 #[derive(Clone, Debug)]
 pub struct CompileConfig {
-    /// The classifier and its grids (a given parameter is a grid of one).
-    pub grid: GridSettings,
-    /// Default: [`Select::Loocv`].
-    pub select: Select,
-    /// The episodes of enumeration and of the agreement check (and the
-    /// start set of `Select::Gait`). Default: rectangles 2..8 × 2..8 on a
-    /// floor, the sequential scheduler and the random one with seeds 0..8.
-    pub matrix: RunMatrix,
-    /// Default: [`EnumerateConfig::default`].
-    pub enumerate: EnumerateConfig,
-    /// Default: [`MinimiseConfig::default`].
-    pub minimise: MinimiseConfig,
-    /// The table's name in its header. Default `compiled`.
-    pub name: String,
-    /// Verify the compiled table (`lrc verify`) on the starts with at most
-    /// [`VERIFY_MAX_MODULES`] modules. Default: `None` (not verified).
-    pub verify: Option<crate::verify::VerifySettings>,
-    /// Compare the table with the model on episodes the enumeration did not
-    /// run (other seeds, larger rectangles). Default: true.
-    pub held_out: bool,
-    /// Safe by construction: every collected window where the model's
-    /// move may disconnect the robot as far as the window can tell
-    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
-    /// is STAY, for the enumeration, the minimiser and the evaluation
-    /// alike. Default false.
-    pub safe: bool,
+    grid: GridSettings,
+    select: Select,
+    matrix: RunMatrix,
+    enumerate: EnumerateConfig,
+    minimise: MinimiseConfig,
+    name: String,
+    verify: Option<crate::verify::VerifySettings>,
+    held_out: bool,
+    safe: bool,
 }
 
 /// The largest start `--verify` verifies: every start up to 3 × 4 searches
@@ -88,9 +73,10 @@ pub struct CompileConfig {
 pub const VERIFY_MAX_MODULES: usize = 12;
 
 impl CompileConfig {
-    /// The defaults for a model kind.
-    pub fn new(kind: ModelKind) -> CompileConfig {
-        CompileConfig {
+    /// The defaults for a model kind (see each setter of
+    /// [`CompileConfigBuilder`]).
+    pub fn builder(kind: ModelKind) -> CompileConfigBuilder {
+        CompileConfigBuilder(CompileConfig {
             grid: GridSettings::builder(kind).build(),
             select: Select::Loocv,
             matrix: default_matrix(),
@@ -100,7 +86,135 @@ impl CompileConfig {
             verify: None,
             held_out: true,
             safe: false,
+        })
+    }
+
+    /// The classifier and its grids.
+    pub fn grid(&self) -> &GridSettings {
+        &self.grid
+    }
+
+    pub fn select(&self) -> Select {
+        self.select
+    }
+
+    /// The episodes of enumeration and of the agreement check.
+    pub fn matrix(&self) -> &RunMatrix {
+        &self.matrix
+    }
+
+    pub fn enumerate(&self) -> &EnumerateConfig {
+        &self.enumerate
+    }
+
+    pub fn minimise(&self) -> &MinimiseConfig {
+        &self.minimise
+    }
+
+    /// The table's name in its header.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn verify(&self) -> Option<&crate::verify::VerifySettings> {
+        self.verify.as_ref()
+    }
+
+    pub fn held_out(&self) -> bool {
+        self.held_out
+    }
+
+    pub fn safe(&self) -> bool {
+        self.safe
+    }
+
+    /// This configuration as a builder, to change a part of it.
+    pub fn to_builder(&self) -> CompileConfigBuilder {
+        CompileConfigBuilder(self.clone())
+    }
+}
+
+/// Builds a [`CompileConfig`]; [`CompileConfigBuilder::build`] checks the
+/// table name.
+#[derive(Clone, Debug)]
+pub struct CompileConfigBuilder(CompileConfig);
+
+impl CompileConfigBuilder {
+    /// The classifier and its grids (a given parameter is a grid of one).
+    /// Default: the kind's default grids ([`GridSettings::builder`]).
+    pub fn grid(mut self, grid: GridSettings) -> Self {
+        self.0.grid = grid;
+        self
+    }
+
+    /// How the grid point is chosen. Default: [`Select::Loocv`].
+    pub fn select(mut self, select: Select) -> Self {
+        self.0.select = select;
+        self
+    }
+
+    /// The episodes of enumeration and of the agreement check (and the
+    /// start set of `Select::Gait`). Default: rectangles 2..8 × 2..8 on a
+    /// floor, the sequential scheduler and the random one with seeds 0..8
+    /// ([`default_matrix`]).
+    pub fn matrix(mut self, matrix: RunMatrix) -> Self {
+        self.0.matrix = matrix;
+        self
+    }
+
+    /// Default: [`EnumerateConfig::default`].
+    pub fn enumerate(mut self, enumerate: EnumerateConfig) -> Self {
+        self.0.enumerate = enumerate;
+        self
+    }
+
+    /// Default: [`MinimiseConfig::default`].
+    pub fn minimise(mut self, minimise: MinimiseConfig) -> Self {
+        self.0.minimise = minimise;
+        self
+    }
+
+    /// The table's name in its header, one line, not empty. Default
+    /// `compiled`.
+    pub fn name(mut self, name: impl Into<String>) -> Self {
+        self.0.name = name.into();
+        self
+    }
+
+    /// Verify the compiled table (`lrc verify`) on the starts with at most
+    /// [`VERIFY_MAX_MODULES`] modules. Default: `None` (not verified).
+    pub fn verify(mut self, verify: Option<crate::verify::VerifySettings>) -> Self {
+        self.0.verify = verify;
+        self
+    }
+
+    /// Compare the table with the model on episodes the enumeration did not
+    /// run (other seeds, larger rectangles). Default: true.
+    pub fn held_out(mut self, held_out: bool) -> Self {
+        self.0.held_out = held_out;
+        self
+    }
+
+    /// Safe by construction: every collected window where the model's
+    /// move may disconnect the robot as far as the window can tell
+    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
+    /// is STAY, for the enumeration, the minimiser and the evaluation
+    /// alike. Default false.
+    pub fn safe(mut self, safe: bool) -> Self {
+        self.0.safe = safe;
+        self
+    }
+
+    /// The configuration, or a usage error when the name is empty or not
+    /// one line (a table header could not hold it).
+    pub fn build(self) -> Result<CompileConfig> {
+        let name = &self.0.name;
+        if name.trim().is_empty() || name.contains(['\n', '\r']) {
+            return Err(Error::usage(format!(
+                "the table name {name:?} must be one line of text"
+            )));
         }
+        Ok(self.0)
     }
 }
 
@@ -188,7 +302,8 @@ pub struct Compiled {
 }
 
 /// Runs the pipeline on checked demonstrations.
-pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
+/// Reports each stage's steps to `progress`.
+pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) -> Result<Compiled> {
     let mut stages = Vec::new();
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<Stage>| {
@@ -201,7 +316,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     };
     let set = TrainingSet::from_demos(demos);
     let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
-    let (grid, chosen, model) = train(&data, cfg)?;
+    let (grid, chosen, model) = train(&data, cfg, progress)?;
     lap("train", &mut stages);
 
     // The gait the table must reproduce: the model's, or with `safe` the
@@ -209,7 +324,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let safe_model = crate::check::Safe(&model);
     let gait: &dyn Controller = if cfg.safe { &safe_model } else { &model };
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
-    let enumeration = enumerate::enumerate(&cfg.matrix, gait, &training, &cfg.enumerate);
+    let enumeration = enumerate::enumerate(&cfg.matrix, gait, &training, &cfg.enumerate, progress);
     lap("enumerate", &mut stages);
 
     let decisions = enumerate::label_all(&enumeration.windows, gait);
@@ -245,9 +360,9 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
     let text = crate::rules::print(&table);
     lap("emit", &mut stages);
 
-    let mut agreement = agree(&cfg.matrix, &table, gait);
+    let mut agreement = agree(&cfg.matrix, &table, gait, progress);
     if cfg.held_out {
-        agreement.held_out = Some(held_out(&cfg.matrix, &table, gait)?);
+        agreement.held_out = Some(held_out(&cfg.matrix, &table, gait, progress)?);
     }
     lap("evaluate", &mut stages);
 
@@ -267,6 +382,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig) -> Result<Compiled> {
                     &table.controller(),
                     &small,
                     settings,
+                    progress,
                 )?)
             }
         }
@@ -312,8 +428,12 @@ fn params(p: &GridPoint) -> Vec<(String, String)> {
 }
 
 /// The grid search and the chosen model.
-fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport, usize, Model)> {
-    let grid = learn::loocv_grid(data, &cfg.grid)?;
+fn train(
+    data: &[(WindowKey, Label)],
+    cfg: &CompileConfig,
+    progress: &dyn Progress,
+) -> Result<(GridReport, usize, Model)> {
+    let grid = learn::loocv_grid(data, &cfg.grid, progress)?;
     match cfg.select {
         Select::Loocv => {
             let chosen = grid.chosen;
@@ -324,11 +444,11 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
             let both = RunMatrix::builder(cfg.matrix.starts().clone())
                 .sequential_and_random(GAIT_SELECT_SEEDS)
                 .build()?;
-            let bar = crate::progress::bar(grid.points.len() as u64, "gait select");
+            let bar = progress.stage("gait select", grid.points.len() as u64);
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = gait_score(&sim::eval(&both, &model));
+                let success = gait_score(&sim::eval(&both, &model, &Silent));
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -343,7 +463,7 @@ fn train(data: &[(WindowKey, Label)], cfg: &CompileConfig) -> Result<(GridReport
                     best = Some((i, success, model));
                 }
             }
-            bar.finish_and_clear();
+            drop(bar);
             let (chosen, _, model) = best.expect("a grid has a point");
             Ok((grid, chosen, model))
         }
@@ -370,10 +490,15 @@ fn gait_score(report: &EvalReport) -> usize {
 
 /// Evaluates the table and the model on the matrix (the enumeration's own
 /// episodes) and lists the episodes where they differ.
-fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement {
+fn agree(
+    matrix: &RunMatrix,
+    table: &Table,
+    model: &dyn Controller,
+    progress: &dyn Progress,
+) -> Agreement {
     let controller = table.controller();
-    let t = sim::eval(matrix, &controller);
-    let m = sim::eval(matrix, model);
+    let t = sim::eval(matrix, &controller, progress);
+    let m = sim::eval(matrix, model, progress);
     let differing = t
         .results
         .iter()
@@ -390,7 +515,12 @@ fn agree(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Agreement
 }
 
 /// The table against the model on held-out episodes ([`HeldOut`]).
-fn held_out(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Result<HeldOut> {
+fn held_out(
+    matrix: &RunMatrix,
+    table: &Table,
+    model: &dyn Controller,
+    progress: &dyn Progress,
+) -> Result<HeldOut> {
     use crate::sim::Scheduler;
     use rayon::prelude::*;
     let starts: &[sim::Start] = matrix.starts();
@@ -428,6 +558,7 @@ fn held_out(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Result
         }
     }
     let controller = table.controller();
+    let bar = progress.stage("held out", jobs.len() as u64);
     let runs: Vec<(String, bool, bool, bool)> = jobs
         .par_iter()
         .map(|(start, scheduler, seed)| {
@@ -437,6 +568,7 @@ fn held_out(matrix: &RunMatrix, table: &Table, model: &dyn Controller) -> Result
             let b = sim::run_episode(&start.world, model, &sim_cfg);
             let same = (a.outcome, a.moves, a.rounds) == (b.outcome, b.moves, b.rounds);
             let name = format!("{} {} seed {}", start.name, scheduler.name(), seed);
+            bar.inc(1);
             Ok((name, same, a.outcome.is_success(), b.outcome.is_success()))
         })
         .collect::<Result<_>>()?;

@@ -4,7 +4,9 @@
 //! The module exposes `pub fn decide(key: WindowKey) -> Label` and a unit
 //! struct `Rules` implementing the runtime's `Controller`. Two shapes of
 //! body exist, both exactly first match wins, no match STAY:
-//! - [`Shape::Tree`] (the default): a decision tree of nested `match`es on
+//! - [`Shape::Chain`] (the default): one `match` on the key with a guard
+//!   per rule, `k if k & MASK == VALUE`, in table order.
+//! - [`Shape::Tree`]: a decision tree of nested `match`es on
 //!   the two bits of one cell at a time. Each node holds the rules that can
 //!   still match, in table order; it tests a cell the first of them
 //!   constrains (the one most of them constrain), drops in each arm the
@@ -12,8 +14,17 @@
 //!   rule has nothing left to test. Arms that keep the same rules are one
 //!   arm. A node budget bounds the code: past it a node tests its
 //!   remaining rules in order, like the chain.
-//! - [`Shape::Chain`]: one `match` on the key with a guard per rule,
-//!   `k if k & MASK == VALUE`, in table order.
+//!
+//! A depth limit (`max_depth`) makes the tree test at most that many cells
+//! before a chain of the rules left.
+//!
+//! The chain is the default because `cargo bench -p lrc-example-controller`
+//! measured it fastest for `rules/eastward.lr` (1.5× the tree on the
+//! decisions its episodes make, 2.9× on uniform random keys, where the
+//! tree's branches mispredict) and on uniform keys for `rules/demos.lr`, and
+//! it is the smallest (1.6 KB against 52 KB for the tree of
+//! `rules/demos.lr`); on the decisions the 60 rules of `rules/demos.lr`
+//! make, a tree at most 3 deep is fastest (1.9× the chain).
 //!
 //! A key design decision is that the text is laid out exactly as rustfmt
 //! lays it out (a test runs rustfmt on it), carries the table's provenance,
@@ -33,9 +44,9 @@ use crate::runtime::{Label, CENTRE, SIDE};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Shape {
     /// Nested `match`es on one cell at a time (module doc).
-    #[default]
     Tree,
-    /// One `match` with a guard per rule, in table order.
+    /// One `match` with a guard per rule, in table order (module doc).
+    #[default]
     Chain,
 }
 
@@ -44,19 +55,21 @@ pub enum Shape {
 pub struct RustSettings {
     shape: Shape,
     max_nodes: usize,
+    max_depth: usize,
 }
 
 impl Default for RustSettings {
     fn default() -> Self {
         RustSettings {
-            shape: Shape::Tree,
+            shape: Shape::Chain,
             max_nodes: 4096,
+            max_depth: usize::MAX,
         }
     }
 }
 
 impl RustSettings {
-    /// Default: a tree of at most 4096 matches.
+    /// Default: the chain; a tree would have at most 4096 matches.
     pub fn builder() -> RustSettingsBuilder {
         RustSettingsBuilder(RustSettings::default())
     }
@@ -68,6 +81,10 @@ impl RustSettings {
     pub fn max_nodes(&self) -> usize {
         self.max_nodes
     }
+
+    pub fn max_depth(&self) -> usize {
+        self.max_depth
+    }
 }
 
 /// Builds [`RustSettings`]; [`RustSettingsBuilder::build`] checks them.
@@ -75,7 +92,7 @@ impl RustSettings {
 pub struct RustSettingsBuilder(RustSettings);
 
 impl RustSettingsBuilder {
-    /// Default [`Shape::Tree`].
+    /// Default [`Shape::Chain`].
     pub fn shape(mut self, shape: Shape) -> Self {
         self.0.shape = shape;
         self
@@ -88,7 +105,17 @@ impl RustSettingsBuilder {
         self
     }
 
+    /// The most cells a tree tests on the way to a node before the node
+    /// tests its remaining rules in order. Default no limit; at least 1.
+    pub fn max_depth(mut self, max_depth: usize) -> Self {
+        self.0.max_depth = max_depth;
+        self
+    }
+
     pub fn build(self) -> Result<RustSettings> {
+        if self.0.max_depth == 0 {
+            return Err(Error::usage("a decision tree needs a depth of at least 1"));
+        }
         if self.0.max_nodes == 0 {
             return Err(Error::usage(
                 "a decision tree needs a node budget of at least 1",
@@ -102,7 +129,7 @@ impl RustSettingsBuilder {
 /// named it, shown in the provenance comment).
 pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String {
     let mut out = String::new();
-    preamble(&mut out, table, origin, settings.shape);
+    preamble(&mut out, table, origin, settings);
     let rules: Vec<Candidate> = table
         .compile()
         .iter()
@@ -119,7 +146,7 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
         Shape::Chain => Node::Chain(rules),
         Shape::Tree => {
             let mut budget = settings.max_nodes;
-            build(rules, &mut budget)
+            build(rules, &mut budget, settings.max_depth)
         }
     };
     let uses_bits = body.has_split();
@@ -175,16 +202,20 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
 }
 
 /// The comment block: origin, provenance, the rules with their pictures.
-fn preamble(out: &mut String, table: &Table, origin: &str, shape: Shape) {
+fn preamble(out: &mut String, table: &Table, origin: &str, settings: &RustSettings) {
     let _ = writeln!(
         out,
         "// Generated by lrc {} from {origin}; do not edit: change the .lr file and",
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(out, "// generate again.");
-    let shape_text = match shape {
-        Shape::Tree => "a decision tree over the cells the rules test",
-        Shape::Chain => "one match arm per rule, in table order",
+    let shape_text = match settings.shape {
+        Shape::Tree if settings.max_depth < usize::MAX => format!(
+            "a decision tree over the cells the rules test, at most {} deep",
+            settings.max_depth
+        ),
+        Shape::Tree => "a decision tree over the cells the rules test".to_string(),
+        Shape::Chain => "one match arm per rule, in table order".to_string(),
     };
     let _ = writeln!(out, "// Shape of `decide`: {shape_text}.");
     out.push_str("//\n");
@@ -248,15 +279,15 @@ impl Node {
 const CELL_VALUES: [u64; 3] = [0, 1, 2];
 
 /// The decision tree of `cands` (rules in table order), spending at most
-/// `budget` splits.
-fn build(cands: Vec<Candidate>, budget: &mut usize) -> Node {
+/// `budget` splits and at most `depth` levels of them.
+fn build(cands: Vec<Candidate>, budget: &mut usize, depth: usize) -> Node {
     let Some(first) = cands.first() else {
         return Node::Answer(None);
     };
     if first.mask == 0 {
         return Node::Answer(Some(first.rule));
     }
-    if *budget == 0 {
+    if *budget == 0 || depth == 0 {
         return Node::Chain(cands);
     }
     *budget -= 1;
@@ -280,7 +311,7 @@ fn build(cands: Vec<Candidate>, budget: &mut usize) -> Node {
     }
     let arms = arms
         .into_iter()
-        .map(|(values, kept)| (values, build(kept, budget)))
+        .map(|(values, kept)| (values, build(kept, budget, depth - 1)))
         .collect();
     Node::Split { cell, arms }
 }

@@ -29,6 +29,7 @@ use crate::dataset::TrainingSet;
 use crate::demo::DemoSet;
 use crate::diag::{Result, Source};
 use crate::lattice::{check_local, check_move, Cell, Label, Pos, World};
+use crate::progress::Progress;
 use crate::runtime::{Controller, WindowKey};
 use crate::sim::{run_episode_observed, Outcome, RunMatrix, Scheduler, SimConfig};
 
@@ -166,6 +167,7 @@ pub fn examine(
     table: &crate::rules::Table,
     teacher: Option<&dyn Controller>,
     human: &BTreeSet<WindowKey>,
+    progress: &dyn Progress,
 ) -> Examination {
     let controller = table.controller();
     let jobs = matrix.runs();
@@ -177,7 +179,7 @@ pub fn examine(
         lessons: Vec<Lesson>,
         teacher_cuts: usize,
     }
-    let bar = crate::progress::bar(jobs.len() as u64, "episodes");
+    let bar = progress.stage("episodes", jobs.len() as u64);
     let done: Vec<Job> = jobs
         .par_iter()
         .map(|run| {
@@ -245,7 +247,7 @@ pub fn examine(
             }
         })
         .collect();
-    bar.finish_and_clear();
+    drop(bar);
     let mut ex = Examination::default();
     let mut windows = BTreeSet::new();
     let mut taught = BTreeSet::new();
@@ -611,7 +613,7 @@ pub struct TeachConfig {
 
 impl TeachConfig {
     pub fn new(compile: CompileConfig) -> TeachConfig {
-        let exam = RunMatrix::builder(compile.matrix.starts().clone())
+        let exam = RunMatrix::builder(compile.matrix().starts().clone())
             .sequential_and_random(10)
             .build()
             .expect("ten seeds are valid");
@@ -658,6 +660,7 @@ pub fn teach(
     teacher: &dyn Controller,
     teacher_name: &str,
     cfg: &TeachConfig,
+    progress: &dyn Progress,
     mut on_round: impl FnMut(&Round),
 ) -> Result<(Vec<Round>, Compiled)> {
     // Windows people label by a move or a decision are never taught; a
@@ -696,14 +699,20 @@ pub fn teach(
         base_files.push((file, text));
     }
     loop {
-        let compiled = crate::compile::compile(&demos, &cfg.compile)?;
+        let compiled = crate::compile::compile(&demos, &cfg.compile, progress)?;
         let set = TrainingSet::from_demos(&demos);
         let human_labels = set
             .samples
             .iter()
             .filter(|s| s.origin.demo < human.demos.len())
             .count();
-        let exam = examine(&cfg.exam, &compiled.table, Some(teacher), &human_keys);
+        let exam = examine(
+            &cfg.exam,
+            &compiled.table,
+            Some(teacher),
+            &human_keys,
+            progress,
+        );
         let verified = if cfg.verify.is_empty() {
             None
         } else {

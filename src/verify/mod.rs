@@ -43,6 +43,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::diag::{Diagnostic, Error, Result};
+use crate::progress::Progress;
 use crate::runtime::Controller;
 use crate::sim::Start;
 
@@ -248,28 +249,14 @@ pub fn check_starts(starts: &[Start]) -> Result<()> {
 }
 
 /// Verifies `controller` on every start of `starts` (in parallel, results in
-/// start order).
+/// start order), reporting one step per start verified to `progress`.
 pub fn verify(
     controller: &dyn Controller,
     starts: &[Start],
     settings: &VerifySettings,
+    progress: &dyn Progress,
 ) -> Result<Report> {
-    verify_with_progress(
-        controller,
-        starts,
-        settings,
-        &indicatif::ProgressBar::hidden(),
-    )
-}
-
-/// [`verify`], advancing `bar` by one per start verified (the binary passes
-/// a visible bar; the library draws none).
-pub fn verify_with_progress(
-    controller: &dyn Controller,
-    starts: &[Start],
-    settings: &VerifySettings,
-    bar: &indicatif::ProgressBar,
-) -> Result<Report> {
+    let bar = progress.stage("verify", starts.len() as u64);
     check_starts(starts)?;
     let clock = Instant::now();
     let decisions = Decisions::new(controller);

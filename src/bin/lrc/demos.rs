@@ -83,10 +83,10 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                     lrc::dataset::TrainingSet::relabels(&set),
                 )
             };
-            print!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
+            out!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
             if !plain {
                 let yields = lrc::dataset::TrainingSet::yields(&set);
-                print!("{}", lrc::dataset::yields_report(&ts, &yields, 20));
+                out!("{}", lrc::dataset::yields_report(&ts, &yields, 20));
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -136,8 +136,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             };
             lrc::io::write_atomic(&output, text.as_bytes())?;
             let result = lrc::sim::EvalResult::new(&start, &cfg, &report);
-            print!("{}", result.to_text());
-            println!("wrote {}", output.display());
+            out!("{}", result.to_text());
+            outln!("wrote {}", output.display());
             Ok(if report.outcome.is_success() {
                 ExitCode::SUCCESS
             } else {

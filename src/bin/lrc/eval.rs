@@ -52,14 +52,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         b = b.max_moves(m);
     }
     let matrix = b.build()?;
-    let report = sim::eval(&matrix, &controller);
+    let report = sim::eval(&matrix, &controller, &crate::bars::Bars::from_env());
     if let Some(path) = &args.svg {
         lrc::io::write_atomic(path, sim::matrix_svg(&report).as_bytes())?;
     }
     if args.json {
-        println!("{}", report.to_json());
+        outln!("{}", report.to_json());
     } else {
-        print!("{}", report.table());
+        out!("{}", report.table());
     }
     Ok(if report.success == report.total {
         ExitCode::SUCCESS

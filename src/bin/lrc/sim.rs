@@ -63,7 +63,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let cfg = start.sim_config(b)?;
     // A bar over the move budget, updated every few thousand decisions.
-    let bar = lrc::progress::bar(cfg.move_budget(start.world.modules().len()), "moves");
+    let bar =
+        crate::bars::Bars::from_env().bar(cfg.move_budget(start.world.modules().len()), "moves");
     let mut decisions = 0u64;
     let report = sim::run_episode_observed(&start.world, &controller, &cfg, |grid, _, _, _| {
         decisions += 1;
@@ -90,9 +91,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let result = sim::EvalResult::new(&start, &cfg, &report);
     if args.json {
-        println!("{}", result.to_json());
+        outln!("{}", result.to_json());
     } else {
-        print!("{}", result.to_text());
+        out!("{}", result.to_text());
     }
     Ok(if report.outcome.is_success() {
         ExitCode::SUCCESS

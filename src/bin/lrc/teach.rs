@@ -187,12 +187,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
     }
     let demos = lrc::demo::load(&args.demos)?;
-    let mut compile = CompileConfig::new(ModelKind::Svm);
-    compile.grid = grid.build();
-    compile.matrix = RunMatrix::builder(starts)
-        .sequential_and_random(8)
+    let compile = CompileConfig::builder(ModelKind::Svm)
+        .grid(grid.build())
+        .matrix(
+            RunMatrix::builder(starts)
+                .sequential_and_random(8)
+                .build()?,
+        )
+        .safe(args.safe)
         .build()?;
-    compile.safe = args.safe;
     let mut cfg = TeachConfig::new(compile);
     cfg.exam = exam;
     cfg.rounds = args.rounds;
@@ -206,26 +209,27 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     cfg.base = base.to_vec();
     cfg.verify_max_states = args.verify_max_states;
     cfg.taught_dir = args.taught.display().to_string();
+    let bars = crate::bars::Bars::from_env();
 
     let Some(teacher) = teacher else {
         // One examination, and stubs for a person.
-        let compiled = lrc::compile::compile(&demos, &cfg.compile)?;
-        let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default());
-        println!(
+        let compiled = lrc::compile::compile(&demos, &cfg.compile, &bars)?;
+        let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default(), &bars);
+        outln!(
             "table: sequential {}, random {}, hazard windows {}",
             share(exam.sequential),
             share(exam.random),
             exam.hazards
         );
         for f in exam.failures.iter().take(args.show) {
-            println!("  {}", f.describe());
+            outln!("  {}", f.describe());
         }
         if exam.failures.len() > args.show {
-            println!("  … {} failing episodes in all", exam.failures.len());
+            outln!("  … {} failing episodes in all", exam.failures.len());
         }
         if let Some(out) = &args.output {
             lrc::io::write_atomic(out, compiled.text.as_bytes())?;
-            println!("wrote {}", out.display());
+            outln!("wrote {}", out.display());
         }
         if let Some(dir) = &args.stubs {
             let stubs = teach::stubs(&exam.failures, &args.demos[0].display().to_string())?;
@@ -233,7 +237,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             for (name, text) in &stubs {
                 lrc::io::write_atomic(&dir.join(name), text.as_bytes())?;
             }
-            println!(
+            outln!(
                 "wrote {} stubs (one per distinct failure) to {}",
                 stubs.len(),
                 dir.display()
@@ -254,7 +258,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .iter()
         .filter(|(k, _, _)| explicit.contains(k))
         .count();
-    println!(
+    outln!(
         "teacher {teacher_name}: contradicts {} of {} human-labelled windows ({by_move} labelled by a move or decision, never taught; {} only by an inferred STAY, which the teacher's decision may override)",
         contra.len(),
         human
@@ -277,7 +281,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     if !per_demo.is_empty() {
         let list: Vec<String> = per_demo.iter().map(|(d, n)| format!("{d} {n}")).collect();
-        println!(
+        outln!(
             "  labelled by a move or decision, per demonstration: {}",
             list.join(", ")
         );
@@ -287,21 +291,21 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .filter(|(k, _, _)| explicit.contains(k))
         .take(3)
     {
-        println!("  conflict: people say {h}, the teacher {t}:");
+        outln!("  conflict: people say {h}, the teacher {t}:");
         for line in key.to_string().lines() {
-            println!("    {line}");
+            outln!("    {line}");
         }
     }
-    println!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
+    outln!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
     let mut write_error = None;
-    let (rounds, compiled) = teach::teach(&demos, &teacher, &teacher_name, &cfg, |r| {
+    let (rounds, compiled) = teach::teach(&demos, &teacher, &teacher_name, &cfg, &bars, |r| {
         let verified = match &r.verified {
             Some(v) => format!("{}/{} clean", v.clean, v.starts),
             None => "-".to_string(),
         };
-        println!(
+        outln!(
             "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {:>7}  {:<9} {}",
             r.round,
             r.human_labels,
@@ -326,14 +330,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let last = rounds.last().expect("a round ran");
     if let Some(out) = &args.output {
         lrc::io::write_atomic(out, compiled.text.as_bytes())?;
-        println!("wrote {} (the last round's table)", out.display());
+        outln!("wrote {} (the last round's table)", out.display());
     }
     let cuts: usize = rounds
         .iter()
         .map(|r| r.exam.teacher_cuts + r.verified.as_ref().map_or(0, |v| v.teacher_cuts))
         .sum();
     if cuts > 0 {
-        println!("{cuts} visited decisions where the teacher's own move would disconnect the robot were not taught");
+        outln!("{cuts} visited decisions where the teacher's own move would disconnect the robot were not taught");
     }
     if let Some(svg) = &args.svg {
         lrc::io::write_atomic(svg, teach::curve_svg(&rounds).as_bytes())?;

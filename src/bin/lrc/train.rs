@@ -121,18 +121,18 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Validation::KFold(_) = validation {
         provenance.validation = Some(validation.name());
     }
-    let (report, model) = lrc::learn::train(&data, &settings)?;
+    let (report, model) = lrc::learn::train(&data, &settings, &crate::bars::Bars::from_env())?;
     let model = model.with_provenance(provenance);
     if let Some(path) = &args.heatmap {
         lrc::io::write_atomic(path, lrc::learn::heatmap_svg(&report).as_bytes())?;
     }
     lrc::io::write_atomic(&args.output, model.to_json().as_bytes())?;
     if args.json {
-        print!("{}", report.to_json());
+        out!("{}", report.to_json());
     } else {
-        print!("{}", report.table());
-        print!("{}", model.summary());
-        println!("wrote {}", args.output.display());
+        out!("{}", report.table());
+        out!("{}", model.summary());
+        outln!("wrote {}", args.output.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -56,9 +56,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(dir) = &args.counterexamples {
         lrc::io::create_folder(dir)?;
     }
-    let bar = lrc::progress::bar(starts.len() as u64, "verify");
-    let report = verify::verify_with_progress(&controller, &starts, &settings, &bar)?;
-    bar.finish_and_clear();
+    let report = verify::verify(
+        &controller,
+        &starts,
+        &settings,
+        &crate::bars::Bars::from_env(),
+    )?;
     if let Some(dir) = &args.counterexamples {
         for c in report.counterexamples() {
             let stem = dir.join(c.stem());
@@ -68,9 +71,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         }
     }
     if args.json {
-        print!("{}", report.to_json());
+        out!("{}", report.to_json());
     } else {
-        print!("{}", report.to_text(args.show));
+        out!("{}", report.to_text(args.show));
     }
     Ok(if report.is_clean() {
         ExitCode::SUCCESS

@@ -409,7 +409,7 @@ impl<'a> BinaryDual<'a> {
             .direct_solve_method("faer".to_owned())
             .max_threads(1)
             .build()
-            .map_err(|e| Error::usage(format!("clarabel settings: {e}")))?;
+            .map_err(|e| Error::internal(format!("clarabel settings: {e}")))?;
         let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
             .map_err(|e| self.failed(&e.to_string()))?;
         solver.solve();
@@ -425,7 +425,7 @@ impl<'a> BinaryDual<'a> {
 
     /// The error of a solver that did not finish.
     pub fn failed(&self, what: &str) -> Error {
-        Error::usage(format!(
+        Error::solver(format!(
             "the SVM dual of {} against {} did not solve ({what}) at C = {}, gamma = {}",
             self.positive,
             self.negative,
