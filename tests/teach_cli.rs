@@ -210,7 +210,7 @@ fn a_decisions_recording_labels_every_turn_by_the_controllers_own_decision() {
     assert!(text.contains(" decides STAY\n"), "{text}");
     // Every label is the teacher's own (effective) decision in that window:
     // no STAY is inferred for a neighbour the teacher would move.
-    let set = lrc::demo::load(&[out.clone()]).unwrap();
+    let set = lrc::demo::load(std::slice::from_ref(&out)).unwrap();
     let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
     let teacher = lrc::controllers::load("rules/eastward.lr").unwrap();
     let effective = |key: lrc::lattice::WindowKey, l: Label| {
