@@ -24,6 +24,7 @@ use crate::demo::DemoSet;
 use crate::diag::{Error, Result};
 use crate::emit::{self, Provenance};
 use crate::enumerate::{self, EnumerateConfig, Enumeration};
+use crate::memo::Memoized;
 use crate::learn::{self, GridPoint, GridReport, GridSettings, Model, ModelKind};
 use crate::minimise::{self, MinimiseConfig, Minimised};
 use crate::progress::{Progress, Silent};
@@ -321,8 +322,14 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
 
     // The gait the table must reproduce: the model's, or with `safe` the
     // model's with every move the window cannot prove safe made STAY.
+    // Every stage below asks it about the same windows again (the
+    // enumeration's episodes, the labels, the agreement and held-out
+    // episodes), and a model's answer is a kernel sum over its support
+    // vectors, so it is asked once per window.
     let safe_model = crate::check::Safe(&model);
-    let gait: &dyn Controller = if cfg.safe { &safe_model } else { &model };
+    let unmemoized: &dyn Controller = if cfg.safe { &safe_model } else { &model };
+    let memoized = Memoized::new(unmemoized);
+    let gait: &dyn Controller = &memoized;
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
     let enumeration = enumerate::enumerate(&cfg.matrix, gait, &training, &cfg.enumerate, progress);
     lap("enumerate", &mut stages);
