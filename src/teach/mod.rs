@@ -580,44 +580,29 @@ pub fn contradictions(
     out.into_iter().map(|(k, (h, t))| (k, h, t)).collect()
 }
 
-/// Settings of the teaching loop.
+/// Settings of the teaching loop. Build with [`TeachConfig::builder`];
+/// every part has a documented default.
 #[derive(Clone, Debug)]
 pub struct TeachConfig {
-    /// How each round compiles.
-    pub compile: CompileConfig,
-    /// The examination's episodes. Default: the compile matrix's starts,
-    /// the sequential scheduler and the random one with seeds 0..10.
-    pub exam: RunMatrix,
-    /// Rounds of teaching at most. Default 5.
-    pub rounds: usize,
-    /// Stop when both schedulers succeed on at least this share of their
-    /// episodes. Default 0.95.
-    pub target: f64,
-    /// Lessons recorded per round at most (the first in job order, the
-    /// episodes' before the verifier's). Default 400.
-    pub max_lessons: usize,
-    /// Small starts verified under every turn order each round, whose
-    /// configurations where the table goes wrong are taught too. Default
-    /// none.
-    pub verify: Vec<crate::sim::Start>,
-    /// States per start of those searches. Default 200 000.
-    pub verify_max_states: usize,
-    /// Starts whose sequential episode of the teacher is recorded before
-    /// round 0 as a `decisions only` demonstration (`base-NAME.demo`): a
-    /// base consistent with the teacher. Default none.
-    pub base: Vec<crate::sim::Start>,
-    /// Where the taught files are written (their provenance in the table).
-    /// Default `demos/taught`.
-    pub taught_dir: String,
+    compile: CompileConfig,
+    exam: RunMatrix,
+    rounds: usize,
+    target: f64,
+    max_lessons: usize,
+    verify: Vec<crate::sim::Start>,
+    verify_max_states: usize,
+    base: Vec<crate::sim::Start>,
+    taught_dir: String,
 }
 
 impl TeachConfig {
-    pub fn new(compile: CompileConfig) -> TeachConfig {
+    /// The defaults around how each round compiles.
+    pub fn builder(compile: CompileConfig) -> TeachConfigBuilder {
         let exam = RunMatrix::builder(compile.matrix().starts().clone())
             .sequential_and_random(10)
             .build()
             .expect("ten seeds are valid");
-        TeachConfig {
+        TeachConfigBuilder(TeachConfig {
             compile,
             exam,
             rounds: 5,
@@ -627,7 +612,126 @@ impl TeachConfig {
             verify_max_states: 200_000,
             base: Vec::new(),
             taught_dir: "demos/taught".to_string(),
+        })
+    }
+
+    /// How each round compiles.
+    pub fn compile(&self) -> &CompileConfig {
+        &self.compile
+    }
+
+    /// The examination's episodes.
+    pub fn exam(&self) -> &RunMatrix {
+        &self.exam
+    }
+
+    pub fn rounds(&self) -> usize {
+        self.rounds
+    }
+
+    pub fn target(&self) -> f64 {
+        self.target
+    }
+
+    pub fn max_lessons(&self) -> usize {
+        self.max_lessons
+    }
+
+    pub fn verify(&self) -> &[crate::sim::Start] {
+        &self.verify
+    }
+
+    pub fn verify_max_states(&self) -> usize {
+        self.verify_max_states
+    }
+
+    pub fn base(&self) -> &[crate::sim::Start] {
+        &self.base
+    }
+
+    pub fn taught_dir(&self) -> &str {
+        &self.taught_dir
+    }
+}
+
+/// Builds a [`TeachConfig`]; [`TeachConfigBuilder::build`] checks the
+/// numbers.
+#[derive(Clone, Debug)]
+pub struct TeachConfigBuilder(TeachConfig);
+
+impl TeachConfigBuilder {
+    /// The examination's episodes. Default: the compile matrix's starts,
+    /// the sequential scheduler and the random one with seeds 0..10.
+    pub fn exam(mut self, exam: RunMatrix) -> Self {
+        self.0.exam = exam;
+        self
+    }
+
+    /// Rounds of teaching at most. Default 5.
+    pub fn rounds(mut self, rounds: usize) -> Self {
+        self.0.rounds = rounds;
+        self
+    }
+
+    /// Stop when both schedulers succeed on at least this share of their
+    /// episodes, in 0..=1. Default 0.95.
+    pub fn target(mut self, target: f64) -> Self {
+        self.0.target = target;
+        self
+    }
+
+    /// Lessons recorded per round at most (the first in job order, the
+    /// episodes' before the verifier's), at least 1. Default 400.
+    pub fn max_lessons(mut self, max_lessons: usize) -> Self {
+        self.0.max_lessons = max_lessons;
+        self
+    }
+
+    /// Small starts verified under every turn order each round, whose
+    /// configurations where the table goes wrong are taught too. Default
+    /// none.
+    pub fn verify(mut self, starts: Vec<crate::sim::Start>) -> Self {
+        self.0.verify = starts;
+        self
+    }
+
+    /// States per start of those searches, at least 1. Default 200 000.
+    pub fn verify_max_states(mut self, states: usize) -> Self {
+        self.0.verify_max_states = states;
+        self
+    }
+
+    /// Starts whose sequential episode of the teacher is recorded before
+    /// round 0 as a `decisions only` demonstration (`base-NAME.demo`): a
+    /// base consistent with the teacher. Default none.
+    pub fn base(mut self, starts: Vec<crate::sim::Start>) -> Self {
+        self.0.base = starts;
+        self
+    }
+
+    /// Where the taught files are written (their provenance in the table).
+    /// Default `demos/taught`.
+    pub fn taught_dir(mut self, dir: impl Into<String>) -> Self {
+        self.0.taught_dir = dir.into();
+        self
+    }
+
+    /// The settings, or a usage error for a target outside 0..=1 or a
+    /// zero lesson or state budget.
+    pub fn build(self) -> Result<TeachConfig> {
+        let c = &self.0;
+        if !(0.0..=1.0).contains(&c.target) {
+            return Err(crate::diag::Error::usage(format!(
+                "the teaching target is a share of episodes in 0..=1, not {}",
+                c.target
+            )));
         }
+        if c.max_lessons == 0 || c.verify_max_states == 0 {
+            return Err(crate::diag::Error::usage(
+                "the lessons per round and the states per verified start must be at least 1",
+            ));
+        }
+        Ok(self.0)
     }
 }
 
@@ -844,4 +948,32 @@ pub fn curve_svg(rounds: &[Round]) -> String {
         svg.text(left + plot_w + 22.0, ly, 10.0, "start", name);
     }
     svg.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::ModelKind;
+
+    #[test]
+    fn the_settings_refuse_a_target_beyond_one_and_empty_budgets() {
+        let compile = CompileConfig::builder(ModelKind::Svm).build().unwrap();
+        let cfg = TeachConfig::builder(compile.clone()).build().unwrap();
+        assert_eq!((cfg.rounds(), cfg.max_lessons()), (5, 400));
+        assert_eq!(cfg.taught_dir(), "demos/taught");
+        // The examination defaults to the compile's starts with ten seeds.
+        assert_eq!(cfg.exam().seeds(), 10);
+        assert_eq!(
+            cfg.exam().starts().len(),
+            compile.matrix().starts().len()
+        );
+        for bad in [
+            TeachConfig::builder(compile.clone()).target(1.5),
+            TeachConfig::builder(compile.clone()).target(f64::NAN),
+            TeachConfig::builder(compile.clone()).max_lessons(0),
+            TeachConfig::builder(compile.clone()).verify_max_states(0),
+        ] {
+            assert!(bad.build().is_err());
+        }
+    }
 }

@@ -196,25 +196,32 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         )
         .safe(args.safe)
         .build()?;
-    let mut cfg = TeachConfig::new(compile);
-    cfg.exam = exam;
-    cfg.rounds = args.rounds;
-    cfg.target = args.target;
-    cfg.max_lessons = args.max_lessons;
-    cfg.verify = verify.to_vec();
     let mut base = StartSet::new();
     for r in &args.base {
         base.add_rects(*r)?;
     }
-    cfg.base = base.to_vec();
-    cfg.verify_max_states = args.verify_max_states;
-    cfg.taught_dir = args.taught.display().to_string();
+    let cfg = TeachConfig::builder(compile)
+        .exam(exam)
+        .rounds(args.rounds)
+        .target(args.target)
+        .max_lessons(args.max_lessons)
+        .verify(verify.to_vec())
+        .base(base.to_vec())
+        .verify_max_states(args.verify_max_states)
+        .taught_dir(args.taught.display().to_string())
+        .build()?;
     let bars = crate::bars::Bars::from_env();
 
     let Some(teacher) = teacher else {
         // One examination, and stubs for a person.
-        let compiled = lrc::compile::compile(&demos, &cfg.compile, &bars)?;
-        let exam = teach::examine(&cfg.exam, &compiled.table, None, &Default::default(), &bars);
+        let compiled = lrc::compile::compile(&demos, cfg.compile(), &bars)?;
+        let exam = teach::examine(
+            cfg.exam(),
+            &compiled.table,
+            None,
+            &Default::default(),
+            &bars,
+        );
         outln!(
             "table: sequential {}, random {}, hazard windows {}",
             share(exam.sequential),
