@@ -246,3 +246,39 @@ fn the_obstacle_demonstration_is_pinned() {
     let shifted: Vec<_> = square.modules().iter().map(|p| p.offset(7, 0)).collect();
     assert!(end.modules().iter().eq(shifted.iter()));
 }
+
+/// `taught/obstacles/` (written by `lrc teach --teacher
+/// rules/eastward-obstacles.lr --worlds courses`, README "Evaluation")
+/// checks like any demonstration, and every label in it is what its
+/// teacher decides in that window (a blocked move counts as STAY): the
+/// files say they are the teacher's answers, and they are.
+#[test]
+fn the_obstacle_lessons_are_the_obstacle_teachers_answers() {
+    use lrc::lattice::check_local;
+    use lrc::runtime::{Cell, Controller, Label};
+    let set = lrc::demo::load(&[root().join("taught/obstacles")]).unwrap();
+    assert_eq!(set.demos.len(), 306);
+    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
+    assert_eq!(samples.len(), 306);
+    let teacher =
+        lrc::controllers::load(root().join("rules/eastward-obstacles.lr").to_str().unwrap())
+            .unwrap();
+    let mut moves = 0;
+    for s in &samples {
+        let decided = teacher.decide(s.key);
+        let effective = if decided != Label::Stay
+            && check_local(|dx, dy| s.key.at(dx, dy).unwrap_or(Cell::Empty), decided).is_ok()
+        {
+            decided
+        } else {
+            Label::Stay
+        };
+        assert_eq!(s.label, effective, "{}", s.key);
+        moves += usize::from(effective != Label::Stay);
+    }
+    assert!(moves > 100, "{moves} of the lessons are moves");
+    // Some of them see an obstacle: the lessons are about the courses.
+    assert!(samples
+        .iter()
+        .any(|s| (0..25).any(|k| s.key.bits() >> (2 * k + 1) & 1 == 1)));
+}
