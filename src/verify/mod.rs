@@ -107,7 +107,9 @@ impl VerifySettingsBuilder {
     /// Validates: at least one state.
     pub fn build(self) -> Result<VerifySettings> {
         if self.0.max_states == 0 {
-            return Err(Error::usage("--max-states must be at least 1"));
+            return Err(Error::usage(
+                "the state bound of a verification must be at least 1 state per start",
+            ));
         }
         Ok(self.0)
     }

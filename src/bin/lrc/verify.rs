@@ -40,6 +40,9 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    if args.max_states == 0 {
+        return Err(lrc::Error::usage("--max-states must be at least 1"));
+    }
     let settings = VerifySettings::builder()
         .max_states(args.max_states)
         .counterexamples(args.keep)
