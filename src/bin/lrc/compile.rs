@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use lrc::compile::{CompileConfig, Select};
 use lrc::enumerate::EnumerateConfig;
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
-use lrc::sim::{Rects, RunMatrix, StartSet};
+use lrc::sim::{Rects, RunMatrix};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum Kind {
@@ -134,23 +134,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = fixed(args.lambda, Spacing::Geometric, "lambda")? {
         grid = grid.lambda(g);
     }
-    let mut starts = StartSet::new();
-    let rects = if args.rect.is_empty() && args.worlds.is_none() {
-        vec!["2..8x2..8".parse().expect("a valid rectangle set")]
-    } else {
-        args.rect.clone()
-    };
-    for r in rects {
-        starts.add_rects(r)?;
-    }
-    if let Some(dir) = &args.worlds {
-        if crate::add_world_files(&mut starts, dir)? == 0 {
-            return Err(lrc::Error::usage(format!(
-                "no .world files in {}",
-                dir.display()
-            )));
-        }
-    }
+    let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
     let matrix = RunMatrix::builder(starts)
         .sequential_and_random(args.seeds)
         .build()?;

@@ -137,6 +137,33 @@ fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::Start> {
     })
 }
 
+/// The start set of `compile` and `teach`: the rectangles given, or
+/// 2..8 × 2..8 when neither rectangles nor a world folder are, and every
+/// start world in `worlds` (a folder without any is bad input).
+fn start_set(
+    rects: &[lrc::sim::Rects],
+    worlds: Option<&std::path::Path>,
+) -> lrc::Result<lrc::sim::StartSet> {
+    let mut starts = lrc::sim::StartSet::new();
+    let rects = if rects.is_empty() && worlds.is_none() {
+        vec!["2..8x2..8".parse().expect("a valid rectangle set")]
+    } else {
+        rects.to_vec()
+    };
+    for r in rects {
+        starts.add_rects(r)?;
+    }
+    if let Some(dir) = worlds {
+        if add_world_files(&mut starts, dir)? == 0 {
+            return Err(lrc::Error::usage(format!(
+                "no .world files in {}",
+                dir.display()
+            )));
+        }
+    }
+    Ok(starts)
+}
+
 /// Adds every start world (`.world` file) in `dir` to `starts`, in path
 /// order, and says how many. Every bad file is reported, not only the
 /// first.

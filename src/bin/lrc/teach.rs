@@ -140,23 +140,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = crate::compile::fixed(args.gamma, Spacing::Linear, "gamma")? {
         grid = grid.gamma(g);
     }
-    let mut starts = StartSet::new();
-    let rects = if args.rect.is_empty() && args.worlds.is_none() {
-        vec!["2..8x2..8".parse().expect("a valid rectangle set")]
-    } else {
-        args.rect.clone()
-    };
-    for r in rects {
-        starts.add_rects(r)?;
-    }
-    if let Some(dir) = &args.worlds {
-        if crate::add_world_files(&mut starts, dir)? == 0 {
-            return Err(lrc::Error::usage(format!(
-                "no .world files in {}",
-                dir.display()
-            )));
-        }
-    }
+    let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
     let exam = RunMatrix::builder(starts.clone())
         .sequential_and_random(args.seeds)
         .build()?;
