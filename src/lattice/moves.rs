@@ -99,6 +99,22 @@ pub fn check_local(cell: impl Fn(i32, i32) -> Cell, dir: Label) -> Result<(), Il
     }
 }
 
+/// The modules of `world` that have at least one legal move (every rule of
+/// `MODEL.md`, connectivity included), in the world's module order: who
+/// could have moved where a robot is stuck or trapped.
+pub fn movable(world: &World) -> Vec<Pos> {
+    world
+        .modules()
+        .iter()
+        .copied()
+        .filter(|&p| {
+            Label::DIRECTIONS
+                .iter()
+                .any(|&d| check_move(world, p, d).is_ok())
+        })
+        .collect()
+}
+
 /// Whether the module at `from` may move in direction `dir` in `world`: all
 /// of `MODEL.md`'s rules, connectivity last.
 pub fn check_move(world: &World, from: Pos, dir: Label) -> Result<(), Illegal> {
@@ -124,6 +140,17 @@ impl World {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn movable_lists_the_modules_with_a_legal_move() {
+        // A lone module has nothing to slide along or swing around; each of
+        // a pair on the floor can swing over the other.
+        let lone = World::rectangle(1, 1);
+        assert!(movable(&lone).is_empty());
+        let pair = World::rectangle(1, 2);
+        assert_eq!(movable(&pair), pair.modules().iter().copied().collect::<Vec<_>>());
+    }
+
     use super::super::test_world;
     use super::*;
 

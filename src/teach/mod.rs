@@ -419,16 +419,7 @@ fn first_failure(
             (FailureKind::Disconnect { at: from, dir }, vec![from], 0)
         }
         Outcome::Stuck => {
-            let movable: Vec<Pos> = end
-                .modules()
-                .iter()
-                .copied()
-                .filter(|&p| {
-                    Label::DIRECTIONS
-                        .iter()
-                        .any(|&d| check_move(end, p, d).is_ok())
-                })
-                .collect();
+            let movable = crate::lattice::movable(end);
             (
                 FailureKind::Stuck {
                     movable: movable.clone(),

@@ -10,7 +10,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::lattice::{check_move, render_box, Cell, Pos, World};
+use crate::lattice::{movable, render_box, Cell, Pos, World};
 use crate::runtime::{Controller, Label};
 use crate::sim::{Outcome, Trace, TraceMove};
 use crate::svg::Svg;
@@ -347,16 +347,7 @@ pub fn deadlock(
         .map(|&p| (p, controller.decide(at.window(p))))
         .filter(|&(_, d)| d != Label::Stay)
         .collect();
-    let movable: Vec<Pos> = at
-        .modules()
-        .iter()
-        .copied()
-        .filter(|&p| {
-            Label::DIRECTIONS
-                .iter()
-                .any(|&d| check_move(&at, p, d).is_ok())
-        })
-        .collect();
+    let movable = movable(&at);
     let (marks, what) = if decided.is_empty() {
         let marks = letters(movable.iter().copied());
         (
