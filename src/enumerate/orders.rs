@@ -108,12 +108,9 @@ mod tests {
     use super::*;
     use crate::runtime::FnController;
 
-    #[test]
-    fn a_rolling_pair_is_a_small_closed_space() {
-        // Every module swings NE over an east neighbour or drops SE off it:
-        // a 1×2 pair on the floor rolls east forever, which up to
-        // translation is a handful of states.
-        let roll = FnController(|k: WindowKey| {
+    /// Every module swings NE over an east neighbour or drops SE off it.
+    fn rolling_pair() -> FnController<impl Fn(WindowKey) -> Label> {
+        FnController(|k: WindowKey| {
             use crate::runtime::Cell::Module;
             if k.at(1, 0) == Some(Module) {
                 Label::NE
@@ -122,7 +119,15 @@ mod tests {
             } else {
                 Label::Stay
             }
-        });
+        })
+    }
+
+    #[test]
+    fn a_rolling_pair_is_a_small_closed_space() {
+        // Every module swings NE over an east neighbour or drops SE off it:
+        // a 1×2 pair on the floor rolls east forever, which up to
+        // translation is a handful of states.
+        let roll = rolling_pair();
         let mut windows = BTreeSet::new();
         let report = explore_orders(&World::rectangle(1, 2), 5, &roll, 100, &mut windows);
         assert!(report.complete);
@@ -147,16 +152,7 @@ mod tests {
         // The rolling pair on a course: positions are kept, and the search
         // stops where the pair has advanced by the goal, far from any
         // state bound; a farther goal means proportionally more states.
-        let roll = FnController(|k: WindowKey| {
-            use crate::runtime::Cell::Module;
-            if k.at(1, 0) == Some(Module) {
-                Label::NE
-            } else if k.at(0, -1) == Some(Module) {
-                Label::SE
-            } else {
-                Label::Stay
-            }
-        });
+        let roll = rolling_pair();
         let course = World::new(true, [Pos::new(0, 0), Pos::new(1, 0)], [Pos::new(-3, 0)]).unwrap();
         let states = |goal| {
             let mut windows = BTreeSet::new();
