@@ -227,6 +227,72 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
     check(&c, &cfg);
 }
 
+#[test]
+fn gait_selection_weighs_the_verifiers_verdicts_on_small_starts() {
+    // 2x2 and 2x3 have at most 6 modules: every grid point is verified on
+    // them, and the score adds the verdicts' share to the two schedulers'.
+    let cfg = config(ModelKind::Svm)
+        .to_builder()
+        .grid(
+            GridSettings::builder(ModelKind::Svm)
+                .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
+                .gamma(Grid::new(0.01, 0.2, 3, Spacing::Linear).unwrap())
+                .build(),
+        )
+        .select(lrc::compile::Select::Gait)
+        .matrix(matrix("2x2..4", 1))
+        .enumerate(EnumerateConfig::builder().orders_max_modules(0).build())
+        .build()
+        .unwrap();
+    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
+    let both = RunMatrix::builder(cfg.matrix().starts().clone())
+        .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
+        .build()
+        .unwrap();
+    let small: Vec<_> = cfg
+        .matrix()
+        .starts()
+        .iter()
+        .filter(|s| s.world.modules().len() <= 6)
+        .cloned()
+        .collect();
+    assert_eq!(small.len(), 2, "2x2 and 2x3");
+    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
+        .samples
+        .iter()
+        .map(|s| (s.key, s.label))
+        .collect();
+    let mut scored = Vec::new();
+    for p in &c.report.grid.points {
+        let m = lrc::learn::fit_model(&data, p).unwrap();
+        let r = lrc::sim::eval(&both, &m, &lrc::progress::Silent);
+        let v =
+            lrc::verify::verify(&m, &small, &Default::default(), &lrc::progress::Silent).unwrap();
+        let points: usize = v
+            .starts
+            .iter()
+            .map(|s| {
+                lrc::compile::verdict_points(s.safety) + lrc::compile::verdict_points(s.progress)
+            })
+            .sum();
+        let with = lrc::compile::gait_score(&r, Some(&v));
+        // The verdicts add their share: the score without them, scaled to
+        // the common denominator, plus the points times the episodes.
+        let episodes = |sched| r.results.iter().filter(|e| e.scheduler == sched).count();
+        let (sn, rn) = (
+            episodes(lrc::sim::Scheduler::Sequential),
+            episodes(lrc::sim::Scheduler::Random),
+        );
+        assert_eq!(
+            with,
+            lrc::compile::gait_score(&r, None) * 8 + points * sn * rn
+        );
+        scored.push((with, std::cmp::Reverse(p.loocv_errors)));
+    }
+    let best = scored.iter().max().unwrap();
+    assert_eq!(&scored[c.report.chosen], best, "{scored:?}");
+}
+
 /// `rules/demos.lr`, the table the example controller links, is what
 /// `lrc compile demos/ -o rules/demos.lr` writes from today's `demos/`,
 /// with the grid fixed at the point the file records (so the test does not

@@ -182,6 +182,7 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
     let (_, stdout, _) = lrc(&["samples", "demos/"]);
     let (_, again, _) = lrc(&[
         "samples",
+        "demos/corrections-eastward.demo",
         "demos/east-4x4.demo",
         "demos/east-narrow.demo",
         "demos/east-small.demo",

@@ -1,7 +1,8 @@
 //! The teaching commands through the binary: `lrc demos record` writes a
 //! demonstration that checks, `lrc teach` finds failures, writes stubs and
 //! taught demonstrations (refusing a non-empty folder and a teacher that
-//! does not load, exit 2, nothing written), and `lrc compile --safe` gives a
+//! does not load, exit 2, nothing written), proposes corrections for a
+//! person to review, and `lrc compile --safe` gives a
 //! table `lrc check` finds no hazard in.
 
 mod common;
@@ -295,4 +296,58 @@ fn teaching_records_a_base_verifies_small_starts_and_writes_the_last_table() {
     let (code, _, stderr) = lrc(&bad);
     assert_eq!(code, 2, "{stderr}");
     assert!(!other.exists());
+}
+
+#[test]
+fn corrections_are_proposed_for_a_person_and_supersede_people_once_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("corrections.demo");
+    let f = file.to_str().unwrap();
+    let people = ["demos/east-small.demo", "demos/east-narrow.demo"];
+    let teach = |extra: &[&str]| {
+        let mut args = vec!["teach"];
+        args.extend(people);
+        args.extend(["--teacher", "rules/eastward.lr", "--corrections", f]);
+        args.extend(extra);
+        lrc(&args)
+    };
+    let (code, stdout, stderr) = teach(&[]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("proposed corrections to"), "{stdout}");
+    assert!(!stdout.contains("round  labels"), "no round runs: {stdout}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let proposed = text.matches("\n  corrections\n").count();
+    assert!(proposed >= 1, "{text}");
+    assert!(text.contains("the teacher decides"), "{text}");
+    // The proposals are demonstrations, and once kept they supersede
+    // people's labels of their windows.
+    let mut args = vec!["demos", "check"];
+    args.extend(people);
+    args.push(f);
+    let (code, stdout, stderr) = lrc(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("corrections: "), "{stdout}");
+    assert!(stdout.contains("labelled otherwise"), "{stdout}");
+    // Never over an existing file without --force.
+    let (code, _, stderr) = teach(&[]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("exists"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), text);
+    let (code, _, stderr) = teach(&["--force"]);
+    assert_eq!(code, 0, "{stderr}");
+    // A teacher that does not load is refused first, nothing written.
+    let other = dir.path().join("other.demo");
+    let (code, _, stderr) = lrc(&[
+        "teach",
+        "demos/east-small.demo",
+        "--teacher",
+        "no-such.lr",
+        "--corrections",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(!other.exists());
+    // Corrections need a teacher.
+    let (code, _, _) = lrc(&["teach", "demos/east-small.demo", "--corrections", f]);
+    assert_eq!(code, 2);
 }

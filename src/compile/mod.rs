@@ -37,11 +37,15 @@ use crate::sim::{self, EvalReport, RunMatrix, Scheduler, StartSet};
 pub enum Select {
     /// The grid point with the fewest leave-one-out errors.
     Loocv,
-    /// The grid point whose gait does best on the start set under both
-    /// schedulers: the share of sequential episodes that succeed plus the
-    /// share of random ones (seeds `0..GAIT_SELECT_SEEDS`), so each
-    /// scheduler weighs the same; LOOCV errors break ties (the seed found
-    /// LOOCV a poor guide to a gait, section VI).
+    /// The grid point whose gait does best on the start set: the share of
+    /// sequential episodes that succeed, plus the share of random ones
+    /// (seeds `0..GAIT_SELECT_SEEDS`), plus the share of the verifier's
+    /// verdicts that hold on the start set's small starts (at most
+    /// [`GAIT_SELECT_VERIFY_MODULES`] modules, every turn order: safety
+    /// and progress, a proved property 2 points, an unknown one 1, a
+    /// failed one 0), so each weighs the same; LOOCV errors break ties (the
+    /// seed found LOOCV a poor guide to a gait, section VI). Without small
+    /// starts the verdicts are left out.
     Gait,
 }
 
@@ -451,11 +455,29 @@ fn train(
             let both = RunMatrix::builder(cfg.matrix.starts().clone())
                 .sequential_and_random(GAIT_SELECT_SEEDS)
                 .build()?;
+            let small: Vec<sim::Start> = cfg
+                .matrix
+                .starts()
+                .iter()
+                .filter(|s| s.world.modules().len() <= GAIT_SELECT_VERIFY_MODULES)
+                .cloned()
+                .collect();
+            let verify_settings = cfg.verify.clone().unwrap_or_default();
             let bar = progress.stage("gait select", grid.points.len() as u64);
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
-                let success = gait_score(&sim::eval(&both, &model, &Silent));
+                let verdicts = if small.is_empty() {
+                    None
+                } else {
+                    Some(crate::verify::verify(
+                        &model,
+                        &small,
+                        &verify_settings,
+                        &Silent,
+                    )?)
+                };
+                let success = gait_score(&sim::eval(&both, &model, &Silent), verdicts.as_ref());
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
@@ -480,11 +502,25 @@ fn train(
 /// Seeds of the random scheduler `Select::Gait` scores a grid point on.
 pub const GAIT_SELECT_SEEDS: u64 = 2;
 
-/// Both schedulers weighed alike: sequential successes times random
-/// episodes plus random successes times sequential episodes (proportional
-/// to the sum of the two success shares, in integers so that ties are
-/// exact).
-fn gait_score(report: &EvalReport) -> usize {
+/// The starts `Select::Gait` verifies under every turn order: those with at
+/// most this many modules (2×2, 2×3, 3×2 among rectangles), whose searches
+/// complete in milliseconds, so that every grid point can afford them.
+pub const GAIT_SELECT_VERIFY_MODULES: usize = 6;
+
+/// The verifier's points for one verdict: proved 2, unknown 1, failed 0.
+pub fn verdict_points(v: crate::verify::Verdict) -> usize {
+    match v {
+        crate::verify::Verdict::Holds => 2,
+        crate::verify::Verdict::Unknown => 1,
+        crate::verify::Verdict::Fails => 0,
+    }
+}
+
+/// The shares `Select::Gait` weighs alike, as one integer so that ties are
+/// exact: sequential successes / sequential episodes + random successes /
+/// random episodes (+ verdict points / their maximum), each term brought
+/// to the common denominator.
+pub fn gait_score(report: &EvalReport, verdicts: Option<&crate::verify::Report>) -> usize {
     let mut tally = [(0usize, 0usize); 2];
     for r in &report.results {
         let t = &mut tally[usize::from(r.scheduler == Scheduler::Random)];
@@ -492,7 +528,18 @@ fn gait_score(report: &EvalReport) -> usize {
         t.1 += 1;
     }
     let [(s, sn), (r, rn)] = tally;
-    s * rn.max(1) + r * sn.max(1)
+    let (sn, rn) = (sn.max(1), rn.max(1));
+    let (v, vn) = match verdicts {
+        Some(rep) => (
+            rep.starts
+                .iter()
+                .map(|st| verdict_points(st.safety) + verdict_points(st.progress))
+                .sum(),
+            (4 * rep.starts.len()).max(1),
+        ),
+        None => (0, 1),
+    };
+    s * rn * vn + r * sn * vn + v * sn * rn
 }
 
 /// Evaluates the table and the model on the matrix (the enumeration's own
@@ -531,14 +578,16 @@ fn held_out(
     use crate::sim::Scheduler;
     use rayon::prelude::*;
     let starts: &[sim::Start] = matrix.starts();
-    let seeds = if matrix.schedulers().contains(&Scheduler::Random) {
-        matrix.seeds()
+    let (first, seeds) = if matrix.schedulers().contains(&Scheduler::Random) {
+        (matrix.first_seed(), matrix.seeds())
     } else {
-        0
+        (0, 0)
     };
+    // The seeds after the matrix's own, as many again.
+    let held_seeds = first + seeds..first + 2 * seeds;
     let mut jobs: Vec<(sim::Start, Scheduler, u64)> = Vec::new();
     for s in starts {
-        for seed in seeds..2 * seeds {
+        for seed in held_seeds.clone() {
             jobs.push((s.clone(), Scheduler::Random, seed));
         }
     }
@@ -560,7 +609,7 @@ fn held_out(
     for &(r, c) in &larger {
         let s = sim::Start::rectangle(r, c);
         jobs.push((s.clone(), Scheduler::Sequential, 0));
-        for seed in 0..seeds {
+        for seed in matrix.seed_range().take(seeds as usize) {
             jobs.push((s.clone(), Scheduler::Random, seed));
         }
     }
@@ -581,8 +630,8 @@ fn held_out(
         .collect::<Result<_>>()?;
     let what = format!(
         "random seeds {}..{} on the start set{}",
-        seeds,
-        2 * seeds,
+        held_seeds.start,
+        held_seeds.end,
         if larger.is_empty() {
             String::new()
         } else {

@@ -95,6 +95,20 @@ pub struct Yield {
     pub to: Origin,
 }
 
+/// A sample that a person's correction (a `corrections` demonstration)
+/// supersedes: it is left out of the training set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Correction {
+    /// The superseded sample's origin and label.
+    pub origin: Origin,
+    pub key: WindowKey,
+    pub was: Label,
+    /// The correction's label and where it is written (the first
+    /// correction of the window).
+    pub label: Label,
+    pub to: Origin,
+}
+
 /// What a sample is, for the precedence rule.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
@@ -105,6 +119,8 @@ enum Kind {
     /// A decision: `A decides L`, or a move of a `decisions only`
     /// demonstration (each of its labels is the mover's own decision).
     Decision,
+    /// A label of a `corrections` demonstration.
+    Correction,
 }
 
 /// What the labelling gives: the samples, the STAY samples relabelled by
@@ -115,6 +131,7 @@ struct Labelling {
     inferred: Vec<bool>,
     relabels: Vec<Relabel>,
     yields: Vec<Yield>,
+    corrections: Vec<Correction>,
 }
 
 impl TrainingSet {
@@ -142,6 +159,12 @@ impl TrainingSet {
     ///   person's inferred STAY either (measured: letting the narrow
     ///   rectangles' moves override the squares' STAYs takes the gait from
     ///   49 to 23 of 49 rectangles): explicit disagreements stay conflicts.
+    /// - Corrections: a label of a `corrections` demonstration (a person's
+    ///   reviewed correction, such as accepting a teacher's answer where
+    ///   their own demonstration said otherwise) supersedes every other
+    ///   label of its window, moves included; the superseded samples are
+    ///   left out. Corrections that disagree with each other stay
+    ///   conflicts.
     pub fn from_demos(set: &DemoSet) -> TrainingSet {
         Self::build(set, true).set
     }
@@ -164,6 +187,12 @@ impl TrainingSet {
     /// sample order.
     pub fn yields(set: &DemoSet) -> Vec<Yield> {
         Self::build(set, true).yields
+    }
+
+    /// The samples that [`TrainingSet::from_demos`] leaves out because a
+    /// `corrections` demonstration labels their window, in sample order.
+    pub fn corrections(set: &DemoSet) -> Vec<Correction> {
+        Self::build(set, true).corrections
     }
 
     /// The windows that [`TrainingSet::from_demos`] labels explicitly: by
@@ -192,7 +221,7 @@ impl TrainingSet {
                 // Decisions written before this move.
                 while let Some(st) = decisions.next_if(|st| st.after_moves <= i) {
                     samples.push(decision_sample(d, st));
-                    kinds.push(Kind::Decision);
+                    kinds.push(decision_kind(demo));
                 }
                 samples.push(Sample {
                     key: mv.before.window(mv.from),
@@ -204,7 +233,7 @@ impl TrainingSet {
                     },
                 });
                 if gait_aware && demo.decisions_only {
-                    kinds.push(Kind::Decision);
+                    kinds.push(decision_kind(demo));
                     continue;
                 }
                 kinds.push(Kind::Move);
@@ -246,8 +275,39 @@ impl TrainingSet {
             }
             for st in decisions {
                 samples.push(decision_sample(d, st));
-                kinds.push(Kind::Decision);
+                kinds.push(decision_kind(demo));
             }
+        }
+        let mut corrections = Vec::new();
+        if gait_aware {
+            // The first correction of each corrected window.
+            let mut corrected: BTreeMap<WindowKey, (Label, Origin)> = BTreeMap::new();
+            for (s, &kind) in samples.iter().zip(&kinds) {
+                if kind == Kind::Correction {
+                    corrected.entry(s.key).or_insert((s.label, s.origin));
+                }
+            }
+            let mut kept = Vec::with_capacity(samples.len());
+            let mut kept_kinds = Vec::with_capacity(kinds.len());
+            for (s, kind) in samples.into_iter().zip(kinds) {
+                match corrected.get(&s.key) {
+                    Some(&(label, to)) if kind != Kind::Correction => {
+                        corrections.push(Correction {
+                            origin: s.origin,
+                            key: s.key,
+                            was: s.label,
+                            label,
+                            to,
+                        })
+                    }
+                    _ => {
+                        kept.push(s);
+                        kept_kinds.push(kind);
+                    }
+                }
+            }
+            samples = kept;
+            kinds = kept_kinds;
         }
         let mut yields = Vec::new();
         if gait_aware {
@@ -255,7 +315,7 @@ impl TrainingSet {
             // and the first decision that does not.
             let mut decided: BTreeMap<WindowKey, (bool, Option<(Label, Origin)>)> = BTreeMap::new();
             for (s, &kind) in samples.iter().zip(&kinds) {
-                if kind != Kind::Decision {
+                if !matches!(kind, Kind::Decision | Kind::Correction) {
                     continue;
                 }
                 let e = decided.entry(s.key).or_insert((false, None));
@@ -304,6 +364,7 @@ impl TrainingSet {
             inferred: kinds.iter().map(|&k| k == Kind::InferredStay).collect(),
             relabels,
             yields,
+            corrections,
         }
     }
 
@@ -372,6 +433,16 @@ impl TrainingSet {
             out.push_str(&line(heads.iter().map(|_| row.as_str()).collect()));
         }
         out
+    }
+}
+
+/// The kind of a demonstration's decisions (and of its moves when it is
+/// `decisions only`).
+fn decision_kind(demo: &crate::demo::Demonstration) -> Kind {
+    if demo.corrections {
+        Kind::Correction
+    } else {
+        Kind::Decision
     }
 }
 
@@ -468,6 +539,36 @@ pub fn yields_report(ts: &TrainingSet, yields: &[Yield], show: usize) -> String 
     }
     if yields.len() > show {
         out.push_str(&format!("  … {} more\n", yields.len() - show));
+    }
+    out
+}
+
+/// The corrections' effect for `lrc demos check`: how many samples a
+/// `corrections` demonstration supersedes, the first `show` listed
+/// (nothing when none).
+pub fn corrections_report(ts: &TrainingSet, corrections: &[Correction], show: usize) -> String {
+    if corrections.is_empty() {
+        return String::new();
+    }
+    let otherwise: Vec<&Correction> = corrections.iter().filter(|c| c.was != c.label).collect();
+    let mut out = format!(
+        "corrections: {} samples superseded by a person's correction of their window (left out), {} of them labelled otherwise\n",
+        corrections.len(),
+        otherwise.len()
+    );
+    for c in otherwise.iter().take(show) {
+        out.push_str(&format!(
+            "  {} move {}: {} for the module at {} is corrected to {} ({})\n",
+            ts.demos[c.origin.demo].name,
+            c.origin.move_index + 1,
+            c.was,
+            c.origin.at,
+            c.label,
+            ts.demos[c.to.demo].name,
+        ));
+    }
+    if otherwise.len() > show {
+        out.push_str(&format!("  … {} more\n", otherwise.len() - show));
     }
     out
 }
@@ -606,6 +707,42 @@ mod tests {
         // The same moves without the line: the convention's three STAYs.
         let plain = set(&text.replace("decisions only\n", ""));
         assert_eq!(plain.samples.len(), 5);
+    }
+
+    #[test]
+    fn a_correction_supersedes_every_other_label_of_its_window() {
+        let people = "demo p\nstart\n AEF\n BCD\n ===\nA NE\nend\n";
+        let correct = |dir: &str| format!("demo c\ncorrections\nstart\n AEF\n BCD\n ===\nA decides {dir}\nend\n");
+        let load = |texts: &[String]| {
+            let mut demos = Vec::new();
+            for (i, t) in texts.iter().enumerate() {
+                demos.extend(check_source(&Source::new(format!("{i}.demo"), t.as_str()), i).unwrap());
+            }
+            DemoSet { files: vec![], demos }
+        };
+        let plain = set(people);
+        let both = load(&[people.to_string(), correct("STAY")]);
+        let ts = TrainingSet::from_demos(&both);
+        let corrections = TrainingSet::corrections(&both);
+        // The person's NE move is superseded, nothing else.
+        assert_eq!(corrections.len(), 1, "{corrections:?}");
+        let c = corrections[0];
+        assert_eq!((c.was, c.label, c.origin.demo, c.to.demo), (Label::NE, Label::Stay, 0, 1));
+        assert_eq!(c.key, plain.samples[0].key);
+        assert_eq!(ts.samples.len(), plain.samples.len());
+        assert!(ts.samples.iter().all(|s| s.key != c.key || s.origin.demo == 1));
+        assert!(ts.conflicts().is_empty());
+        // Still a window people label explicitly: never taught.
+        assert!(TrainingSet::explicit_keys(&both).contains(&c.key));
+        let report = corrections_report(&ts, &corrections, 5);
+        assert!(report.contains("1 samples superseded") && report.contains("NE for the module"), "{report}");
+        // Without the precedence rules the two labels are a conflict.
+        assert_eq!(TrainingSet::from_demos_plain(&both).conflicts().len(), 1);
+        // Two corrections that disagree stay a conflict; the move is gone.
+        let three = load(&[people.to_string(), correct("STAY"), correct("NE")]);
+        let ts = TrainingSet::from_demos(&three);
+        assert_eq!(ts.conflicts().len(), 1);
+        assert!(ts.samples.iter().all(|s| s.key != c.key || s.origin.demo > 0));
     }
 
     #[test]

@@ -84,6 +84,10 @@ pub struct Demonstration {
     /// STAY to the neighbours of the cells they leave (a teacher's recorded
     /// episode, each module's turn its own decision).
     pub decisions_only: bool,
+    /// `corrections`: `decisions only`, and each label supersedes every
+    /// other label of its window in the set (a person's reviewed
+    /// correction of another demonstration).
+    pub corrections: bool,
 }
 
 /// The translation of a cyclic demonstration: its end world is its start
@@ -357,7 +361,8 @@ fn replay(source: &Source, d: &DemoAst, file: usize) -> Result<Demonstration, Bo
         decisions,
         checkpoints,
         cycle,
-        decisions_only: d.decisions_only,
+        decisions_only: d.decisions_only || d.corrections,
+        corrections: d.corrections,
     })
 }
 

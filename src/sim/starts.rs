@@ -281,6 +281,7 @@ impl std::ops::Deref for StartSet {
 pub struct RunMatrix {
     starts: StartSet,
     schedulers: Vec<Scheduler>,
+    first_seed: u64,
     seeds: u64,
     max_moves: Option<u64>,
 }
@@ -298,6 +299,7 @@ impl RunMatrix {
         RunMatrixBuilder(RunMatrix {
             starts,
             schedulers: vec![Scheduler::Sequential],
+            first_seed: 0,
             seeds: 1,
             max_moves: None,
         })
@@ -311,17 +313,29 @@ impl RunMatrix {
         &self.schedulers
     }
 
-    /// Seeds `0..seeds` of the random scheduler.
+    /// How many seeds the random scheduler runs, from
+    /// [`first_seed`](Self::first_seed) on.
     pub fn seeds(&self) -> u64 {
         self.seeds
     }
 
-    /// The seeds one scheduler runs with: `0..seeds` for the random one,
-    /// `0` alone for the sequential one (it does not use the seed).
+    /// The random scheduler's first seed.
+    pub fn first_seed(&self) -> u64 {
+        self.first_seed
+    }
+
+    /// The random scheduler's seeds, `first_seed..first_seed + seeds`.
+    pub fn seed_range(&self) -> std::ops::Range<u64> {
+        self.first_seed..self.first_seed + self.seeds
+    }
+
+    /// The seeds one scheduler runs with: [`seed_range`](Self::seed_range)
+    /// for the random one, `0` alone for the sequential one (it does not
+    /// use the seed).
     fn seeds_for(&self, scheduler: Scheduler) -> std::ops::Range<u64> {
         match scheduler {
             Scheduler::Sequential => 0..1,
-            Scheduler::Random => 0..self.seeds,
+            Scheduler::Random => self.seed_range(),
         }
     }
 
@@ -364,15 +378,23 @@ impl RunMatrixBuilder {
         self
     }
 
-    /// How many seeds (0..N, 1 ≤ N ≤ [`MAX_SEEDS`]) the random scheduler
-    /// runs. Default: 1.
+    /// How many seeds (1 ≤ N ≤ [`MAX_SEEDS`]) the random scheduler runs,
+    /// from the first seed on. Default: 1.
     pub fn seeds(mut self, seeds: u64) -> Self {
         self.0.seeds = seeds;
         self
     }
 
-    /// The sequential scheduler, and the random one with seeds `0..seeds`
-    /// when `seeds` is not 0: the episodes enumeration, `diff` and `check`
+    /// The random scheduler's first seed: seeds that a claim counts can
+    /// then be kept out of a loop that learns from its episodes (teaching
+    /// on `10..30`, measuring on `0..10`). Default: 0.
+    pub fn first_seed(mut self, first: u64) -> Self {
+        self.0.first_seed = first;
+        self
+    }
+
+    /// The sequential scheduler, and the random one with `seeds` seeds
+    /// (from the first seed) when `seeds` is not 0: the episodes enumeration, `diff` and `check`
     /// run.
     pub fn sequential_and_random(self, seeds: u64) -> Self {
         if seeds == 0 {
@@ -402,6 +424,12 @@ impl RunMatrixBuilder {
             return Err(Error::usage(format!(
                 "the random scheduler runs 1 to {MAX_SEEDS} seeds, not {}",
                 self.0.seeds
+            )));
+        }
+        if self.0.first_seed.checked_add(self.0.seeds).is_none() {
+            return Err(Error::usage(format!(
+                "the seeds from {} on overflow",
+                self.0.first_seed
             )));
         }
         if self.0.max_moves == Some(0) {
@@ -483,5 +511,30 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(!err.contains("--"), "library errors name no flags: {err}");
+    }
+
+    #[test]
+    fn the_random_seeds_may_start_anywhere() {
+        let m = RunMatrix::builder(StartSet::rectangles("2x2".parse().unwrap()).unwrap())
+            .sequential_and_random(3)
+            .first_seed(10)
+            .build()
+            .unwrap();
+        let seeds: Vec<(Scheduler, u64)> = m
+            .runs()
+            .iter()
+            .map(|r| (r.sim.scheduler(), r.sim.seed()))
+            .collect();
+        use Scheduler::{Random, Sequential};
+        assert_eq!(
+            seeds,
+            [(Sequential, 0), (Random, 10), (Random, 11), (Random, 12)]
+        );
+        assert_eq!(m.seed_range(), 10..13);
+        assert!(RunMatrix::builder(StartSet::default_rectangles())
+            .seeds(2)
+            .first_seed(u64::MAX)
+            .build()
+            .is_err());
     }
 }

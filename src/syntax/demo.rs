@@ -58,6 +58,9 @@ pub struct DemoAst {
     /// Whether the demonstration declares `decisions only` (its moves
     /// infer no STAY for their neighbours).
     pub decisions_only: bool,
+    /// Whether it declares `corrections` (as `decisions only`, and each
+    /// label supersedes the set's other labels of its window).
+    pub corrections: bool,
 }
 
 /// A world file: an optional goal, then a lone picture or demonstrations.
@@ -127,6 +130,7 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::check => "`check` and a picture",
         Rule::cycle => "`cycle`",
         Rule::decisions_only => "`decisions only`",
+        Rule::corrections => "`corrections`",
         Rule::picture | Rule::row => "a picture row (`o`, `A`-`Z`, `#`, `.`, `=`)",
         Rule::move_line | Rule::module => "a move (`A NE`)",
         Rule::decide_line => "a decision (`A decides NE`)",
@@ -171,7 +175,8 @@ fn demo(p: Pair<'_, Rule>) -> DemoAst {
     let name = word(inner.next().expect("demo has a name"));
     let mut start_pair = inner.next().expect("demo has a start");
     let decisions_only = start_pair.as_rule() == Rule::decisions_only;
-    if decisions_only {
+    let corrections = start_pair.as_rule() == Rule::corrections;
+    if decisions_only || corrections {
         start_pair = inner.next().expect("demo has a start");
     }
     let start = picture(only(start_pair, Rule::picture));
@@ -209,6 +214,7 @@ fn demo(p: Pair<'_, Rule>) -> DemoAst {
         steps,
         cycle,
         decisions_only,
+        corrections,
     }
 }
 

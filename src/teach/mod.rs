@@ -548,6 +548,7 @@ pub fn lessons_text(lessons: &[Lesson], teacher: &str, round: usize) -> Result<S
             start: l.world.clone(),
             steps: vec![l.teacher],
             decisions_only: false,
+            corrections: false,
         };
         out.push_str(&rec.to_demo_text()?);
         out.push('\n');
@@ -569,6 +570,80 @@ pub fn contradictions(
         }
     }
     out.into_iter().map(|(k, (h, t))| (k, h, t)).collect()
+}
+
+/// The world in which a sample of `set` was labelled (its module at
+/// `origin.at` sees `key` there): the world before the move, after it, or
+/// after the moves that precede a decision.
+fn sample_world(set: &DemoSet, origin: &crate::dataset::Origin, key: WindowKey) -> Option<World> {
+    let demo = set.demos.get(origin.demo)?;
+    let i = origin.move_index;
+    let after = |n: usize| match n {
+        0 => Some(demo.start.clone()),
+        n => demo.moves.get(n - 1).map(|m| m.after.clone()),
+    };
+    [
+        demo.moves.get(i).map(|m| m.before.clone()),
+        demo.moves.get(i).map(|m| m.after.clone()),
+        after(i),
+    ]
+    .into_iter()
+    .flatten()
+    .find(|w| w.modules().contains(&origin.at) && w.window(origin.at) == key)
+}
+
+/// The teacher's answers on the windows `keys` that people labelled
+/// otherwise, as a `corrections` file for a person to review: one
+/// demonstration per window (the world where people labelled it, the
+/// module lettered, the teacher's decision), people's label and where it
+/// is written in comments. A person keeps the corrections they accept and
+/// deletes the rest; each kept one supersedes every other label of its
+/// window. The text and how many it proposes; `None` when there is nothing
+/// to propose.
+pub fn corrections_text(
+    set: &DemoSet,
+    human: &TrainingSet,
+    contradictions: &[(WindowKey, Label, Label)],
+    teacher: &str,
+) -> Result<Option<(String, usize)>> {
+    let mut out = format!(
+        "// Corrections proposed by `lrc teach --corrections`: the teacher {teacher}\n\
+         // decides otherwise than people in these windows. Review each: keep a\n\
+         // demonstration to accept the teacher's answer (it then supersedes every\n\
+         // other label of its window), delete it to keep people's label.\n\n"
+    );
+    let mut n = 0;
+    for &(key, people, theirs) in contradictions {
+        let Some((sample, world)) = human.samples.iter().filter(|s| s.key == key).find_map(|s| {
+            sample_world(set, &s.origin, key).map(|w| (s, w))
+        }) else {
+            continue;
+        };
+        n += 1;
+        let at = sample.origin.at;
+        let demo = &set.demos[sample.origin.demo];
+        let step = if theirs == Label::Stay {
+            Step::Stay { at }
+        } else {
+            Step::Decide { at, dir: theirs }
+        };
+        let rec = Recording {
+            name: format!("correction-{n}"),
+            comments: vec![format!(
+                "{} ({}) labels this window {people} (move {}); the teacher decides {theirs}.",
+                demo.name,
+                set.file_of(demo).path,
+                sample.origin.move_index + 1
+            )],
+            start: world,
+            steps: vec![step],
+            decisions_only: true,
+            corrections: true,
+        };
+        out.push_str(&rec.to_demo_text()?);
+        out.push('\n');
+    }
+    Ok((n > 0).then_some((out, n)))
 }
 
 /// Settings of the teaching loop. Build with [`TeachConfig::builder`];

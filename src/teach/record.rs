@@ -38,6 +38,9 @@ pub struct Recording {
     /// Written as `decisions only`: the moves infer no STAY for their
     /// neighbours, every label is a step (a teacher's recorded turns).
     pub decisions_only: bool,
+    /// Written as `corrections` (which implies `decisions only`): each
+    /// step supersedes the set's other labels of its window.
+    pub corrections: bool,
 }
 
 const LETTERS: u8 = 26;
@@ -101,7 +104,9 @@ impl Recording {
                     format!("{}-{part}", self.name)
                 };
                 out.push_str(&format!("demo {name}\n"));
-                if self.decisions_only {
+                if self.corrections {
+                    out.push_str("  corrections\n");
+                } else if self.decisions_only {
                     out.push_str("  decisions only\n");
                 }
                 out.push_str("  start\n");
@@ -219,6 +224,7 @@ pub fn record_episode(
         start: start.world.clone(),
         steps: steps_of(trace),
         decisions_only: false,
+        corrections: false,
     };
     Ok((rec.to_demo_text()?, report))
 }
@@ -296,6 +302,7 @@ pub fn record_decisions(
         start: start.world.clone(),
         steps,
         decisions_only: true,
+        corrections: false,
     };
     Ok((rec.to_demo_text()?, report, labels))
 }
@@ -322,6 +329,7 @@ mod tests {
                 },
             ],
             decisions_only: false,
+            corrections: false,
         };
         let text = rec.to_demo_text().unwrap();
         assert_eq!(
@@ -352,6 +360,7 @@ mod tests {
             start,
             steps,
             decisions_only: false,
+            corrections: false,
         };
         let text = rec.to_demo_text().unwrap();
         assert!(text.contains("demo swing\n"));

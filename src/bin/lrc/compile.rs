@@ -50,9 +50,10 @@ pub struct Args {
     #[arg(long)]
     lambda: Option<f64>,
     /// How to choose among the grid's models: fewest LOOCV errors, or the
-    /// gait that does best on the start set under both schedulers (the
-    /// sequential success share plus the random one, seeds 0..2; LOOCV
-    /// breaks ties).
+    /// gait that does best on the start set (the sequential success share,
+    /// plus the random one with seeds 0..2, plus the share of `lrc verify`
+    /// verdicts that hold on the starts of at most 6 modules; LOOCV breaks
+    /// ties).
     #[arg(long, value_enum, default_value = "loocv")]
     select: SelectArg,
     /// Start rectangles, ROWSxCOLS with inclusive ranges allowed

@@ -87,6 +87,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             if !plain {
                 let yields = lrc::dataset::TrainingSet::yields(&set);
                 out!("{}", lrc::dataset::yields_report(&ts, &yields, 20));
+                let corrections = lrc::dataset::TrainingSet::corrections(&set);
+                out!(
+                    "{}",
+                    lrc::dataset::corrections_report(&ts, &corrections, 20)
+                );
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -25,9 +25,13 @@ pub struct Args {
     /// The schedulers (comma-separated or repeated): sequential, random.
     #[arg(long, value_delimiter = ',', default_value = "sequential")]
     pub scheduler: Vec<Scheduler>,
-    /// How many seeds (0..N) the random scheduler runs.
+    /// How many seeds the random scheduler runs (first-seed..first-seed + N).
     #[arg(long, default_value_t = 1)]
     pub seeds: u64,
+    /// The random scheduler's first seed (measure on seeds a teaching
+    /// loop or an enumeration never ran).
+    #[arg(long, default_value_t = 0)]
+    pub first_seed: u64,
     /// The move budget of each episode [default: max(1000, 100 × modules)].
     #[arg(long)]
     pub max_moves: Option<u64>,
@@ -47,7 +51,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let mut b = RunMatrix::builder(starts)
         .schedulers(&args.scheduler)
-        .seeds(args.seeds);
+        .seeds(args.seeds)
+        .first_seed(args.first_seed);
     if let Some(m) = args.max_moves {
         b = b.max_moves(m);
     }

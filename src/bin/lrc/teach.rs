@@ -32,9 +32,13 @@ pub struct Args {
     /// Also every start world (`.world` file) in this folder.
     #[arg(long)]
     worlds: Option<PathBuf>,
-    /// Seeds 0..N of the random scheduler in the examination.
+    /// How many seeds of the random scheduler the examination runs.
     #[arg(long, default_value_t = 10)]
     seeds: u64,
+    /// The examination's first seed: teach on `--first-seed 10 --seeds 20`
+    /// and the seeds 0..10 that `lrc eval --seeds 10` counts stay unseen.
+    #[arg(long, default_value_t = 0)]
+    first_seed: u64,
     /// A fixed C for the SVM [default: the LOOCV grid].
     #[arg(long)]
     c: Option<f64>,
@@ -65,7 +69,12 @@ pub struct Args {
     /// Write the learning curve (success per round) as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
-    /// Overwrite a non-empty --stubs or --taught folder.
+    /// Write the teacher's answers where they contradict a label people
+    /// gave by a move or decision as a `corrections` file here, for a
+    /// person to review (keep what they accept), and stop: no rounds run.
+    #[arg(long, requires = "teacher")]
+    corrections: Option<PathBuf>,
+    /// Overwrite a non-empty --stubs or --taught folder, or a --corrections file.
     #[arg(long)]
     force: bool,
     /// Also verify each round's table under every turn order (as `lrc
@@ -143,14 +152,29 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
     let exam = RunMatrix::builder(starts.clone())
         .sequential_and_random(args.seeds)
+        .first_seed(args.first_seed)
         .build()?;
     if let Some(dir) = &args.stubs {
         check_empty(dir, "--stubs", args.force)?;
     }
     let teacher = match &args.teacher {
         Some(t) => {
-            check_empty(&args.taught, "--taught", args.force)?;
-            Some(lrc::controllers::load(t)?)
+            // A teacher that does not load is the first thing to say.
+            let teacher = lrc::controllers::load(t)?;
+            match &args.corrections {
+                // Only the proposals are written: no round runs.
+                Some(file) => {
+                    lrc::io::check_output_folder(file)?;
+                    if file.exists() && !args.force {
+                        return Err(lrc::Error::usage(format!(
+                            "--corrections {}: the file exists (give --force to overwrite)",
+                            file.display()
+                        )));
+                    }
+                }
+                None => check_empty(&args.taught, "--taught", args.force)?,
+            }
+            Some(teacher)
         }
         None => None,
     };
@@ -286,6 +310,27 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         for line in key.to_string().lines() {
             outln!("    {line}");
         }
+    }
+    if let Some(file) = &args.corrections {
+        let explicit_contra: Vec<_> = contra
+            .iter()
+            .copied()
+            .filter(|(k, _, _)| explicit.contains(k))
+            .collect();
+        return match teach::corrections_text(&demos, &human, &explicit_contra, &teacher_name)? {
+            Some((text, n)) => {
+                lrc::io::write_atomic(file, text.as_bytes())?;
+                outln!(
+                    "wrote {n} proposed corrections to {}: review them, keep those you accept, add the file to the demonstrations",
+                    file.display()
+                );
+                Ok(ExitCode::SUCCESS)
+            }
+            None => {
+                outln!("no corrections to propose: the teacher agrees with every label people gave by a move or decision");
+                Ok(ExitCode::SUCCESS)
+            }
+        };
     }
     outln!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
     create_dir(&args.taught)?;
