@@ -17,6 +17,14 @@
 //!   repeated (window, label) samples share one fold. The C values of a γ
 //!   are solved in increasing order, each dual (full and per fold) warm
 //!   started from its solution at the previous C.
+//! - SVM, the vote bound: a leave-one-out fold re-solves only the pairs its
+//!   point is a support vector of; before each, when every way the pairs
+//!   still unsolved could vote gives the point the same predicted class
+//!   ([`vote_regardless`]), the prediction is known and they are not solved.
+//! - SVM, along C: once no α of any solution in play (the full problems'
+//!   and the folds') is at its bound C·w, every one of them stays optimal at
+//!   every larger C, so the remaining C values of that γ have the same
+//!   counts and are not solved.
 //! - RLS: the closed form of [`super::rls`], one eigen-decomposition per γ,
 //!   up to [`super::rls::LOO_LIMIT`] samples.
 //!
@@ -31,7 +39,7 @@ use rayon::prelude::*;
 use super::kernel::{merge, Point, RbfTable};
 use super::rls::{fit_with_alpha, LooBasis, RlsParams};
 use super::svm::{
-    check_training_set, class_pairs, fit_svm, vote, BinaryDual, BinarySolution,
+    check_training_set, class_pairs, fit_svm, vote, vote_regardless, BinaryDual, BinarySolution,
     DecompositionSettings, SvmParams, WarmStart,
 };
 use super::{fit_model, Model, ModelKind};
@@ -613,6 +621,16 @@ fn folds(data: &[(WindowKey, Label)], validation: Validation) -> Result<Vec<Fold
     }
 }
 
+/// How often the two exact shortcuts of [`svm_cv_errors_over_c`] answered
+/// without solving (for tests and measurements).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct CvShortcuts {
+    /// C values whose counts were those of a smaller C (no α at a bound).
+    pub c_values: usize,
+    /// Fold problems left unsolved because the vote did not depend on them.
+    pub fold_pairs: usize,
+}
+
 /// The error counts of `folds` at every C of `c_values` for one γ: see
 /// the module text for the shortcuts.
 fn svm_cv_errors_over_c(
@@ -622,6 +640,18 @@ fn svm_cv_errors_over_c(
     gamma: f64,
     solver: &DecompositionSettings,
 ) -> Result<Vec<usize>> {
+    Ok(svm_cv_errors_over_c_counted(data, folds, c_values, gamma, solver)?.0)
+}
+
+/// [`svm_cv_errors_over_c`], and how often its shortcuts answered.
+fn svm_cv_errors_over_c_counted(
+    data: &[(WindowKey, Label)],
+    folds: &[Fold],
+    c_values: &[f64],
+    gamma: f64,
+    solver: &DecompositionSettings,
+) -> Result<(Vec<usize>, CvShortcuts)> {
+    let mut shortcuts = CvShortcuts::default();
     let classes = check_training_set(data)?;
     let points = merge(data);
     let weights: Vec<u32> = points.iter().map(|p| p.weight).collect();
@@ -637,7 +667,7 @@ fn svm_cv_errors_over_c(
     let mut full: Vec<Option<BinarySolution>> = vec![None; pairs.len()];
     // cache[f][k]: the last solution of pair k in fold f, when re-solved.
     let mut cache: Vec<Vec<Option<BinarySolution>>> = vec![vec![None; pairs.len()]; folds.len()];
-    for &ci in &order {
+    for (step, &ci) in order.iter().enumerate() {
         let c = c_values[ci];
         SvmParams::builder().c(c).gamma(gamma).build()?;
         full = pairs
@@ -672,12 +702,50 @@ fn svm_cv_errors_over_c(
                     .copied()
                     .filter(|l| count[l.index() as usize] > 0)
                     .collect();
-                for (k, s) in full_now.iter().enumerate() {
-                    let both = present.contains(&s.positive) && present.contains(&s.negative);
-                    let touched = fold.removed.iter().any(|&(i, _)| s.is_support(i));
-                    if !both || !touched {
-                        continue;
+                // Per pair: left out (a class absent), unchanged (no removed
+                // point is a support vector) or to be re-solved.
+                let status: Vec<Option<bool>> = full_now
+                    .iter()
+                    .map(|s| {
+                        let both = present.contains(&s.positive) && present.contains(&s.negative);
+                        both.then(|| fold.removed.iter().any(|&(i, _)| s.is_support(i)))
+                    })
+                    .collect();
+                let mut open: Vec<usize> = (0..status.len())
+                    .filter(|&k| status[k] == Some(true))
+                    .collect();
+                // The exact vote bound of a single removed point: when every
+                // way the open pairs could vote gives the same winner, its
+                // prediction is known without solving them.
+                let single = match fold.removed.as_slice() {
+                    [(i, copies)] if present.len() > 1 => Some((*i, *copies)),
+                    _ => None,
+                };
+                let fixed: Vec<Option<&BinarySolution>> = full_now
+                    .iter()
+                    .zip(&status)
+                    .map(|(s, st)| (*st == Some(false)).then_some(*s))
+                    .collect();
+                let mut settled: Vec<usize> = Vec::new();
+                let mut known = None;
+                while let Some(&k) = open.first() {
+                    if let Some((i, _)) = single {
+                        let mut votes_of: Vec<Option<&BinarySolution>> = fixed.clone();
+                        for &j in &settled {
+                            votes_of[j] = fold_cache[j].as_ref();
+                        }
+                        let undecided: Vec<(Label, Label)> = open
+                            .iter()
+                            .map(|&j| (full_now[j].positive, full_now[j].negative))
+                            .collect();
+                        known =
+                            vote_regardless(&present, &votes_of, &undecided, &points, &table, points[i].key);
+                        if known.is_some() {
+                            break;
+                        }
                     }
+                    open.remove(0);
+                    let s = full_now[k];
                     let dual = BinaryDual::new(
                         &points,
                         &fold_weights,
@@ -693,20 +761,34 @@ fn svm_cv_errors_over_c(
                     }
                     starts.push(WarmStart::ActiveSets(s));
                     fold_cache[k] = Some(dual.solve_from(&starts, Some(s), solver)?);
+                    settled.push(k);
+                }
+                if let (Some(label), Some((i, copies))) = (known, single) {
+                    // The solutions this answer rests on are the unchanged
+                    // full ones (in `all_free` below) and those solved
+                    // before it was known.
+                    let free = settled
+                        .iter()
+                        .flat_map(|&j| fold_cache[j].as_ref())
+                        .all(|s| !s.has_bounded_alpha());
+                    let wrong = usize::from(label != points[i].label) * copies as usize;
+                    return Ok((wrong * fold.repeats, free, open.len()));
                 }
                 let refs: Vec<Option<&BinarySolution>> = full_now
                     .iter()
                     .enumerate()
                     .map(|(k, s)| {
-                        let both = present.contains(&s.positive) && present.contains(&s.negative);
-                        let touched = fold.removed.iter().any(|&(i, _)| s.is_support(i));
-                        match (both, touched) {
-                            (false, _) => None,
-                            (true, false) => Some(*s),
-                            (true, true) => fold_cache[k].as_ref(),
+                        match status[k] {
+                            None => None,
+                            Some(false) => Some(*s),
+                            Some(true) => fold_cache[k].as_ref(),
                         }
                     })
                     .collect();
+                // Whether every solution this fold votes with has all its
+                // α strictly inside the box (then it stays optimal at any
+                // larger C).
+                let free = refs.iter().flatten().all(|s| !s.has_bounded_alpha());
                 let mut wrong = 0usize;
                 for &(i, copies) in &fold.removed {
                     let p: Point = points[i];
@@ -718,13 +800,30 @@ fn svm_cv_errors_over_c(
                         wrong += copies as usize;
                     }
                 }
-                Ok(wrong * fold.repeats)
+                Ok((wrong * fold.repeats, free, 0))
             })
-            .collect::<Result<Vec<usize>>>()?;
-        errors[ci] = fold_errors.iter().sum();
+            .collect::<Result<Vec<(usize, bool, usize)>>>()?;
+        errors[ci] = fold_errors.iter().map(|&(e, _, _)| e).sum();
+        shortcuts.fold_pairs += fold_errors.iter().map(|&(_, _, n)| n).sum::<usize>();
+        // An exact shortcut along C: when no α of any solution in play (the
+        // full problems' and every fold's) is at its upper bound C·w, each
+        // stays optimal for every larger C (its free α stay free, its zero
+        // α keep their margins), so the support vectors, the folds that
+        // touch them, their solutions and every vote are the same: so are
+        // the error counts.
+        let all_free = full_now.iter().all(|s| !s.has_bounded_alpha())
+            && fold_errors.iter().all(|&(_, free, _)| free);
+        if all_free {
+            for &later in &order[step + 1..] {
+                errors[later] = errors[ci];
+            }
+            shortcuts.c_values = order.len() - step - 1;
+            break;
+        }
     }
-    Ok(errors)
+    Ok((errors, shortcuts))
 }
+
 
 /// The slow reference: refits the SVM without each sample in turn. A refit
 /// left with one class (impossible to train) counts as an error.
@@ -821,6 +920,35 @@ mod tests {
                 assert_eq!(fast, slow, "C = {c}, gamma = {gamma}");
             }
         }
+    }
+
+    #[test]
+    fn the_shortcuts_answer_and_agree_with_refits() {
+        // A set where both exact shortcuts answer: the counts along C and
+        // of the folds they leave unsolved equal refits.
+        let data = crate::learn::svm::tests::random_set(60, 7);
+        let folds = folds(&data, Validation::LeaveOneOut).unwrap();
+        let cs = [1.0, 1000.0, 60000.0];
+        let mut seen = CvShortcuts::default();
+        for gamma in [0.05, 0.3] {
+            let (errors, s) = svm_cv_errors_over_c_counted(
+                &data,
+                &folds,
+                &cs,
+                gamma,
+                &DecompositionSettings::default(),
+            )
+            .unwrap();
+            seen.c_values += s.c_values;
+            seen.fold_pairs += s.fold_pairs;
+            for (&c, &fast) in cs.iter().zip(&errors) {
+                let params = SvmParams::builder().c(c).gamma(gamma).build().unwrap();
+                let slow = svm_loocv_errors_by_refit(&data, &params).unwrap();
+                assert_eq!(fast, slow, "C = {c}, gamma = {gamma}");
+            }
+        }
+        assert!(seen.c_values > 0, "{seen:?}");
+        assert!(seen.fold_pairs > 0, "{seen:?}");
     }
 
     #[test]

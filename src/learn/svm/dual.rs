@@ -89,6 +89,12 @@ impl BinarySolution {
         self.coef.binary_search_by_key(&i, |&(j, _)| j).is_ok()
     }
 
+    /// Whether some α is at its upper bound C·w (in the problem it was
+    /// solved for).
+    pub fn has_bounded_alpha(&self) -> bool {
+        self.alpha.iter().any(|a| a.at_bound)
+    }
+
     /// The decision value at `key`.
     pub fn value(&self, points: &[Point], table: &RbfTable, key: WindowKey) -> f64 {
         let mut f = self.bias;
@@ -278,18 +284,35 @@ impl<'a> BinaryDual<'a> {
     }
 
     /// The optimum: the first of `starts` that is one, else the
-    /// decomposition solver from `seed`'s α (projected onto this
-    /// problem's box) or from zero.
+    /// decomposition solver from the last active-set guess that failed its
+    /// check (when one was made: it is the exact optimum of a problem with
+    /// nearly the same active sets, so it starts the solver close), or from
+    /// `seed`'s α (projected onto this problem's box), or from zero.
     pub fn solve_from(
         &self,
         starts: &[WarmStart],
         seed: Option<&BinarySolution>,
         settings: &DecompositionSettings,
     ) -> Result<BinarySolution> {
-        starts
-            .iter()
-            .find_map(|&s| self.try_warm(s))
-            .map_or_else(|| self.solve(seed, settings), Ok)
+        let mut guess = None;
+        for &start in starts {
+            let sol = match start {
+                WarmStart::Unchanged(s) => {
+                    self.solution(s.alpha.iter().map(|a| (a.index, a.value)), s.bias)
+                }
+                WarmStart::ActiveSets(s) => match self.solve_on_active_sets(s) {
+                    Some(sol) => sol,
+                    None => continue,
+                },
+            };
+            if self.kkt_holds(&sol) {
+                return Ok(sol);
+            }
+            if matches!(start, WarmStart::ActiveSets(_)) {
+                guess = Some(sol);
+            }
+        }
+        self.solve(guess.as_ref().or(seed), settings)
     }
 
     /// The optimum by the decomposition solver ([`super::smo`]), polished

@@ -156,6 +156,52 @@ pub(crate) fn assemble(
     SvmModel::from_parts(params, classes, support_vectors, pairs)
 }
 
+/// The vote's winner when it does not depend on the `open` pairs (given as
+/// (positive, negative)): `fixed` vote as in [`vote`], and every way the
+/// open ones could vote gives the same winner. `None` when it depends on
+/// them (or more than [`VOTE_BOUND_MAX_OPEN`] are open). Exact: the
+/// leave-one-out shortcut uses it to skip re-solving pairs whose answer
+/// cannot change the removed point's prediction.
+pub(crate) fn vote_regardless(
+    classes: &[Label],
+    fixed: &[Option<&BinarySolution>],
+    open: &[(Label, Label)],
+    points: &[Point],
+    table: &RbfTable,
+    key: WindowKey,
+) -> Option<Label> {
+    if open.len() > VOTE_BOUND_MAX_OPEN {
+        return None;
+    }
+    let mut votes = [0u32; 9];
+    for s in fixed.iter().flatten() {
+        let winner = if s.value(points, table, key) > 0.0 {
+            s.positive
+        } else {
+            s.negative
+        };
+        votes[winner.index() as usize] += 1;
+    }
+    let mut answer = None;
+    for mask in 0u32..1 << open.len() {
+        let mut v = votes;
+        for (b, &(pos, neg)) in open.iter().enumerate() {
+            let winner = if mask >> b & 1 == 1 { pos } else { neg };
+            v[winner.index() as usize] += 1;
+        }
+        let label = most_voted(classes, &v);
+        match answer {
+            None => answer = Some(label),
+            Some(a) if a != label => return None,
+            Some(_) => {}
+        }
+    }
+    answer
+}
+
+/// The most open pairs [`vote_regardless`] enumerates (2^N outcomes).
+pub(crate) const VOTE_BOUND_MAX_OPEN: usize = 10;
+
 /// The decision of a set of solved pairs over merged points: the same vote
 /// as [`SvmModel::decide`], on unassembled solutions. A pair left out of a
 /// fold (one of its classes has no sample there) is `None` and does not
@@ -177,4 +223,51 @@ pub(crate) fn vote(
         votes[winner.index() as usize] += 1;
     }
     most_voted(classes, &votes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::kernel::RbfTable;
+
+    /// A pair that votes for `positive` when `bias` > 0 (no support vector).
+    fn constant(positive: Label, negative: Label, bias: f64) -> BinarySolution {
+        BinarySolution {
+            positive,
+            negative,
+            c: 1.0,
+            coef: Vec::new(),
+            bias,
+            alpha: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_vote_bound_answers_only_when_no_open_pair_can_change_the_winner() {
+        use Label::{Stay, E, N};
+        let classes = [Stay, N, E];
+        let table = RbfTable::new(0.1);
+        let key = WindowKey::from_fn(|_, _| crate::runtime::Cell::Empty);
+        let stay_n = constant(Stay, N, 1.0);
+        let stay_e = constant(Stay, E, 1.0);
+        // STAY wins both of its pairs: two votes, whatever N against E does.
+        let fixed = [Some(&stay_n), Some(&stay_e), None];
+        assert_eq!(
+            vote_regardless(&classes, &fixed, &[(N, E)], &[], &table, key),
+            Some(Stay)
+        );
+        // With STAY against E open, E may tie STAY or N may win.
+        let n_wins = constant(Stay, N, -1.0);
+        let fixed = [Some(&n_wins), None, None];
+        assert_eq!(
+            vote_regardless(&classes, &fixed, &[(Stay, E), (N, E)], &[], &table, key),
+            None
+        );
+        // Nothing open: the plain vote.
+        let all = [Some(&n_wins), Some(&stay_e), Some(&constant(N, E, 1.0))];
+        assert_eq!(
+            vote_regardless(&classes, &all, &[], &[], &table, key),
+            Some(vote(&classes, &all, &[], &table, key))
+        );
+    }
 }
