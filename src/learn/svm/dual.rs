@@ -11,7 +11,11 @@
 //! problem, checked over every member at [`KKT_TOLERANCE`]. A guess that
 //! passes is an optimum (the conditions are sufficient for this convex
 //! problem); one that fails costs a check and falls through to the next
-//! [`WarmStart`], then to the decomposition solver ([`super::smo`]).
+//! [`WarmStart`], then to the decomposition solver ([`super::smo`]): first
+//! on the members near the seed's optimum alone (its support vectors and
+//! the members within [`NEAR_MARGIN`] of the margin), which a neighbouring
+//! problem's optimum rarely leaves, and on the whole problem only when that
+//! answer does not pass the check.
 //! clarabel solves the whole dual as an interior-point problem
 //! ([`BinaryDual::solve_reference`]): the reference for small problems and
 //! tests, not the production path, since its time and memory grow with
@@ -46,6 +50,10 @@ pub const KKT_TOLERANCE: f64 = 1e-6;
 /// [`WarmStart::ActiveSets`] guess, or the polish of a decomposition
 /// answer); beyond it the cube of the size costs more than it saves.
 pub const ACTIVE_SET_LIMIT: usize = 600;
+
+/// How far beyond the margin a member counts as near an optimum for
+/// [`BinaryDual::solve_near`].
+pub const NEAR_MARGIN: f64 = 0.25;
 
 /// One binary problem of the one-versus-one scheme.
 #[derive(Clone, Debug)]
@@ -252,6 +260,21 @@ impl<'a> BinaryDual<'a> {
         if balance.abs() > 1e-9 * scale {
             return false;
         }
+        // The support vectors' keys beside their coefficients: the margins
+        // below are the same sums as `BinarySolution::value`, in the same
+        // order, without the indirection through the points.
+        let support: Vec<(u64, f64)> = sol
+            .coef
+            .iter()
+            .map(|&(j, c)| (self.points[j].key.bits(), c))
+            .collect();
+        let value = |key: u64| {
+            let mut f = sol.bias;
+            for &(k, c) in &support {
+                f += c * self.table.at_distance((k ^ key).count_ones());
+            }
+            f
+        };
         let mut k = 0;
         self.members.iter().all(|&i| {
             while k < sol.alpha.len() && sol.alpha[k].index < i {
@@ -261,7 +284,7 @@ impl<'a> BinaryDual<'a> {
                 Some(a) if a.index == i => a.value,
                 _ => 0.0,
             };
-            let margin = self.y(i) * sol.value(self.points, self.table, self.points[i].key);
+            let margin = self.y(i) * value(self.points[i].key.bits());
             if a <= threshold {
                 margin >= 1.0 - KKT_TOLERANCE
             } else if a >= (1.0 - BOX_MARGIN) * self.upper(i) {
@@ -312,7 +335,69 @@ impl<'a> BinaryDual<'a> {
                 guess = Some(sol);
             }
         }
-        self.solve(guess.as_ref().or(seed), settings)
+        let seed = guess.as_ref().or(seed);
+        if let Some(s) = seed {
+            if let Some(sol) = self.solve_near(s, settings)? {
+                return Ok(sol);
+            }
+        }
+        self.solve(seed, settings)
+    }
+
+    /// The decomposition solver on the members near `seed`'s optimum only
+    /// (its support vectors and the members whose margin under it is below
+    /// 1 + [`NEAR_MARGIN`]; the others kept at α = 0), then checked on the
+    /// whole problem. A neighbouring problem's optimum changes only there,
+    /// so the smaller problem usually is the whole answer; when the check
+    /// fails, the whole problem is solved from the smaller one's α. `None`
+    /// when the near set is not much smaller than the problem.
+    fn solve_near(
+        &self,
+        seed: &BinarySolution,
+        settings: &DecompositionSettings,
+    ) -> Result<Option<BinarySolution>> {
+        let threshold = SV_THRESHOLD * self.c;
+        let support: Vec<(u64, f64)> = seed
+            .coef
+            .iter()
+            .map(|&(j, c)| (self.points[j].key.bits(), c))
+            .collect();
+        let mut k = 0;
+        let near: Vec<usize> = self
+            .members
+            .iter()
+            .copied()
+            .filter(|&i| {
+                while k < seed.alpha.len() && seed.alpha[k].index < i {
+                    k += 1;
+                }
+                if matches!(seed.alpha.get(k), Some(a) if a.index == i && a.value > threshold) {
+                    return true;
+                }
+                let key = self.points[i].key.bits();
+                let mut f = seed.bias;
+                for &(kt, c) in &support {
+                    f += c * self.table.at_distance((kt ^ key).count_ones());
+                }
+                self.y(i) * f < 1.0 + NEAR_MARGIN
+            })
+            .collect();
+        if 4 * near.len() > 3 * self.members.len() {
+            return Ok(None);
+        }
+        let smaller = BinaryDual {
+            members: near,
+            ..self.clone()
+        };
+        if !smaller.has_both_classes() {
+            return Ok(None);
+        }
+        let part = smaller.solve(Some(seed), settings)?;
+        let whole = self.solution(part.alpha.iter().map(|a| (a.index, a.value)), part.bias);
+        if self.kkt_holds(&whole) {
+            return Ok(Some(whole));
+        }
+        self.solve(Some(&whole), settings).map(Some)
     }
 
     /// The optimum by the decomposition solver ([`super::smo`]), polished

@@ -132,9 +132,8 @@ pub(crate) fn solve(
     // polish does not need it when the active sets are already right: stop
     // first at LIBSVM's gap and try the polish, which is kept only when
     // every condition holds at the tight tolerance, exactly as at the end.
-    let loose = LOOSE_GAP.max(settings.tolerance);
-    if loose > settings.tolerance {
-        smo.run(loose)?;
+    if LOOSE_GAP > settings.tolerance {
+        smo.run(LOOSE_GAP)?;
         if let Some(polished) = dual.try_warm(WarmStart::ActiveSets(&smo.solution())) {
             return Ok(polished);
         }
@@ -244,10 +243,6 @@ impl<'d, 'a> Smo<'d, 'a> {
         }
     }
 
-    #[inline]
-    fn q(&self, p: usize, t: usize) -> f64 {
-        self.y[p] * self.y[t] * self.values[(self.keys[p] ^ self.keys[t]).count_ones() as usize]
-    }
 
     /// Takes `seed`'s α, clipped to this box, with the imbalance of yᵀα
     /// removed from the heavier side in index order, and computes ∇.
@@ -276,11 +271,17 @@ impl<'d, 'a> Smo<'d, 'a> {
     /// ∇ₚ = Σₜ Qₚₜαₜ − 1 from scratch for the positions from `from` on.
     fn rebuild_gradient(&mut self, from: usize) {
         let n = self.alpha.len();
-        let support: Vec<usize> = (0..n).filter(|&t| self.alpha[t] > 0.0).collect();
+        // Each support term as (key, yₜαₜ): Qₚₜαₜ = yₚ·K(p, t)·yₜαₜ, the
+        // same products in the same order as `q`, read from one array.
+        let support: Vec<(u64, f64, f64)> = (0..n)
+            .filter(|&t| self.alpha[t] > 0.0)
+            .map(|t| (self.keys[t], self.y[t], self.alpha[t]))
+            .collect();
         for p in from..n {
+            let (kp, yp) = (self.keys[p], self.y[p]);
             let mut g = -1.0;
-            for &t in &support {
-                g += self.q(p, t) * self.alpha[t];
+            for &(kt, yt, at) in &support {
+                g += yp * yt * self.values[(kp ^ kt).count_ones() as usize] * at;
             }
             self.grad[p] = g;
         }
