@@ -257,9 +257,9 @@ fn the_obstacle_lessons_are_the_obstacle_teachers_answers() {
     use lrc::lattice::check_local;
     use lrc::runtime::{Cell, Controller, Label};
     let set = lrc::demo::load(&[root().join("taught/obstacles")]).unwrap();
-    assert_eq!(set.demos.len(), 306);
+    assert_eq!(set.demos.len(), 405);
     let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
-    assert_eq!(samples.len(), 306);
+    assert_eq!(samples.len(), 405);
     let teacher =
         lrc::controllers::load(root().join("rules/eastward-obstacles.lr").to_str().unwrap())
             .unwrap();
