@@ -592,11 +592,12 @@ fn sample_world(set: &DemoSet, origin: &crate::dataset::Origin, key: WindowKey) 
     .find(|w| w.modules().contains(&origin.at) && w.window(origin.at) == key)
 }
 
-/// The teacher's answers on the windows `keys` that people labelled
-/// otherwise, as a `corrections` file for a person to review: one
-/// demonstration per window (the world where people labelled it, the
-/// module lettered, the teacher's decision), people's label and where it
-/// is written in comments. A person keeps the corrections they accept and
+/// The teacher's answers in the windows of `contradictions` (window,
+/// people's label, the teacher's), as a `corrections` file for a person to
+/// review: one demonstration per window (the world where people labelled
+/// it, the module lettered, the teacher's decision), people's label and
+/// where it is written in comments. A window where the teacher's move
+/// would disconnect the robot is not proposed. A person keeps the corrections they accept and
 /// deletes the rest; each kept one supersedes every other label of its
 /// window. The text and how many it proposes; `None` when there is nothing
 /// to propose.
@@ -613,14 +614,18 @@ pub fn corrections_text(
          // other label of its window), delete it to keep people's label.\n\n"
     );
     let mut n = 0;
-    for &(key, people, theirs) in contradictions {
+    for &(key, _, theirs) in contradictions {
         let Some((sample, world)) = human.samples.iter().filter(|s| s.key == key).find_map(|s| {
             sample_world(set, &s.origin, key).map(|w| (s, w))
         }) else {
             continue;
         };
-        n += 1;
         let at = sample.origin.at;
+        if theirs != Label::Stay && check_move(&world, at, theirs).is_err() {
+            continue;
+        }
+        n += 1;
+        let people = sample.label;
         let demo = &set.demos[sample.origin.demo];
         let step = if theirs == Label::Stay {
             Step::Stay { at }
