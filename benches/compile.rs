@@ -3,7 +3,9 @@
 //! times of one run are printed first), then each stage of the default
 //! `lrc compile demos/` alone on the inputs the stage before it gave
 //! (train: the default LOOCV grid and the fit; enumerate; label; minimise;
-//! evaluate: the table and the model on the start set), then the
+//! evaluate: the table and the model on the start set, without the
+//! held-out episodes `compile` adds; the model behind one memo, as
+//! `compile` shares it), then the
 //! all-orders search and the minimiser on fixed inputs.
 //!
 //! ```sh
@@ -18,6 +20,7 @@ use lrc::compile::{compile, default_matrix, CompileConfig};
 use lrc::enumerate::{enumerate, enumerate_orders, label_all, EnumerateConfig};
 use lrc::lattice::{check_local, Cell, Label, WindowKey};
 use lrc::learn::{fit_model, loocv_grid, Grid, GridSettings, ModelKind, Spacing};
+use lrc::memo::Memoized;
 use lrc::minimise::{cover_problem, minimise, problems_from_json, MinimiseConfig, Problem};
 use lrc::progress::Silent;
 use lrc::runtime::FnController;
@@ -90,18 +93,23 @@ fn demos_stages(c: &mut Criterion) {
     let matrix = default_matrix();
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
     let cfg = EnumerateConfig::default();
+    // As `compile` runs them: the model behind one memo, which the
+    // enumeration fills (fresh each iteration here) and the later stages
+    // read.
     c.bench_function("demos/enumerate (2..8x2..8, 8 seeds)", |b| {
         b.iter(|| {
-            enumerate(&matrix, &model, &training, &cfg, &lrc::progress::Silent)
+            let memo = Memoized::new(&model);
+            enumerate(&matrix, &memo, &training, &cfg, &lrc::progress::Silent)
                 .windows
                 .len()
         })
     });
-    let enumeration = enumerate(&matrix, &model, &training, &cfg, &lrc::progress::Silent);
+    let memo = Memoized::new(&model);
+    let enumeration = enumerate(&matrix, &memo, &training, &cfg, &lrc::progress::Silent);
     c.bench_function("demos/label", |b| {
-        b.iter(|| label_all(&enumeration.windows, &model).len())
+        b.iter(|| label_all(&enumeration.windows, &memo).len())
     });
-    let decisions = label_all(&enumeration.windows, &model);
+    let decisions = label_all(&enumeration.windows, &memo);
     c.bench_function("demos/minimise", |b| {
         b.iter(|| minimise(&decisions, &MinimiseConfig::default()).rules.len())
     });
@@ -113,7 +121,7 @@ fn demos_stages(c: &mut Criterion) {
         b.iter(|| {
             (
                 eval(&matrix, &table, &Silent).success,
-                eval(&matrix, &model, &Silent).success,
+                eval(&matrix, &memo, &Silent).success,
             )
         })
     });
