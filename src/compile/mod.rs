@@ -3,7 +3,8 @@
 //!
 //! Stages, in order, each timed for the report: **train** (parameters by
 //! LOOCV over the grid, or `Select::Gait`: the grid model whose gait
-//! succeeds on most of the start set, LOOCV breaking ties), **enumerate**
+//! succeeds on most of the start set under both schedulers and whose small
+//! starts the verifier proves most of, LOOCV breaking ties), **enumerate**
 //! (the model's episodes, the all-orders search, the training windows),
 //! **label** (the model's decision on every collected window), **minimise**,
 //! **emit** (the table and its text) and **evaluate** (the table and the
