@@ -332,3 +332,31 @@ fn a_closed_output_pipe_ends_lrc_quietly() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.code(), Some(0), "{stderr}");
 }
+
+#[test]
+fn eval_runs_the_seeds_from_the_first_seed_on() {
+    let (code, stdout, stderr) = lrc(&[
+        "eval",
+        "rules/eastward.lr",
+        "--rows",
+        "2",
+        "--cols",
+        "2",
+        "--scheduler",
+        "random",
+        "--seeds",
+        "3",
+        "--first-seed",
+        "40",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let seeds: Vec<u64> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["seed"].as_u64().unwrap())
+        .collect();
+    assert_eq!(seeds, [40, 41, 42]);
+}
