@@ -173,32 +173,48 @@ fn rls_table() {
     insta::assert_snapshot!(c.text);
 }
 
-#[test]
-fn gait_selection_takes_the_grid_model_that_succeeds_most() {
+/// A `--select gait` compile over `gammas` values of γ (C = 1000) on the
+/// rectangles `rects` (one random seed, no all-orders search), the matrix
+/// the selection scores on and the training samples.
+fn gait_selection(
+    gammas: usize,
+    rects: &str,
+) -> (
+    CompileConfig,
+    Compiled,
+    RunMatrix,
+    Vec<(lrc::runtime::WindowKey, lrc::runtime::Label)>,
+) {
     let cfg = config(ModelKind::Svm)
         .to_builder()
         .grid(
             GridSettings::builder(ModelKind::Svm)
                 .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
-                .gamma(Grid::new(0.01, 0.2, 2, Spacing::Linear).unwrap())
+                .gamma(Grid::new(0.01, 0.2, gammas, Spacing::Linear).unwrap())
                 .build(),
         )
         .select(lrc::compile::Select::Gait)
-        .matrix(matrix("3..4x3..4", 1))
+        .matrix(matrix(rects, 1))
         .enumerate(EnumerateConfig::builder().orders_max_modules(0).build())
         .build()
         .unwrap();
     let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
-    // Both schedulers weigh alike: the sequential share plus the random one.
     let both = RunMatrix::builder(cfg.matrix().starts().clone())
         .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
         .build()
         .unwrap();
-    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
+    let data = lrc::dataset::TrainingSet::from_demos(&demos())
         .samples
         .iter()
         .map(|s| (s.key, s.label))
         .collect();
+    (cfg, c, both, data)
+}
+
+#[test]
+fn gait_selection_takes_the_grid_model_that_succeeds_most() {
+    let (cfg, c, both, data) = gait_selection(2, "3..4x3..4");
+    // Both schedulers weigh alike: the sequential share plus the random one.
     let successes: Vec<usize> = c
         .report
         .grid
@@ -231,24 +247,7 @@ fn gait_selection_takes_the_grid_model_that_succeeds_most() {
 fn gait_selection_weighs_the_verifiers_verdicts_on_small_starts() {
     // 2x2 and 2x3 have at most 6 modules: every grid point is verified on
     // them, and the score adds the verdicts' share to the two schedulers'.
-    let cfg = config(ModelKind::Svm)
-        .to_builder()
-        .grid(
-            GridSettings::builder(ModelKind::Svm)
-                .c(Grid::single(1000.0, Spacing::Geometric).unwrap())
-                .gamma(Grid::new(0.01, 0.2, 3, Spacing::Linear).unwrap())
-                .build(),
-        )
-        .select(lrc::compile::Select::Gait)
-        .matrix(matrix("2x2..4", 1))
-        .enumerate(EnumerateConfig::builder().orders_max_modules(0).build())
-        .build()
-        .unwrap();
-    let c = compile(&demos(), &cfg, &lrc::progress::Silent).unwrap();
-    let both = RunMatrix::builder(cfg.matrix().starts().clone())
-        .sequential_and_random(lrc::compile::GAIT_SELECT_SEEDS)
-        .build()
-        .unwrap();
+    let (cfg, c, both, data) = gait_selection(3, "2x2..4");
     let small: Vec<_> = cfg
         .matrix()
         .starts()
@@ -257,11 +256,6 @@ fn gait_selection_weighs_the_verifiers_verdicts_on_small_starts() {
         .cloned()
         .collect();
     assert_eq!(small.len(), 2, "2x2 and 2x3");
-    let data: Vec<_> = lrc::dataset::TrainingSet::from_demos(&demos())
-        .samples
-        .iter()
-        .map(|s| (s.key, s.label))
-        .collect();
     let mut scored = Vec::new();
     for p in &c.report.grid.points {
         let m = lrc::learn::fit_model(&data, p).unwrap();

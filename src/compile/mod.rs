@@ -380,13 +380,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
 
     let verification = match &cfg.verify {
         Some(settings) => {
-            let small: Vec<sim::Start> = cfg
-                .matrix
-                .starts()
-                .iter()
-                .filter(|s| s.world.modules().len() <= VERIFY_MAX_MODULES)
-                .cloned()
-                .collect();
+            let small = small_starts(&cfg.matrix, VERIFY_MAX_MODULES);
             if small.is_empty() {
                 None
             } else {
@@ -456,13 +450,7 @@ fn train(
             let both = RunMatrix::builder(cfg.matrix.starts().clone())
                 .sequential_and_random(GAIT_SELECT_SEEDS)
                 .build()?;
-            let small: Vec<sim::Start> = cfg
-                .matrix
-                .starts()
-                .iter()
-                .filter(|s| s.world.modules().len() <= GAIT_SELECT_VERIFY_MODULES)
-                .cloned()
-                .collect();
+            let small = small_starts(&cfg.matrix, GAIT_SELECT_VERIFY_MODULES);
             let verify_settings = cfg.verify.clone().unwrap_or_default();
             let bar = progress.stage("gait select", grid.points.len() as u64);
             let mut best: Option<(usize, usize, Model)> = None;
@@ -498,6 +486,17 @@ fn train(
             Ok((grid, chosen, model))
         }
     }
+}
+
+/// The starts of `matrix` with at most `modules` modules: those the
+/// verifier searches under every turn order.
+fn small_starts(matrix: &RunMatrix, modules: usize) -> Vec<sim::Start> {
+    matrix
+        .starts()
+        .iter()
+        .filter(|s| s.world.modules().len() <= modules)
+        .cloned()
+        .collect()
 }
 
 /// Seeds of the random scheduler `Select::Gait` scores a grid point on.

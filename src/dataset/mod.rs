@@ -287,27 +287,18 @@ impl TrainingSet {
                     corrected.entry(s.key).or_insert((s.label, s.origin));
                 }
             }
-            let mut kept = Vec::with_capacity(samples.len());
-            let mut kept_kinds = Vec::with_capacity(kinds.len());
-            for (s, kind) in samples.into_iter().zip(kinds) {
+            corrections = leave_out(&mut samples, &mut kinds, |s, kind| {
                 match corrected.get(&s.key) {
-                    Some(&(label, to)) if kind != Kind::Correction => {
-                        corrections.push(Correction {
-                            origin: s.origin,
-                            key: s.key,
-                            was: s.label,
-                            label,
-                            to,
-                        })
-                    }
-                    _ => {
-                        kept.push(s);
-                        kept_kinds.push(kind);
-                    }
+                    Some(&(label, to)) if kind != Kind::Correction => Some(Correction {
+                        origin: s.origin,
+                        key: s.key,
+                        was: s.label,
+                        label,
+                        to,
+                    }),
+                    _ => None,
                 }
-            }
-            samples = kept;
-            kinds = kept_kinds;
+            });
         }
         let mut yields = Vec::new();
         if gait_aware {
@@ -325,26 +316,17 @@ impl TrainingSet {
                     e.1 = Some((s.label, s.origin));
                 }
             }
-            let mut kept = Vec::with_capacity(samples.len());
-            let mut kept_kinds = Vec::with_capacity(kinds.len());
-            for (s, kind) in samples.into_iter().zip(kinds) {
+            yields = leave_out(&mut samples, &mut kinds, |s, kind| {
                 match decided.get(&s.key) {
-                    Some(&(false, Some((label, to)))) if kind == Kind::InferredStay => {
-                        yields.push(Yield {
-                            origin: s.origin,
-                            key: s.key,
-                            label,
-                            to,
-                        })
-                    }
-                    _ => {
-                        kept.push(s);
-                        kept_kinds.push(kind);
-                    }
+                    Some(&(false, Some((label, to)))) if kind == Kind::InferredStay => Some(Yield {
+                        origin: s.origin,
+                        key: s.key,
+                        label,
+                        to,
+                    }),
+                    _ => None,
                 }
-            }
-            samples = kept;
-            kinds = kept_kinds;
+            });
         }
         let ts = TrainingSet {
             samples,
@@ -434,6 +416,30 @@ impl TrainingSet {
         }
         out
     }
+}
+
+/// Leaves out the samples (and their kinds) for which `why` says why, in
+/// order, and returns those reasons.
+fn leave_out<T>(
+    samples: &mut Vec<Sample>,
+    kinds: &mut Vec<Kind>,
+    mut why: impl FnMut(&Sample, Kind) -> Option<T>,
+) -> Vec<T> {
+    let mut reasons = Vec::new();
+    let mut kept = Vec::with_capacity(samples.len());
+    let mut kept_kinds = Vec::with_capacity(kinds.len());
+    for (s, kind) in samples.drain(..).zip(kinds.drain(..)) {
+        match why(&s, kind) {
+            Some(r) => reasons.push(r),
+            None => {
+                kept.push(s);
+                kept_kinds.push(kind);
+            }
+        }
+    }
+    *samples = kept;
+    *kinds = kept_kinds;
+    reasons
 }
 
 /// The kind of a demonstration's decisions (and of its moves when it is

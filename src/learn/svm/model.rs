@@ -173,15 +173,7 @@ pub(crate) fn vote_regardless(
     if open.len() > VOTE_BOUND_MAX_OPEN {
         return None;
     }
-    let mut votes = [0u32; 9];
-    for s in fixed.iter().flatten() {
-        let winner = if s.value(points, table, key) > 0.0 {
-            s.positive
-        } else {
-            s.negative
-        };
-        votes[winner.index() as usize] += 1;
-    }
+    let votes = tally(fixed, points, table, key);
     let mut answer = None;
     for mask in 0u32..1 << open.len() {
         let mut v = votes;
@@ -213,6 +205,16 @@ pub(crate) fn vote(
     table: &RbfTable,
     key: WindowKey,
 ) -> Label {
+    most_voted(classes, &tally(solutions, points, table, key))
+}
+
+/// The votes of a set of solved pairs at `key`, per label number.
+fn tally(
+    solutions: &[Option<&BinarySolution>],
+    points: &[Point],
+    table: &RbfTable,
+    key: WindowKey,
+) -> [u32; 9] {
     let mut votes = [0u32; 9];
     for s in solutions.iter().flatten() {
         let winner = if s.value(points, table, key) > 0.0 {
@@ -222,7 +224,7 @@ pub(crate) fn vote(
         };
         votes[winner.index() as usize] += 1;
     }
-    most_voted(classes, &votes)
+    votes
 }
 
 #[cfg(test)]
