@@ -456,17 +456,20 @@ fn train(
             let mut best: Option<(usize, usize, Model)> = None;
             for (i, point) in grid.points.iter().enumerate() {
                 let model = learn::fit_model(data, point)?;
+                // The episodes ask the same windows again and again: the
+                // model is asked once per window, as in `compile`.
+                let gait = Memoized::new(&model);
                 let verdicts = if small.is_empty() {
                     None
                 } else {
                     Some(crate::verify::verify(
-                        &model,
+                        &gait,
                         &small,
                         &verify_settings,
                         &Silent,
                     )?)
                 };
-                let success = gait_score(&sim::eval(&both, &model, &Silent), verdicts.as_ref());
+                let success = gait_score(&sim::eval(&both, &gait, &Silent), verdicts.as_ref());
                 bar.inc(1);
                 // More successes first, then fewer LOOCV errors, then the
                 // grid's own order.
