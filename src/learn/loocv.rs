@@ -39,7 +39,7 @@ use rayon::prelude::*;
 use super::kernel::{merge, Point, RbfTable};
 use super::rls::{fit_with_alpha, LooBasis, RlsParams};
 use super::svm::{
-    check_training_set, class_pairs, fit_svm, vote, vote_regardless, BinaryDual, BinarySolution,
+    check_training_set, class_pairs, fit_svm, tally, vote, vote_regardless, BinaryDual, BinarySolution,
     DecompositionSettings, SvmParams, WarmStart,
 };
 use super::{fit_model, Model, ModelKind};
@@ -726,20 +726,18 @@ fn svm_cv_errors_over_c_counted(
                     .zip(&status)
                     .map(|(s, st)| (*st == Some(false)).then_some(*s))
                     .collect();
+                // The votes known so far at the removed point: the unchanged
+                // pairs', then each re-solved pair's as it is solved.
+                let mut votes = single.map(|(i, _)| tally(&fixed, &points, &table, points[i].key));
                 let mut settled: Vec<usize> = Vec::new();
                 let mut known = None;
                 while let Some(&k) = open.first() {
-                    if let Some((i, _)) = single {
-                        let mut votes_of: Vec<Option<&BinarySolution>> = fixed.clone();
-                        for &j in &settled {
-                            votes_of[j] = fold_cache[j].as_ref();
-                        }
+                    if let Some(v) = &votes {
                         let undecided: Vec<(Label, Label)> = open
                             .iter()
                             .map(|&j| (full_now[j].positive, full_now[j].negative))
                             .collect();
-                        known =
-                            vote_regardless(&present, &votes_of, &undecided, &points, &table, points[i].key);
+                        known = vote_regardless(&present, v, &undecided);
                         if known.is_some() {
                             break;
                         }
@@ -761,6 +759,13 @@ fn svm_cv_errors_over_c_counted(
                     }
                     starts.push(WarmStart::ActiveSets(s));
                     fold_cache[k] = Some(dual.solve_from(&starts, Some(s), solver)?);
+                    if let (Some(v), Some((i, _))) = (&mut votes, single) {
+                        let solved = [fold_cache[k].as_ref()];
+                        let add = tally(&solved, &points, &table, points[i].key);
+                        for (a, b) in v.iter_mut().zip(add) {
+                            *a += b;
+                        }
+                    }
                     settled.push(k);
                 }
                 if let (Some(label), Some((i, copies))) = (known, single) {

@@ -260,21 +260,7 @@ impl<'a> BinaryDual<'a> {
         if balance.abs() > 1e-9 * scale {
             return false;
         }
-        // The support vectors' keys beside their coefficients: the margins
-        // below are the same sums as `BinarySolution::value`, in the same
-        // order, without the indirection through the points.
-        let support: Vec<(u64, f64)> = sol
-            .coef
-            .iter()
-            .map(|&(j, c)| (self.points[j].key.bits(), c))
-            .collect();
-        let value = |key: u64| {
-            let mut f = sol.bias;
-            for &(k, c) in &support {
-                f += c * self.table.at_distance((k ^ key).count_ones());
-            }
-            f
-        };
+        let value = self.decision(sol);
         let mut k = 0;
         self.members.iter().all(|&i| {
             while k < sol.alpha.len() && sol.alpha[k].index < i {
@@ -297,13 +283,41 @@ impl<'a> BinaryDual<'a> {
 
     /// The answer of one warm start, if it is an optimum of this problem.
     pub fn try_warm(&self, start: WarmStart) -> Option<BinarySolution> {
-        let sol = match start {
-            WarmStart::Unchanged(s) => {
-                self.solution(s.alpha.iter().map(|a| (a.index, a.value)), s.bias)
-            }
-            WarmStart::ActiveSets(s) => self.solve_on_active_sets(s)?,
-        };
+        let sol = self.guess(start)?;
         self.kkt_holds(&sol).then_some(sol)
+    }
+
+    /// One warm start's guess at the optimum, not yet checked (`None` when
+    /// an active-set guess cannot be made).
+    fn guess(&self, start: WarmStart) -> Option<BinarySolution> {
+        match start {
+            WarmStart::Unchanged(s) => {
+                Some(self.solution(s.alpha.iter().map(|a| (a.index, a.value)), s.bias))
+            }
+            WarmStart::ActiveSets(s) => self.solve_on_active_sets(s),
+        }
+    }
+
+    /// The decision value of `sol` at a key's bits: the same sum, in the
+    /// same order, as [`BinarySolution::value`], read from one array of the
+    /// support vectors' keys and coefficients instead of through the points.
+    fn decision<'s>(&self, sol: &'s BinarySolution) -> impl Fn(u64) -> f64 + 's
+    where
+        'a: 's,
+    {
+        let support: Vec<(u64, f64)> = sol
+            .coef
+            .iter()
+            .map(|&(j, c)| (self.points[j].key.bits(), c))
+            .collect();
+        let (bias, table) = (sol.bias, self.table);
+        move |key| {
+            let mut f = bias;
+            for &(k, c) in &support {
+                f += c * table.at_distance((k ^ key).count_ones());
+            }
+            f
+        }
     }
 
     /// The optimum: the first of `starts` that is one, else the
@@ -319,14 +333,8 @@ impl<'a> BinaryDual<'a> {
     ) -> Result<BinarySolution> {
         let mut guess = None;
         for &start in starts {
-            let sol = match start {
-                WarmStart::Unchanged(s) => {
-                    self.solution(s.alpha.iter().map(|a| (a.index, a.value)), s.bias)
-                }
-                WarmStart::ActiveSets(s) => match self.solve_on_active_sets(s) {
-                    Some(sol) => sol,
-                    None => continue,
-                },
+            let Some(sol) = self.guess(start) else {
+                continue;
             };
             if self.kkt_holds(&sol) {
                 return Ok(sol);
@@ -357,11 +365,7 @@ impl<'a> BinaryDual<'a> {
         settings: &DecompositionSettings,
     ) -> Result<Option<BinarySolution>> {
         let threshold = SV_THRESHOLD * self.c;
-        let support: Vec<(u64, f64)> = seed
-            .coef
-            .iter()
-            .map(|&(j, c)| (self.points[j].key.bits(), c))
-            .collect();
+        let value = self.decision(seed);
         let mut k = 0;
         let near: Vec<usize> = self
             .members
@@ -374,12 +378,7 @@ impl<'a> BinaryDual<'a> {
                 if matches!(seed.alpha.get(k), Some(a) if a.index == i && a.value > threshold) {
                     return true;
                 }
-                let key = self.points[i].key.bits();
-                let mut f = seed.bias;
-                for &(kt, c) in &support {
-                    f += c * self.table.at_distance((kt ^ key).count_ones());
-                }
-                self.y(i) * f < 1.0 + NEAR_MARGIN
+                self.y(i) * value(self.points[i].key.bits()) < 1.0 + NEAR_MARGIN
             })
             .collect();
         if 4 * near.len() > 3 * self.members.len() {

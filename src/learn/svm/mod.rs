@@ -28,7 +28,7 @@ use crate::runtime::{Label, WindowKey};
 
 pub(crate) use dual::{BinaryDual, BinarySolution, WarmStart};
 pub use dual::{ACTIVE_SET_LIMIT, BOX_MARGIN, KKT_TOLERANCE, SV_THRESHOLD};
-pub(crate) use model::{assemble, vote, vote_regardless};
+pub(crate) use model::{assemble, tally, vote, vote_regardless};
 pub use model::{SupportVector, SvmModel, SvmPair};
 pub use smo::{DecompositionSettings, DecompositionSettingsBuilder};
 

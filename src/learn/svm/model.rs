@@ -157,26 +157,22 @@ pub(crate) fn assemble(
 }
 
 /// The vote's winner when it does not depend on the `open` pairs (given as
-/// (positive, negative)): `fixed` vote as in [`vote`], and every way the
-/// open ones could vote gives the same winner. `None` when it depends on
-/// them (or more than [`VOTE_BOUND_MAX_OPEN`] are open). Exact: the
-/// leave-one-out shortcut uses it to skip re-solving pairs whose answer
+/// (positive, negative)): `votes` are the other pairs' (a [`tally`]), and
+/// every way the open ones could vote gives the same winner. `None` when it
+/// depends on them (or more than [`VOTE_BOUND_MAX_OPEN`] are open). Exact:
+/// the leave-one-out shortcut uses it to skip re-solving pairs whose answer
 /// cannot change the removed point's prediction.
 pub(crate) fn vote_regardless(
     classes: &[Label],
-    fixed: &[Option<&BinarySolution>],
+    votes: &[u32; 9],
     open: &[(Label, Label)],
-    points: &[Point],
-    table: &RbfTable,
-    key: WindowKey,
 ) -> Option<Label> {
     if open.len() > VOTE_BOUND_MAX_OPEN {
         return None;
     }
-    let votes = tally(fixed, points, table, key);
     let mut answer = None;
     for mask in 0u32..1 << open.len() {
-        let mut v = votes;
+        let mut v = *votes;
         for (b, &(pos, neg)) in open.iter().enumerate() {
             let winner = if mask >> b & 1 == 1 { pos } else { neg };
             v[winner.index() as usize] += 1;
@@ -209,7 +205,7 @@ pub(crate) fn vote(
 }
 
 /// The votes of a set of solved pairs at `key`, per label number.
-fn tally(
+pub(crate) fn tally(
     solutions: &[Option<&BinarySolution>],
     points: &[Point],
     table: &RbfTable,
@@ -255,20 +251,24 @@ mod tests {
         // STAY wins both of its pairs: two votes, whatever N against E does.
         let fixed = [Some(&stay_n), Some(&stay_e), None];
         assert_eq!(
-            vote_regardless(&classes, &fixed, &[(N, E)], &[], &table, key),
+            vote_regardless(&classes, &tally(&fixed, &[], &table, key), &[(N, E)]),
             Some(Stay)
         );
         // With STAY against E open, E may tie STAY or N may win.
         let n_wins = constant(Stay, N, -1.0);
         let fixed = [Some(&n_wins), None, None];
         assert_eq!(
-            vote_regardless(&classes, &fixed, &[(Stay, E), (N, E)], &[], &table, key),
+            vote_regardless(
+                &classes,
+                &tally(&fixed, &[], &table, key),
+                &[(Stay, E), (N, E)]
+            ),
             None
         );
         // Nothing open: the plain vote.
         let all = [Some(&n_wins), Some(&stay_e), Some(&constant(N, E, 1.0))];
         assert_eq!(
-            vote_regardless(&classes, &all, &[], &[], &table, key),
+            vote_regardless(&classes, &tally(&all, &[], &table, key), &[]),
             Some(vote(&classes, &all, &[], &table, key))
         );
     }

@@ -271,8 +271,8 @@ impl<'d, 'a> Smo<'d, 'a> {
     /// ∇ₚ = Σₜ Qₚₜαₜ − 1 from scratch for the positions from `from` on.
     fn rebuild_gradient(&mut self, from: usize) {
         let n = self.alpha.len();
-        // Each support term as (key, yₜαₜ): Qₚₜαₜ = yₚ·K(p, t)·yₜαₜ, the
-        // same products in the same order as `q`, read from one array.
+        // Each support term as (key, yₜ, αₜ), read from one array:
+        // Qₚₜαₜ = yₚ·yₜ·K(p, t)·αₜ, multiplied in that order.
         let support: Vec<(u64, f64, f64)> = (0..n)
             .filter(|&t| self.alpha[t] > 0.0)
             .map(|t| (self.keys[t], self.y[t], self.alpha[t]))
