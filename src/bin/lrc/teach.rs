@@ -269,10 +269,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let human = lrc::dataset::TrainingSet::from_demos(&demos);
     let contra = teach::contradictions(&human, &teacher);
     let explicit = lrc::dataset::TrainingSet::explicit_keys(&demos);
-    let by_move = contra
+    // The contradictions of labels people gave by a move or decision: never
+    // taught, listed, and what `--corrections` proposes.
+    let explicit_contra: Vec<_> = contra
         .iter()
+        .copied()
         .filter(|(k, _, _)| explicit.contains(k))
-        .count();
+        .collect();
+    let by_move = explicit_contra.len();
     outln!(
         "teacher {teacher_name}: contradicts {} of {} human-labelled windows ({by_move} labelled by a move or decision, never taught; {} only by an inferred STAY, which the teacher's decision may override)",
         contra.len(),
@@ -287,7 +291,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     // The explicit contradictions per demonstration (they are never taught:
     // where they matter, the mixture walks neither gait).
     let mut per_demo: std::collections::BTreeMap<&str, usize> = Default::default();
-    for (key, _, _) in contra.iter().filter(|(k, _, _)| explicit.contains(k)) {
+    for (key, _, _) in &explicit_contra {
         if let Some(s) = human.samples.iter().find(|s| s.key == *key) {
             *per_demo
                 .entry(human.demos[s.origin.demo].name.as_str())
@@ -301,22 +305,13 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             list.join(", ")
         );
     }
-    for (key, h, t) in contra
-        .iter()
-        .filter(|(k, _, _)| explicit.contains(k))
-        .take(3)
-    {
+    for (key, h, t) in explicit_contra.iter().take(3) {
         outln!("  conflict: people say {h}, the teacher {t}:");
         for line in key.to_string().lines() {
             outln!("    {line}");
         }
     }
     if let Some(file) = &args.corrections {
-        let explicit_contra: Vec<_> = contra
-            .iter()
-            .copied()
-            .filter(|(k, _, _)| explicit.contains(k))
-            .collect();
         return match teach::corrections_text(&demos, &human, &explicit_contra, &teacher_name)? {
             Some((text, n)) => {
                 lrc::io::write_atomic(file, text.as_bytes())?;
