@@ -37,8 +37,19 @@ pub const BUILTINS: [(&str, &str); 4] = [
 /// Loads the controller named by `arg`: `builtin:NAME`, or a file whose
 /// extension says what it holds.
 pub fn load(arg: &str) -> Result<BoxedController> {
+    load_with_warning(arg).map(|l| l.controller)
+}
+
+/// [`load`], with the warning a command that runs the controller prints
+/// (`lrc eval`, `sim`, `verify`): a table that opts out of the guard.
+pub fn load_with_warning(arg: &str) -> Result<Loaded> {
     if let Some(name) = arg.strip_prefix(BUILTIN_PREFIX) {
-        return builtin(name).ok_or_else(|| {
+        return builtin(name)
+            .map(|controller| Loaded {
+                controller,
+                warning: None,
+            })
+            .ok_or_else(|| {
             let names: Vec<_> = BUILTINS.iter().map(|(n, _)| *n).collect();
             Error::usage(format!(
                 "unknown built-in controller `{name}`: expected one of {}",
@@ -61,9 +72,29 @@ pub fn load(arg: &str) -> Result<BoxedController> {
     let source = crate::io::read_source(path)?;
     if ext == "json" {
         let model = crate::learn::load_model(&source)?;
-        return Ok(Box::new(crate::memo::Memoized::new(model)));
+        return Ok(Loaded {
+            controller: Box::new(crate::memo::Memoized::new(model)),
+            warning: None,
+        });
     }
-    Ok(Box::new(crate::rules::parse(&source)?.controller()))
+    let table = crate::rules::parse(&source)?;
+    let warning = (!table.header().guarded()).then(|| {
+        format!(
+            "warning: {arg} is unguarded (meta unguarded): its moves are executed even where the window cannot prove the robot stays connected"
+        )
+    });
+    Ok(Loaded {
+        controller: Box::new(table.controller()),
+        warning,
+    })
+}
+
+/// A loaded controller and what a person should be told about it.
+pub struct Loaded {
+    pub controller: BoxedController,
+    /// A warning to print before using it: a rule table that opts out of
+    /// the guard.
+    pub warning: Option<String>,
 }
 
 /// A built-in controller by name.
@@ -82,12 +113,13 @@ pub fn builtin(name: &str) -> Option<BoxedController> {
 }
 
 /// An owned rule list, decided with [`RuleSet`] (first match wins, no match
-/// is STAY).
+/// is STAY), unguarded: the builtins are baselines that show what a rule
+/// set does on its own, disconnections included.
 struct Rules(Vec<CompiledRule>);
 
 impl Controller for Rules {
     fn decide(&self, key: WindowKey) -> Label {
-        RuleSet::new(&self.0).decide(key)
+        RuleSet::unguarded(&self.0).decide(key)
     }
 }
 

@@ -282,3 +282,62 @@ fn the_obstacle_lessons_are_the_obstacle_teachers_answers() {
         .iter()
         .any(|s| (0..25).any(|k| s.key.bits() >> (2 * k + 1) & 1 == 1)));
 }
+
+/// Every start in a folder of world files, with its goal.
+fn worlds_in(folder: &str) -> Vec<Start> {
+    let files = lrc::io::collect_files(&[root().join(folder)], "world").unwrap();
+    files
+        .iter()
+        .map(|path| {
+            let file = lrc::demo::load_world(&lrc::io::read_source(path).unwrap()).unwrap();
+            let name = path.strip_prefix(root()).unwrap().display().to_string();
+            let start = Start::named(name, file.world).unwrap();
+            match file.goal_dx {
+                Some(goal) => start.with_goal_dx(goal),
+                None => start,
+            }
+        })
+        .collect()
+}
+
+/// Every table lrc ships (`rules/*.lr`: the hand rules and the main job's
+/// output), guarded, on worlds none of them was written, taught or
+/// enumerated on as well as on `courses/` and `shapes/`: 40 generated
+/// obstacle courses, half without a floor, under the sequential scheduler
+/// and three random seeds. No episode ends `disconnected`.
+#[test]
+fn no_shipped_table_disconnects_the_robot_on_courses_shapes_or_generated_worlds() {
+    use lrc::sim::{RunMatrix, Scheduler, StartSet};
+    let mut starts = StartSet::new();
+    for start in worlds_in("courses")
+        .into_iter()
+        .chain(worlds_in("shapes"))
+        .chain(lrc::sim::generated_courses(2026, 40))
+    {
+        starts.push(start);
+    }
+    let matrix = RunMatrix::builder(starts)
+        .schedulers(&[Scheduler::Sequential, Scheduler::Random])
+        .seeds(3)
+        .build()
+        .unwrap();
+    let tables = lrc::io::collect_files(&[root().join("rules")], "lr").unwrap();
+    assert!(tables.len() >= 3, "{tables:?}");
+    for path in tables {
+        let table = lrc::rules::parse(&lrc::io::read_source(&path).unwrap()).unwrap();
+        assert!(
+            table.header().guarded(),
+            "{} opts out of the guard",
+            path.display()
+        );
+        let report = lrc::sim::eval(&matrix, &table.controller(), &lrc::progress::Silent);
+        let cut: Vec<String> = report
+            .results
+            .iter()
+            .filter(|r| matches!(r.outcome, Outcome::Disconnected { .. }))
+            .map(|r| format!("{} {} seed {}", r.world, r.scheduler, r.seed))
+            .collect();
+        assert!(cut.is_empty(), "{}: {cut:?}", path.display());
+        assert_eq!(report.total, matrix.runs().len());
+    }
+}

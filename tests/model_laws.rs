@@ -121,3 +121,123 @@ fn a_move_that_passes_connectivity_leaves_the_robot_connected() {
         Ok(true)
     });
 }
+
+/// A connected robot of up to `max` modules grown in a `side` × `side` box,
+/// obstacles in up to a fifth of the box's cells, a floor or not: large
+/// enough that a module's window often misses part of the robot.
+fn large_robot(side: i32, max: usize) -> impl Strategy<Value = World> {
+    (
+        any::<bool>(),
+        proptest::collection::vec((any::<prop::sample::Index>(), 0usize..4), 1..max),
+        proptest::collection::vec(0..side * side, 0..(side * side / 5) as usize),
+    )
+        .prop_map(move |(floor, growth, obstacle_cells)| {
+            let inside = |p: Pos| (0..side).contains(&p.x) && (0..side).contains(&p.y);
+            let mut modules = vec![Pos::new(side / 2, 0)];
+            for (from, dir) in growth {
+                let p = modules[from.index(modules.len())].edge_neighbours()[dir];
+                if inside(p) && !modules.contains(&p) {
+                    modules.push(p);
+                }
+            }
+            let obstacles: std::collections::BTreeSet<Pos> = obstacle_cells
+                .into_iter()
+                .map(|i| Pos::new(i % side, i / side))
+                .filter(|p| !modules.contains(p))
+                .collect();
+            World::new(floor, modules, obstacles).expect("disjoint by construction")
+        })
+}
+
+proptest! {
+    /// The runtime's guard is `lrc check`'s criterion: on every window and
+    /// every locally legal move, it lets the move through exactly when the
+    /// petgraph search finds no hazard.
+    #[test]
+    fn the_guard_is_the_hazard_criterion(cells in proptest::collection::vec(cell(), 25)) {
+        let key = WindowKey::from_fn(|c, r| cells[5 * c + r]);
+        for dir in &Label::ALL[1..] {
+            let guarded = lrc::runtime::guard(key, *dir);
+            prop_assert!(guarded == *dir || guarded == Label::Stay);
+            let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
+            if lrc::lattice::check_local(cell, *dir).is_ok() {
+                prop_assert_eq!(
+                    guarded == *dir,
+                    lrc::check::hazard(key, *dir).is_none(),
+                    "{}\n{}", dir, key
+                );
+            }
+        }
+        prop_assert_eq!(lrc::runtime::guard(key, Label::Stay), Label::Stay);
+    }
+}
+
+/// No decision of a guarded table disconnects the robot: tables that send
+/// every module the same way (each of the eight directions) decide on
+/// every module of random robots among obstacles, with and without a
+/// floor, and no move they let through cuts the robot. The same tables
+/// unguarded cut some robots, so the law is tested, not assumed.
+#[test]
+fn no_decision_of_a_guarded_table_disconnects_the_robot() {
+    use lrc::lattice::Illegal;
+    use lrc::rules::{Header, Pattern, Rule, Table, UNGUARDED};
+    use lrc::runtime::Controller;
+    let tables = |guarded: bool| -> Vec<lrc::rules::TableController> {
+        Label::ALL[1..]
+            .iter()
+            .map(|&dir| {
+                let mut header = Header::new("everyone");
+                if !guarded {
+                    header = header.with_meta(UNGUARDED, "for the test");
+                }
+                let rule = Rule::new("all", Pattern::ANY, dir);
+                Table::new(header, vec![rule]).unwrap().controller()
+            })
+            .collect()
+    };
+    let (guarded, unguarded) = (tables(true), tables(false));
+    let cut_unguarded = std::cell::Cell::new(0usize);
+    let moved_guarded = std::cell::Cell::new(0usize);
+    for (side, max) in [(6, 12), (12, 60)] {
+        let mut runner = TestRunner::new(Config::with_cases(256));
+        runner
+            .run(&large_robot(side, max), |w| {
+                for &p in w.modules() {
+                    let key = w.window(p);
+                    for (g, u) in guarded.iter().zip(&unguarded) {
+                        let dir = g.decide(key);
+                        if dir != Label::Stay {
+                            let verdict = check_move(&w, p, dir);
+                            prop_assert_ne!(
+                                verdict,
+                                Err(Illegal::Disconnects),
+                                "{:?} {} cut the robot\n{}",
+                                p,
+                                dir,
+                                key
+                            );
+                            if verdict.is_ok() {
+                                moved_guarded.set(moved_guarded.get() + 1);
+                            }
+                        }
+                        let dir = u.decide(key);
+                        if check_move(&w, p, dir) == Err(Illegal::Disconnects) {
+                            cut_unguarded.set(cut_unguarded.get() + 1);
+                        }
+                    }
+                }
+                Ok(())
+            })
+            .unwrap();
+    }
+    assert!(
+        moved_guarded.get() > 1000,
+        "{} guarded moves",
+        moved_guarded.get()
+    );
+    assert!(
+        cut_unguarded.get() > 100,
+        "{} unguarded cuts",
+        cut_unguarded.get()
+    );
+}

@@ -2,7 +2,7 @@
 //! demonstration that checks, `lrc teach` finds failures, writes stubs and
 //! taught demonstrations (refusing a non-empty folder and a teacher that
 //! does not load, exit 2, nothing written), proposes corrections for a
-//! person to review, and `lrc compile --safe` gives a
+//! person to review, and `lrc compile` gives a guarded
 //! table `lrc check` finds no hazard in.
 
 mod common;
@@ -157,32 +157,57 @@ fn a_teacher_is_asked_round_after_round() {
 }
 
 #[test]
-fn a_safe_table_has_no_hazard_window() {
+fn a_compiled_table_is_guarded_unless_it_opts_out() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("safe.lr");
-    let o = out.to_str().unwrap();
-    let (code, stdout, stderr) = lrc(&[
-        "compile",
-        "demos/",
-        "--safe",
-        "--rect",
-        "2..4x2..4",
-        "--seeds",
-        "2",
-        "--c",
-        "1000",
-        "--gamma",
-        "0.05",
-        "-o",
-        o,
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    assert!(stdout.contains("\nsafe       "), "{stdout}");
-    let table = std::fs::read_to_string(&out).unwrap();
-    assert!(table.contains("meta safe "), "{table}");
-    let (code, stdout, _) = lrc(&["check", o, "--rect", "2..4x2..4", "--seeds", "2"]);
-    assert!(stdout.contains("hazard windows: 0 (0 certain"), "{stdout}");
+    let compile = |name: &str, extra: &[&str]| -> (String, String) {
+        let out = dir.path().join(name);
+        let o = out.to_str().unwrap().to_string();
+        let mut args = vec![
+            "compile",
+            "demos/",
+            "--rect",
+            "2..4x2..4",
+            "--seeds",
+            "2",
+            "--c",
+            "1000",
+            "--gamma",
+            "0.05",
+            "-o",
+            &o,
+        ];
+        args.extend_from_slice(extra);
+        let (code, stdout, stderr) = lrc(&args);
+        assert_eq!(code, 0, "{stderr}");
+        (o, stdout)
+    };
+    // Guarded by default: no opt-out line, and check proves every rule.
+    let (guarded, stdout) = compile("guarded.lr", &[]);
+    assert!(stdout.contains("\nguard      "), "{stdout}");
+    let table = std::fs::read_to_string(&guarded).unwrap();
+    assert!(!table.contains("meta unguarded"), "{table}");
+    let (code, stdout, _) = lrc(&["check", &guarded, "--rect", "2..4x2..4", "--seeds", "2"]);
+    assert!(
+        stdout.contains("guard: every rule proved guarded"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("hazard windows: 0 "), "{stdout}");
     assert_eq!(code, 0, "{stdout}");
+    // Unguarded: the header says so, and check and eval warn.
+    let (unguarded, stdout) = compile("unguarded.lr", &["--unguarded"]);
+    assert!(stdout.contains("the table is unguarded"), "{stdout}");
+    let table = std::fs::read_to_string(&unguarded).unwrap();
+    assert!(table.contains("\nmeta unguarded \""), "{table}");
+    let (code, stdout, _) = lrc(&["check", &unguarded, "--rect", "2..4x2..4"]);
+    assert!(
+        stdout.starts_with("warning: the table is unguarded"),
+        "{stdout}"
+    );
+    let can_cut = !stdout.contains(", 0 can disconnect the robot");
+    assert_eq!(code, if can_cut { 1 } else { 0 }, "{stdout}");
+    let (code, _, stderr) = lrc(&["eval", &unguarded, "--rows", "2", "--cols", "2"]);
+    assert!(stderr.contains("is unguarded (meta unguarded)"), "{stderr}");
+    assert!(code == 0 || code == 1, "{stderr}");
 }
 
 #[test]

@@ -24,8 +24,10 @@
 //! 3^24 windows; its dead rules are about every window.
 
 mod cover;
+mod proof;
 
 pub use cover::{covered, Covered, Cube, Domain};
+pub use proof::counterexample;
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -34,7 +36,7 @@ use petgraph::graphmap::UnGraphMap;
 
 use crate::lattice::check_local;
 use crate::rules::Table;
-use crate::runtime::{Cell, Controller, Label, WindowKey};
+use crate::runtime::{Cell, Label, WindowKey};
 
 /// What the checker found.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -55,17 +57,36 @@ pub struct CheckReport {
     /// `(first, second)`: the patterns overlap and the actions differ; where
     /// both match, the first wins.
     pub conflicts: Vec<(usize, usize)>,
-    /// Per rule, the hazard windows where it fires, with how sure each is.
+    /// The rules' actions, in table order.
+    pub actions: Vec<Label>,
+    /// How many rules are STAY.
+    pub stays: usize,
+    /// Per rule, the reached windows where it is the first match and its
+    /// move may disconnect the robot, with how sure each is. In a guarded
+    /// table the guard stays there instead.
     pub hazards: BTreeMap<usize, Vec<(WindowKey, Hazard)>>,
     /// How many windows were examined.
     pub windows: usize,
+    /// Whether the table runs behind the runtime's guard (its header has no
+    /// `meta unguarded`).
+    pub guarded: bool,
+    /// Rules whose pattern alone does not prove their move safe, over every
+    /// window it matches: `(rule, window, fires)`, a window of the pattern
+    /// where the move is locally legal and the window cannot prove the
+    /// robot stays connected, and whether the rule is the first match
+    /// there. In a guarded table the guard stays there; in an unguarded
+    /// one the move may disconnect the robot.
+    pub unproved: Vec<(usize, WindowKey, bool)>,
 }
 
 impl CheckReport {
-    /// Whether the table is free of dead rules and hazards (conflicts are
-    /// resolved by the combining rule and are only reported).
+    /// Whether the table is free of dead rules and every rule is proved
+    /// guarded: by the runtime's guard, or (unguarded) by its own pattern,
+    /// so that no reached window is a hazard either. Conflicts are resolved
+    /// by the combining rule and are only reported.
     pub fn is_clean(&self) -> bool {
-        self.shadowed.is_empty() && self.hazards.is_empty()
+        self.shadowed.is_empty()
+            && (self.guarded || (self.hazards.is_empty() && self.unproved.is_empty()))
     }
 
     /// Hazard windows that prove a disconnection.
@@ -81,15 +102,40 @@ impl CheckReport {
     /// rule.
     pub fn to_text(&self, max_drawn: usize) -> String {
         let hazards = self.hazards.values().map(Vec::len).sum::<usize>();
-        let mut out = format!(
-            "{} rules, {} windows examined\nshadowed rules: {}\noverlapping rules with other actions: {}\nhazard windows: {} ({} certain: a disconnection in every world)\n",
+        let mut out = String::new();
+        if !self.guarded {
+            out.push_str("warning: the table is unguarded (meta unguarded): its moves are executed even where the window cannot prove the robot stays connected\n");
+        }
+        out.push_str(&format!(
+            "{} rules, {} windows examined\nshadowed rules: {}\noverlapping rules with other actions: {}\n",
             self.names.len(),
             self.windows,
             self.shadowed.len(),
             self.conflicts.len(),
-            hazards,
-            self.certain()
-        );
+        ));
+        let moves = self.names.len() - self.stays;
+        let proved = moves - self.unproved.len();
+        if self.guarded {
+            out.push_str(&format!(
+                "guard: every rule proved guarded; {proved} of {moves} move rules by their own pattern, {} by the runtime's guard\n",
+                self.unproved.len()
+            ));
+            out.push_str(&format!(
+                "hazard windows: 0 (the guard stays in {} reached windows where a rule's move may disconnect the robot, {} certain)\n",
+                hazards,
+                self.certain()
+            ));
+        } else {
+            out.push_str(&format!(
+                "guard: none; {proved} of {moves} move rules proved guarded by their own pattern, {} can disconnect the robot\n",
+                self.unproved.len()
+            ));
+            out.push_str(&format!(
+                "hazard windows: {} ({} certain: a disconnection in every world)\n",
+                hazards,
+                self.certain()
+            ));
+        }
         let list = |rules: &[usize]| -> String {
             rules
                 .iter()
@@ -122,6 +168,32 @@ impl CheckReport {
                 "coverage undecided (search budget): {}\n",
                 list(&self.undecided)
             ));
+        }
+        if !self.unproved.is_empty() {
+            out.push_str(if self.guarded {
+                "\nrules the guard protects (a window of each where its move, unguarded, may disconnect the robot):\n"
+            } else {
+                "\nrules that can disconnect the robot (a window of each where its move may):\n"
+            });
+            for chunk in self.unproved.chunks(4) {
+                let names: Vec<String> = chunk
+                    .iter()
+                    .map(|(r, _, fires)| {
+                        format!(
+                            "{} -> {}{}",
+                            self.names[*r],
+                            self.actions[*r].name(),
+                            if *fires { "" } else { " (*)" }
+                        )
+                    })
+                    .collect();
+                out.push_str(&format!("  {}\n", names.join(", ")));
+                let drawn: Vec<String> = chunk.iter().map(|(_, k, _)| k.to_string()).collect();
+                out.push_str(&side_by_side(&drawn));
+            }
+            if self.unproved.iter().any(|u| !u.2) {
+                out.push_str("  (*) an earlier rule matches the window drawn; the pattern alone does not prove the move\n");
+            }
         }
         for (&rule, keys) in &self.hazards {
             let certain = keys.iter().filter(|(_, h)| *h == Hazard::Certain).count();
@@ -211,31 +283,26 @@ pub fn check(table: &Table, windows: &BTreeSet<WindowKey>) -> CheckReport {
             hazards.entry(rule).or_default().push((key, h));
         }
     }
+    let unproved = compiled
+        .iter()
+        .enumerate()
+        .filter_map(|(i, rule)| {
+            let fires = |k: WindowKey| controller.deciding_rule(k) == Some(i);
+            counterexample(rule, fires).map(|k| (i, k, fires(k)))
+        })
+        .collect();
     CheckReport {
         names: rules.iter().map(|r| r.name.clone()).collect(),
+        actions: rules.iter().map(|r| r.action).collect(),
+        stays: rules.iter().filter(|r| r.action == Label::Stay).count(),
+        guarded: table.header().guarded(),
+        unproved,
         shadowed,
         floor_dead,
         undecided,
         conflicts,
         hazards,
         windows: windows.len(),
-    }
-}
-
-/// A controller made safe by the hazard criterion: it decides as `inner`
-/// does, except that a move [`may_disconnect`] says the window cannot prove
-/// safe becomes STAY (`lrc compile --safe`). Its moves never cut the robot
-/// as far as any window can tell; the price is STAY where the move was
-/// needed, which may leave the robot stuck.
-pub struct Safe<C>(pub C);
-
-impl<C: Controller> Controller for Safe<C> {
-    fn decide(&self, key: WindowKey) -> Label {
-        match self.0.decide(key) {
-            Label::Stay => Label::Stay,
-            dir if may_disconnect(key, dir) => Label::Stay,
-            dir => dir,
-        }
     }
 }
 
@@ -337,18 +404,6 @@ mod tests {
         assert!(!may_disconnect(tread, Label::W));
     }
 
-    #[test]
-    fn the_safe_controller_stays_where_the_move_may_cut() {
-        let bridge = key([".....", ".....", "oo@o.", "oo.oo", "#####"]);
-        let tread = key([".....", ".....", ".o@..", "oooo.", "#####"]);
-        let ne = Safe(crate::runtime::FnController(|_| Label::NE));
-        assert_eq!(ne.decide(bridge), Label::Stay);
-        let e = Safe(crate::runtime::FnController(|_| Label::E));
-        assert_eq!(e.decide(tread), Label::E);
-        // A blocked move is kept: it moves nothing, so it cuts nothing.
-        let w = Safe(crate::runtime::FnController(|_| Label::W));
-        assert_eq!(w.decide(tread), Label::W);
-    }
 
     #[test]
     fn a_rule_under_a_more_general_earlier_one_is_shadowed() {

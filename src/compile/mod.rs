@@ -71,7 +71,7 @@ pub struct CompileConfig {
     name: String,
     verify: Option<crate::verify::VerifySettings>,
     held_out: bool,
-    safe: bool,
+    guarded: bool,
 }
 
 /// The largest start `--verify` verifies: every start up to 3 × 4 searches
@@ -91,7 +91,7 @@ impl CompileConfig {
             name: "compiled".to_string(),
             verify: None,
             held_out: true,
-            safe: false,
+            guarded: true,
         })
     }
 
@@ -130,8 +130,8 @@ impl CompileConfig {
         self.held_out
     }
 
-    pub fn safe(&self) -> bool {
-        self.safe
+    pub fn guarded(&self) -> bool {
+        self.guarded
     }
 
     /// This configuration as a builder, to change a part of it.
@@ -201,13 +201,14 @@ impl CompileConfigBuilder {
         self
     }
 
-    /// Safe by construction: every collected window where the model's
-    /// move may disconnect the robot as far as the window can tell
-    /// ([`crate::check::may_disconnect`], `lrc check`'s hazard criterion)
-    /// is STAY, for the enumeration, the minimiser and the evaluation
-    /// alike. Default false.
-    pub fn safe(mut self, safe: bool) -> Self {
-        self.0.safe = safe;
+    /// Guarded (the default, true): the table is run behind the runtime's
+    /// guard ([`crate::runtime::guard`]: a move the window cannot prove
+    /// keeps the robot connected is STAY), and so is the model it is
+    /// distilled from, for the enumeration, the minimiser and the
+    /// evaluation alike. False writes `meta unguarded` into the header:
+    /// the table's moves are then executed unchecked.
+    pub fn guarded(mut self, guarded: bool) -> Self {
+        self.0.guarded = guarded;
         self
     }
 
@@ -284,9 +285,10 @@ pub struct CompileReport {
     /// The verifier's verdicts on the small starts, with `--verify`.
     pub verification: Option<crate::verify::Report>,
     pub stages: Vec<Stage>,
-    /// With `safe`: how many collected windows the model moves in and the
-    /// table stays in, because the move may disconnect the robot.
-    pub made_safe: Option<usize>,
+    /// Guarded: how many collected windows the model moves in and the
+    /// table stays in, because the window cannot prove the move keeps the
+    /// robot connected (`None` for an unguarded table).
+    pub guard_stays: Option<usize>,
 }
 
 impl CompileReport {
@@ -325,14 +327,19 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
     let (grid, chosen, model) = train(&data, cfg, progress)?;
     lap("train", &mut stages);
 
-    // The gait the table must reproduce: the model's, or with `safe` the
-    // model's with every move the window cannot prove safe made STAY.
+    // The gait the table must reproduce: the model's behind the guard (every
+    // move the window cannot prove safe made STAY), as the guarded table
+    // will run it, or unguarded the model's own.
     // Every stage below asks it about the same windows again (the
     // enumeration's episodes, the labels, the agreement and held-out
     // episodes), and a model's answer is a kernel sum over its support
     // vectors, so it is asked once per window.
-    let safe_model = crate::check::Safe(&model);
-    let unmemoized: &dyn Controller = if cfg.safe { &safe_model } else { &model };
+    let guarded_model = crate::runtime::Guarded(&model);
+    let unmemoized: &dyn Controller = if cfg.guarded {
+        &guarded_model
+    } else {
+        &model
+    };
     let memoized = Memoized::new(unmemoized);
     let gait: &dyn Controller = &memoized;
     let training: Vec<WindowKey> = data.iter().map(|&(k, _)| k).collect();
@@ -340,11 +347,10 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
     lap("enumerate", &mut stages);
 
     let decisions = enumerate::label_all(&enumeration.windows, gait);
-    let made_safe = cfg.safe.then(|| {
+    let guard_stays = cfg.guarded.then(|| {
         decisions
             .iter()
             .filter(|&(&k, &l)| l == Label::Stay && model.decide(k) != Label::Stay)
-            .filter(|&(&k, _)| crate::check::may_disconnect(k, model.decide(k)))
             .count()
     });
     lap("label", &mut stages);
@@ -366,7 +372,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
         windows: enumeration.windows.len(),
         states: enumeration.states(),
         bound_hit: enumeration.bound_hit().len(),
-        safe: cfg.safe,
+        unguarded: !cfg.guarded,
     };
     let table = emit::table(&cfg.name, &minimised, &decisions, &provenance)?;
     let text = crate::rules::print(&table);
@@ -409,7 +415,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
         agreement,
         verification,
         stages,
-        made_safe,
+        guard_stays,
     };
     Ok(Compiled {
         table,

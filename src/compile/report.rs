@@ -59,10 +59,13 @@ impl CompileReport {
             .iter()
             .map(|s| format!("{} {:.2}s", s.name, s.time.as_secs_f64()))
             .collect();
-        if let Some(n) = self.made_safe {
-            out.push_str(&format!(
-                "safe       {n} collected windows where the model's move may disconnect the robot are STAY\n"
-            ));
+        match self.guard_stays {
+            Some(n) => out.push_str(&format!(
+                "guard      {n} collected windows where the model's move may disconnect the robot are STAY\n"
+            )),
+            None => out.push_str(
+                "guard      none: the table is unguarded (meta unguarded), its moves may disconnect the robot\n",
+            ),
         }
         out.push_str(&format!("stages     {}\n", stages.join(", ")));
         out.push_str(&format!(
@@ -140,7 +143,8 @@ impl CompileReport {
             "orders": e.orders.iter().map(|o| serde_json::json!({
                 "start": o.start, "states": o.report.states, "complete": o.report.complete,
             })).collect::<Vec<_>>(),
-            "made_safe": self.made_safe,
+            "guard_stays": self.guard_stays,
+            "guarded": self.guard_stays.is_some(),
             "rules": m.rules.len(),
             "constrained_cells": m.constrained_cells(),
             "labels": m.labels.iter().map(|l| serde_json::json!({

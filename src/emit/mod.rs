@@ -42,10 +42,9 @@ pub struct Provenance {
     pub states: usize,
     /// Start worlds whose all-orders search hit the state bound.
     pub bound_hit: usize,
-    /// Whether moves the window cannot prove safe were made STAY
-    /// (`compile --safe`); shown only when true, so other tables' headers
-    /// are unchanged.
-    pub safe: bool,
+    /// Whether the table opts out of the runtime's guard
+    /// (`compile --unguarded`): then a `meta unguarded` line says so.
+    pub unguarded: bool,
 }
 
 /// The provenance as `meta` lines (key, value), in the order the header
@@ -60,10 +59,10 @@ pub fn meta(p: &Provenance) -> Vec<(String, String)> {
         out.push((format!("model.{k}"), v.clone()));
     }
     out.push(("model.select".into(), p.select.clone()));
-    if p.safe {
+    if p.unguarded {
         out.push((
-            "safe".into(),
-            "moves the window cannot prove connected are STAY".into(),
+            crate::rules::UNGUARDED.into(),
+            "compiled with --unguarded: moves the window cannot prove safe are not checked".into(),
         ));
     }
     let (wrong, total) = p.loocv;
@@ -164,7 +163,7 @@ mod tests {
             windows: 1234,
             states: 56,
             bound_hit: 1,
-            safe: false,
+            unguarded: false,
         };
         let m = meta(&p);
         assert_eq!(

@@ -167,11 +167,34 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
          \x20       decide(key)\n\
          \x20   }\n\
          }\n\
-         \n\
-         /// What a module that sees `key` does: the action of the first rule\n\
-         /// whose pattern matches, STAY when none does.\n",
+         \n",
     );
-    let _ = writeln!(out, "pub fn decide({key}: WindowKey) -> Label {{");
+    if table.header().guarded() {
+        // The guard wraps the rules, as `TableController` does: the same
+        // answer as the interpreter, and a move costs one flood fill.
+        out.push_str(
+            "/// What a module that sees `key` does: the action of the first rule\n\
+             /// whose pattern matches, STAY when none does, and STAY for a move\n\
+             /// the window cannot prove keeps the robot connected (the runtime's\n\
+             /// guard).\n\
+             #[inline]\n\
+             pub fn decide(key: WindowKey) -> Label {\n\
+             \x20   lrc_runtime::guard(key, first_match(key))\n\
+             }\n\
+             \n\
+             /// The action of the first rule whose pattern matches, STAY when none\n\
+             /// does, before the guard.\n\
+             #[inline(always)]\n",
+        );
+        let _ = writeln!(out, "fn first_match({key}: WindowKey) -> Label {{");
+    } else {
+        out.push_str(
+            "/// What a module that sees `key` does: the action of the first rule\n\
+             /// whose pattern matches, STAY when none does. The table is\n\
+             /// unguarded (`meta unguarded`): a move may disconnect the robot.\n",
+        );
+        let _ = writeln!(out, "pub fn decide({key}: WindowKey) -> Label {{");
+    }
     // `decide`, then each deferred subtree as a function, in the order
     // they are called (numbered from 1), until none is left.
     let mut pending = vec![body];

@@ -325,7 +325,7 @@ mod tests {
     }
 
     fn assert_reproduces(decisions: &BTreeMap<WindowKey, Label>, m: &Minimised) {
-        let set = RuleSet::new(&m.rules);
+        let set = RuleSet::unguarded(&m.rules);
         for (&k, &l) in decisions {
             assert_eq!(set.decide(k), l, "window\n{k}");
         }
@@ -381,7 +381,7 @@ mod tests {
             }
             let cfg = MinimiseConfig::default().node_limit(if small_budget { 3 } else { 10_000 });
             let m = minimise(&map, &cfg);
-            let set = RuleSet::new(&m.rules);
+            let set = RuleSet::unguarded(&m.rules);
             for (&k, &l) in &map {
                 prop_assert_eq!(set.decide(k), l);
             }

@@ -6,7 +6,7 @@
 //! generated Rust and this controller decide by the very same
 //! mask-and-compare; only the ownership differs (this one owns its rules).
 
-use crate::runtime::{CompiledRule, Controller, Label, RuleSet, WindowKey, SIDE};
+use crate::runtime::{guard, CompiledRule, Controller, Label, RuleSet, WindowKey, SIDE};
 
 use super::{Combine, Pattern, Table};
 
@@ -66,11 +66,13 @@ impl Table {
             .collect()
     }
 
-    /// The controller that executes this table by its combining rule.
+    /// The controller that executes this table by its combining rule,
+    /// guarded unless the header says `meta unguarded`.
     pub fn controller(&self) -> TableController {
         TableController {
             combine: self.header().combine,
             rules: self.compile(),
+            guarded: self.header().guarded(),
         }
     }
 }
@@ -80,6 +82,7 @@ impl Table {
 pub struct TableController {
     combine: Combine,
     rules: Vec<CompiledRule>,
+    guarded: bool,
 }
 
 impl TableController {
@@ -88,20 +91,37 @@ impl TableController {
         &self.rules
     }
 
+    /// Whether moves pass the runtime's guard (the header does not say
+    /// `meta unguarded`).
+    pub fn is_guarded(&self) -> bool {
+        self.guarded
+    }
+
     /// The index of the rule that decides for `key` (the first that
-    /// matches), `None` when the module stays for want of a match.
+    /// matches), `None` when the module stays for want of a match. The
+    /// guard may still make its move STAY ([`TableController::decide`]).
     pub fn deciding_rule(&self, key: WindowKey) -> Option<usize> {
         match self.combine {
             Combine::FirstMatch => RuleSet::new(&self.rules).first_match(key),
+        }
+    }
+
+    /// The deciding rule's action before the guard: what the patterns say.
+    pub fn decide_unguarded(&self, key: WindowKey) -> Label {
+        match self.deciding_rule(key) {
+            Some(i) => self.rules[i].action,
+            None => Label::Stay,
         }
     }
 }
 
 impl Controller for TableController {
     fn decide(&self, key: WindowKey) -> Label {
-        match self.deciding_rule(key) {
-            Some(i) => self.rules[i].action,
-            None => Label::Stay,
+        let label = self.decide_unguarded(key);
+        if self.guarded {
+            guard(key, label)
+        } else {
+            label
         }
     }
 }

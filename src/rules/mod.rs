@@ -28,6 +28,11 @@ pub use compile::TableController;
 pub use print::print;
 pub use read::parse;
 
+/// The meta key by which a table opts out of the runtime's guard
+/// (`meta unguarded "WHY"`): its moves are executed even where the window
+/// cannot prove that the robot stays connected.
+pub const UNGUARDED: &str = "unguarded";
+
 /// The version written on a `.lr` file's first line (`lrc-rules 1`).
 pub const FORMAT_VERSION: u32 = 1;
 
@@ -319,7 +324,14 @@ impl Header {
         self
     }
 
-    /// The value of provenance key `key`, if present.
+    /// Whether the table's moves pass the runtime's guard
+    /// ([`crate::runtime::guard`]): every table's do, unless its header has
+    /// a `meta unguarded "WHY"` line.
+    pub fn guarded(&self) -> bool {
+        self.meta(UNGUARDED).is_none()
+    }
+
+    /// The value of meta line `key`, if the header has one.
     pub fn meta(&self, key: &str) -> Option<&str> {
         self.meta
             .iter()

@@ -20,6 +20,7 @@
 
 mod episode;
 mod eval;
+mod generate;
 mod grid;
 mod picture;
 mod scheduler;
@@ -28,6 +29,7 @@ mod trace;
 
 pub use episode::{run_episode, run_episode_observed, EpisodeReport, Outcome};
 pub use eval::{eval, EvalReport, EvalResult};
+pub use generate::{generated_course, generated_courses};
 pub use grid::{Grid, ModuleId};
 pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;

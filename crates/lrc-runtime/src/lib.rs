@@ -27,11 +27,13 @@
 #[cfg(any(feature = "std", test))]
 extern crate std;
 
+pub mod guard;
 mod label;
 mod motion;
 mod rules;
 mod window;
 
+pub use guard::{guard, proves_connected, Guarded};
 pub use label::{Label, ParseLabelError};
 pub use motion::{Blocked, Motion};
 pub use rules::{CompiledRule, RuleSet};

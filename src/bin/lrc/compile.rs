@@ -74,11 +74,11 @@ pub struct Args {
     /// Starts with at most this many modules get the all-orders search.
     #[arg(long, default_value_t = 12)]
     orders_max_modules: usize,
-    /// Safe by construction: wherever the model moves and the window alone
-    /// cannot prove the robot stays connected (`lrc check`'s hazard
-    /// criterion), the table stays.
+    /// Opt out of the guard: the table's moves are executed even where the
+    /// window cannot prove the robot stays connected, and its header says
+    /// `meta unguarded`. By default every table is guarded.
     #[arg(long)]
-    safe: bool,
+    unguarded: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -162,7 +162,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             SelectArg::Gait => Select::Gait,
         })
         .matrix(matrix)
-        .safe(args.safe)
+        .guarded(!args.unguarded)
         .enumerate(
             EnumerateConfig::builder()
                 .state_bound(args.state_bound)

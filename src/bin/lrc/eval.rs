@@ -38,16 +38,38 @@ pub struct Args {
     /// Print the results as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also N random obstacle courses (half with a floor, half standing on
+    /// a strip of obstacles with none), drawn from --generated-seed.
+    #[arg(long, default_value_t = 0)]
+    pub generated: u64,
+    /// The seed of the random obstacle courses.
+    #[arg(long, default_value_t = 0)]
+    pub generated_seed: u64,
     /// Write the outcome matrix as SVG here.
     #[arg(long)]
     pub svg: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
-    let controller = lrc::controllers::load(&args.controller)?;
+    let loaded = lrc::controllers::load_with_warning(&args.controller)?;
+    if let Some(warning) = &loaded.warning {
+        eprintln!("{warning}");
+    }
+    let controller = loaded.controller;
     let mut starts = StartSet::rectangles(Rects::new(args.rows, args.cols))?;
     if let Some(dir) = &args.worlds {
         crate::add_world_files(&mut starts, dir)?;
+    }
+    if args.generated > 0 {
+        if args.generated > 10_000 {
+            return Err(lrc::Error::usage(format!(
+                "--generated {}: at most 10000 courses",
+                args.generated
+            )));
+        }
+        for start in lrc::sim::generated_courses(args.generated_seed, args.generated) {
+            starts.push(start);
+        }
     }
     let mut b = RunMatrix::builder(starts)
         .schedulers(&args.scheduler)

@@ -48,7 +48,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
-    let controller = lrc::controllers::load(&args.controller)?;
+    let loaded = lrc::controllers::load_with_warning(&args.controller)?;
+    if let Some(warning) = &loaded.warning {
+        eprintln!("{warning}");
+    }
+    let controller = loaded.controller;
     let start = match (&args.world, args.rect) {
         (Some(path), _) => crate::world_file(path)?,
         (None, Some((rows, cols))) => sim::Start::rectangle(rows, cols),

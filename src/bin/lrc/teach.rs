@@ -45,9 +45,10 @@ pub struct Args {
     /// A fixed gamma [default: the LOOCV grid].
     #[arg(long)]
     gamma: Option<f64>,
-    /// Compile with --safe (moves the window cannot prove safe are STAY).
+    /// Compile with --unguarded (the tables' moves are not checked by the
+    /// guard; by default they are).
     #[arg(long)]
-    safe: bool,
+    unguarded: bool,
     /// Write one demonstration stub per distinct failure into this folder.
     #[arg(long)]
     stubs: Option<PathBuf>,
@@ -202,7 +203,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 .sequential_and_random(8)
                 .build()?,
         )
-        .safe(args.safe)
+        .guarded(!args.unguarded)
         .build()?;
     let mut base = StartSet::new();
     for r in &args.base {

@@ -55,7 +55,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         crate::add_world_files(&mut starts, dir)?;
     }
     verify::check_starts(&starts)?;
-    let controller = lrc::controllers::load(&args.controller)?;
+    let loaded = lrc::controllers::load_with_warning(&args.controller)?;
+    if let Some(warning) = &loaded.warning {
+        eprintln!("{warning}");
+    }
+    let controller = loaded.controller;
     if let Some(dir) = &args.counterexamples {
         lrc::io::create_folder(dir)?;
     }

@@ -1,0 +1,155 @@
+//! The guard: a move fires only where the window proves that the rest of the
+//! robot stays connected.
+//!
+//! Connectivity is global, so no window can prove that a move disconnects
+//! the robot, but a window can prove the opposite. Every path of modules
+//! through the mover enters and leaves it by its edge neighbours; when those
+//! neighbours are joined to each other by modules inside the window without
+//! the mover, any such path can go round it, so the other modules stay one
+//! group whatever lies outside the window. [`proves_connected`] decides
+//! exactly that, and [`guard`] turns a move into STAY where it fails.
+//!
+//! A key design decision is to guard in the runtime rather than only in the
+//! patterns: every table lrc writes, interprets or emits then keeps the
+//! robot connected in every world, windows no episode ever reached
+//! included, at the cost of one flood fill over 24 bits for each decided
+//! move (STAY costs nothing). A table opts out only by saying so in its
+//! header (`meta unguarded`).
+//!
+//! This is the criterion of `lrc check`'s hazards (a petgraph search there);
+//! the two are compared on random windows by the `lrc` tests.
+
+use crate::{Controller, Label, WindowKey, CENTRE};
+
+/// The 25 cells' robot bits, one bit per cell k = 5c + r.
+#[inline]
+const fn modules(key: WindowKey) -> u32 {
+    // Gather the even bits of the 50-bit key into the low 25 bits.
+    let mut x = key.bits() & 0x5555_5555_5555_5555;
+    x = (x | (x >> 1)) & 0x3333_3333_3333_3333;
+    x = (x | (x >> 2)) & 0x0f0f_0f0f_0f0f_0f0f;
+    x = (x | (x >> 4)) & 0x00ff_00ff_00ff_00ff;
+    x = (x | (x >> 8)) & 0x0000_ffff_0000_ffff;
+    x = (x | (x >> 16)) & 0x0000_0000_ffff_ffff;
+    x as u32
+}
+
+/// Cells of row 0 (north) and row 4 (south), and all 25 cells.
+const ROW0: u32 = 0b00001_00001_00001_00001_00001;
+const ROW4: u32 = ROW0 << 4;
+const ALL: u32 = (1 << 25) - 1;
+/// The mover's four edge neighbours: N (k = 11), S (13), W (7), E (17).
+const EDGE: u32 = 1 << (CENTRE - 1) | 1 << (CENTRE + 1) | 1 << (CENTRE - 5) | 1 << (CENTRE + 5);
+
+/// The cells 4-adjacent to `x`'s, inside the window.
+#[inline]
+const fn spread(x: u32) -> u32 {
+    // k - 1 is north and k + 1 south within a column; a shift that crosses
+    // a column's end lands on the other end's row and is dropped.
+    (x | ((x >> 1) & !ROW4) | ((x << 1) & !ROW0) | (x >> 5) | (x << 5)) & ALL
+}
+
+/// Whether the window proves that the modules other than the centre stay
+/// one group when the centre leaves: its edge neighbours (those that are
+/// modules) are joined by a path of modules inside the window that avoids
+/// the centre. A window with at most one edge neighbour always proves it.
+#[inline]
+pub const fn proves_connected(key: WindowKey) -> bool {
+    let others = modules(key) & !(1 << CENTRE);
+    let edge = others & EDGE;
+    if edge & edge.wrapping_sub(1) == 0 {
+        return true; // zero or one edge neighbour
+    }
+    // Flood from the lowest edge neighbour through the other modules.
+    let mut reach = edge & edge.wrapping_neg();
+    loop {
+        if reach & edge == edge {
+            return true;
+        }
+        let next = spread(reach) & others;
+        if next == reach {
+            return false;
+        }
+        reach = next;
+    }
+}
+
+/// `label`, or STAY when it is a move the window cannot prove safe
+/// ([`proves_connected`]). What every guarded table returns.
+#[inline]
+pub const fn guard(key: WindowKey, label: Label) -> Label {
+    match label {
+        Label::Stay => Label::Stay,
+        _ if proves_connected(key) => label,
+        _ => Label::Stay,
+    }
+}
+
+/// Any controller behind the guard: its decision, or STAY for a move the
+/// window cannot prove safe. What `lrc compile` distils a model through, so
+/// that the table reproduces the gait the guarded table will walk.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Guarded<C>(pub C);
+
+impl<C: Controller> Controller for Guarded<C> {
+    #[inline]
+    fn decide(&self, key: WindowKey) -> Label {
+        guard(key, self.0.decide(key))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Cell;
+
+    fn key(rows: [&str; 5]) -> WindowKey {
+        WindowKey::from_fn(|c, r| match rows[r].as_bytes()[c] {
+            b'o' | b'@' => Cell::Module,
+            b'#' => Cell::Obstacle,
+            _ => Cell::Empty,
+        })
+    }
+
+    #[test]
+    fn the_modules_bits_are_the_cells_robot_bits() {
+        let k = key(["o....", ".....", "..@..", ".....", "....o"]);
+        assert_eq!(modules(k), 1 | 1 << 12 | 1 << 24);
+        // Obstacles are not modules.
+        let k = key(["#####", "#####", "##@##", "#####", "#####"]);
+        assert_eq!(modules(k), 1 << 12);
+    }
+
+    #[test]
+    fn a_bridge_is_unproved_and_a_tread_is_proved() {
+        // The mover alone joins its west and east halves (inside the window).
+        let bridge = key([".....", ".....", "oo@o.", "oo.oo", "#####"]);
+        assert!(!proves_connected(bridge));
+        assert_eq!(guard(bridge, Label::NE), Label::Stay);
+        // A module on top of a row: W and S joined through the SW cell.
+        let tread = key([".....", ".....", ".o@..", "oooo.", "#####"]);
+        assert!(proves_connected(tread));
+        assert_eq!(guard(tread, Label::E), Label::E);
+        // A lone tip always proves it.
+        let tip = key([".....", ".....", "..@o.", ".....", "....."]);
+        assert!(proves_connected(tip));
+        // STAY is never touched.
+        assert_eq!(guard(bridge, Label::Stay), Label::Stay);
+    }
+
+    #[test]
+    fn paths_go_round_the_window_but_not_through_obstacles_or_across_columns() {
+        // N and S joined by a path round the west side, along the border.
+        let round = key(["ooo..", "o.o..", "o.@..", "o.o..", "ooo.."]);
+        assert!(proves_connected(round));
+        // The same with one obstacle in the path.
+        let cut = key(["ooo..", "o.o..", "#.@..", "o.o..", "ooo.."]);
+        assert!(!proves_connected(cut));
+        // Row 4 of one column and row 0 of the next are not adjacent: the
+        // N neighbour's column (c = 2) ends at row 4, the E column starts at
+        // row 0; nothing else joins N (k = 11) and E (k = 17).
+        let wrap = key(["..o..", "..o..", "..@o.", "..o..", "....."]);
+        // N, E and S: N-S only through the centre.
+        assert!(!proves_connected(wrap));
+    }
+}
