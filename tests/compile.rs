@@ -95,18 +95,27 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
     let refit = lrc::learn::fit_model(&data, c.report.chosen()).unwrap();
     // Every collected window: the table decides as that model.
     for (&k, &l) in &c.decisions {
-        assert_eq!(refit.decide(k), l, "the refit model, window\n{k}");
+        let refit_label = if cfg.guarded() {
+            lrc::runtime::guard(k, refit.decide(k))
+        } else {
+            refit.decide(k)
+        };
+        assert_eq!(refit_label, l, "the refit model, window\n{k}");
         assert_eq!(table.decide(k), l, "window\n{k}");
     }
     assert_eq!(c.decisions.len(), c.report.enumeration.windows.len());
-    // Every episode of the start set: the same trace, move for move.
+    // Every episode of the start set, as the enumeration ran it: the same
+    // trace, move for move (other seeds are held out, and may differ).
     assert!(c.report.agreement.differing.is_empty());
+    let runs: Vec<(Scheduler, u64)> = std::iter::once((Scheduler::Sequential, 0))
+        .chain(
+            cfg.matrix()
+                .seed_range()
+                .map(|seed| (Scheduler::Random, seed)),
+        )
+        .collect();
     for s in cfg.matrix().starts().iter() {
-        for (scheduler, seed) in [
-            (Scheduler::Sequential, 0),
-            (Scheduler::Random, 0),
-            (Scheduler::Random, 1),
-        ] {
+        for &(scheduler, seed) in &runs {
             let sim = SimConfig::builder()
                 .scheduler(scheduler)
                 .seed(seed)
@@ -114,7 +123,13 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
                 .build()
                 .unwrap();
             let by_table = run_episode(&s.world, &table, &sim);
-            let by_model = run_episode(&s.world, &c.model, &sim);
+            let guarded_model = lrc::runtime::Guarded(&c.model);
+            let model: &dyn lrc::runtime::Controller = if cfg.guarded() {
+                &guarded_model
+            } else {
+                &c.model
+            };
+            let by_model = run_episode(&s.world, model, &sim);
             assert_eq!(by_table, by_model, "{} {scheduler} {seed}", s.name);
         }
     }
@@ -133,8 +148,12 @@ fn check(c: &Compiled, cfg: &CompileConfig) {
 /// writes the new table to that file and says why in its commit.
 #[test]
 fn the_default_run_is_byte_identical_to_the_baseline() {
+    // Unguarded, as the baseline was written before the guard: the same
+    // minimiser on the same labels, and the table the verifier's tests use
+    // as one whose episodes disconnect.
     let cfg = CompileConfig::builder(ModelKind::Svm)
         .grid(config(ModelKind::Svm).grid().clone())
+        .guarded(false)
         .build()
         .unwrap();
     let c = compile(

@@ -188,12 +188,17 @@ fn verify_and_held_out_go_into_the_report() {
             "no verdict for {start} in\n{report}"
         );
     }
-    // This table disconnects the 3x3 under some turn order (the verifier's
-    // own counterexamples say so), so the compile reports a failure.
-    assert!(
-        report.contains("3x3") && report.contains("safety fails"),
-        "{report}"
-    );
+    // The guarded table never disconnects the robot, under any turn order,
+    // but it gets stuck (the small model is poor), so the compile reports
+    // a failure.
+    for start in ["2x2", "2x3", "3x2", "3x3"] {
+        let line = report
+            .lines()
+            .find(|l| l.starts_with(&format!("           {start} ")))
+            .unwrap();
+        assert!(line.contains("safety holds"), "{line}");
+    }
+    assert!(report.contains("progress fails"), "{report}");
     assert_eq!(o.status.code(), Some(1), "{report}");
     let mut json_args = args.to_vec();
     json_args.push("--json");

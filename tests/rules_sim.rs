@@ -111,5 +111,27 @@ fn check_draws_a_disconnection_hazard_and_exits_1() {
     let (code, stdout, stderr) = lrc(&["check", "tests/rules/hazard.lr", "--rect", "1x3..4"]);
     assert_eq!(code, 1, "{stderr}");
     assert!(stdout.contains("rule swing_between:"), "{stdout}");
+    assert!(stdout.contains("1 can disconnect the robot"), "{stdout}");
     insta::assert_snapshot!(stdout);
+    // The same table guarded: the guard stays where the move may cut, and
+    // the check proves the rule guarded by the runtime.
+    let dir = tempfile::tempdir().unwrap();
+    let guarded = dir.path().join("guarded.lr");
+    let text = std::fs::read_to_string("tests/rules/hazard.lr").unwrap();
+    let text: String = text
+        .lines()
+        .filter(|l| !l.starts_with("meta unguarded"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&guarded, text).unwrap();
+    let g = guarded.to_str().unwrap();
+    let (code, stdout, stderr) = lrc(&["check", g, "--rect", "1x3..4"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains("guard: every rule proved guarded; 0 of 1 move rules by their own pattern, 1 by the runtime's guard"),
+        "{stdout}"
+    );
+    let (code, stdout, _) = lrc(&["eval", g, "--rows", "1", "--cols", "3..4"]);
+    assert!(!stdout.contains("disconnected"), "{stdout}");
+    assert_eq!(code, 1, "stuck, not cut: {stdout}");
 }
