@@ -10,7 +10,7 @@
 use std::fmt;
 
 /// A place in a source file: 1-based line and column (in characters).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Location {
     pub path: String,
     pub line: usize,

@@ -75,6 +75,52 @@ pub fn create_folder(path: &Path) -> Result<()> {
     })
 }
 
+/// Whether `dir` holds any entry (false when it does not exist).
+pub fn folder_has_entries(dir: &Path) -> Result<bool> {
+    if !dir.exists() {
+        return Ok(false);
+    }
+    let mut entries =
+        std::fs::read_dir(dir).map_err(|e| io_error(&dir.display().to_string(), &e))?;
+    Ok(entries.next().is_some())
+}
+
+/// Removes the `*.demo` files directly in `dir` for which `stale` holds
+/// (given the file's name and text): what a command that rewrites its
+/// output folder (`lrc teach --force`) wrote there before and would not
+/// write again. Returns the removed paths, sorted.
+pub fn remove_stale_demos(
+    dir: &Path,
+    stale: impl Fn(&str, &Source) -> bool,
+) -> Result<Vec<PathBuf>> {
+    let mut removed = Vec::new();
+    if !dir.is_dir() {
+        return Ok(removed);
+    }
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| io_error(&dir.display().to_string(), &e))?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "demo"))
+        .collect();
+    entries.sort();
+    for path in entries {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let Ok(source) = read_source(&path) else {
+            continue; // not lrc's: lrc writes UTF-8
+        };
+        if stale(&name, &source) {
+            std::fs::remove_file(&path).map_err(|e| io_error(&path.display().to_string(), &e))?;
+            removed.push(path);
+        }
+    }
+    Ok(removed)
+}
+
 fn output_folder(path: &Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),

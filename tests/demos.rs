@@ -153,9 +153,14 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 184"),
         "{out}"
     );
-    // The teacher's recorded base and its lessons (`demos/taught/`).
+    // The teacher's recorded base and its lessons (`demos/taught/flat/`).
     assert!(
-        out.contains("3x3-sequential (demos/taught/base-3x3-sequential.demo): moves "),
+        out.contains("3x3-sequential (demos/taught/flat/base-3x3-sequential.demo): moves "),
+        "{out}"
+    );
+    // Labels counted by who wrote them, told by the files' headers.
+    assert!(
+        out.contains("\nlabels by author: people 755, people (reviewed corrections from rules/eastward.lr) 9, rules/eastward.lr (round 0) 692, "),
         "{out}"
     );
     assert!(out.contains("\ntotal: demonstrations "), "{out}");
@@ -182,7 +187,7 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
     let (_, stdout, _) = lrc(&["samples", "demos/"]);
     let (_, again, _) = lrc(&[
         "samples",
-        "demos/corrections-eastward.demo",
+        "demos/corrections/eastward.demo",
         "demos/east-4x4.demo",
         "demos/east-narrow.demo",
         "demos/east-small.demo",
@@ -200,7 +205,7 @@ fn the_parsed_demonstrations_are_pinned() {
         "demos/east-small.demo",
         std::fs::read_to_string(path).unwrap(),
     );
-    let asts = lrc::syntax::demo::parse_demo_file(&source).unwrap();
+    let asts = lrc::syntax::demo::parse_demo_file(&source).unwrap().demos;
     let names: Vec<_> = asts.iter().map(|d| d.name.text.as_str()).collect();
     assert_eq!(names, ["east-2x2", "east-3x3"]);
     insta::assert_debug_snapshot!(asts[0]);

@@ -98,6 +98,31 @@ fn stubs_are_written_once_and_never_over_a_full_folder() {
         stderr.contains("the folder is not empty (give --force to overwrite)"),
         "{stderr}"
     );
+    // With --force: an earlier run's stub that this run does not write is
+    // removed, a person's file is kept, and the folder holds what the
+    // report says.
+    let stale = stubs.join("stub-999.demo");
+    std::fs::copy(stubs.join(&names[0]), &stale).unwrap();
+    let mine = stubs.join("mine.demo");
+    std::fs::write(&mine, "demo mine\n  start\n    oo\n    ==\nend\n").unwrap();
+    let mut forced = args.clone();
+    forced.push("--force");
+    let (code, stdout, stderr) = lrc(&forced);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(!stale.exists(), "{stdout}");
+    assert!(
+        stdout.contains("stub-999.demo (an earlier run's)"),
+        "{stdout}"
+    );
+    assert!(mine.exists());
+    let count = std::fs::read_dir(&stubs)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name() != "mine.demo")
+        .count();
+    assert!(
+        stdout.contains(&format!("wrote {count} stubs")),
+        "{count} stubs in the folder\n{stdout}"
+    );
 }
 
 #[test]
@@ -135,6 +160,24 @@ fn a_teacher_is_asked_round_after_round() {
         let (code, stdout, stderr) = lrc(&["demos", "check", t]);
         assert_eq!(code, 0, "{stderr}");
         assert!(stdout.contains("taught-1-1"), "{stdout}");
+        // The file says who taught it, in which round and by which
+        // command, and its labels are counted as the teacher's.
+        let text = std::fs::read_to_string(taught.join("round-01.demo")).unwrap();
+        assert!(
+            text.contains("\ntaught by rules/eastward.lr\n  round 1\n  command lrc teach tests/fixtures/learn/demos --teacher rules/eastward.lr "),
+            "{text}"
+        );
+        assert!(
+            stdout.contains("labels by author: rules/eastward.lr (round 1) "),
+            "{stdout}"
+        );
+        // Taught again with --force and no round: the earlier run's round
+        // file is removed, not left beside the new ones.
+        let mut again = args.clone();
+        again.extend(["--force", "--target", "0"]);
+        let (code, stdout, stderr) = lrc(&again);
+        assert!(code == 0 || code == 1, "{stderr}");
+        assert!(!taught.join("round-01.demo").exists(), "{stdout}");
     }
     // A teacher that does not load: exit 2, nothing written.
     let other = dir.path().join("other");

@@ -204,9 +204,20 @@ impl TrainingSet {
             .samples
             .iter()
             .zip(&l.inferred)
-            .filter(|(_, &inf)| !inf)
+            .filter(|(s, &inf)| !inf && set.by_people(s.origin.demo))
             .map(|(s, _)| s.key)
             .collect()
+    }
+
+    /// How many samples each author gave ([`DemoSet::author_name`]), people
+    /// first, then the teachers in name order.
+    pub fn by_author(&self, set: &DemoSet) -> Vec<(String, usize)> {
+        let mut counts: BTreeMap<(bool, String), usize> = BTreeMap::new();
+        for s in &self.samples {
+            let name = set.author_name(s.origin.demo);
+            *counts.entry((name != "people", name)).or_default() += 1;
+        }
+        counts.into_iter().map(|((_, n), c)| (n, c)).collect()
     }
 
     fn build(set: &DemoSet, gait_aware: bool) -> Labelling {
@@ -514,6 +525,12 @@ pub fn check_report(set: &DemoSet, ts: &TrainingSet, relabels: &[Relabel]) -> St
         conflicts.len(),
         format_counts(&counts)
     ));
+    let authors: Vec<String> = ts
+        .by_author(set)
+        .into_iter()
+        .map(|(name, n)| format!("{name} {n}"))
+        .collect();
+    out.push_str(&format!("labels by author: {}\n", authors.join(", ")));
     for c in &conflicts {
         out.push_str("\nconflict:\n");
         out.push_str(&ts.render_conflict(c));

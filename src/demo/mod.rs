@@ -31,6 +31,60 @@ pub struct DemoFile {
     pub path: String,
     /// The SHA-256 of the file's bytes, lowercase hex.
     pub sha256: String,
+    /// Who wrote it: its `taught by` header, or people.
+    pub author: Author,
+}
+
+/// Who wrote a demonstration file.
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Author {
+    /// A file without a `taught by` header: people wrote it.
+    #[default]
+    People,
+    /// lrc wrote it: the answers of a teacher.
+    Taught(TaughtBy),
+}
+
+/// A `taught by` header.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct TaughtBy {
+    /// The teacher as written: a rule table, a model or `builtin:NAME`.
+    pub teacher: String,
+    /// The teaching round, when the header gives one.
+    pub round: Option<u32>,
+    /// The command that wrote the file, when the header gives one.
+    pub command: Option<String>,
+    /// Where the teacher is named (for a located error when it does not
+    /// load).
+    pub at: Location,
+}
+
+impl Author {
+    /// The author's name in reports: `people`, or the teacher.
+    pub fn name(&self) -> &str {
+        match self {
+            Author::People => "people",
+            Author::Taught(t) => &t.teacher,
+        }
+    }
+
+    /// The `taught by` header lrc writes at the top of a file it wrote
+    /// (empty for people): the teacher, the round and the command.
+    pub fn header(teacher: &str, round: Option<u32>, command: Option<&str>) -> String {
+        let mut out = format!("taught by {teacher}\n");
+        if let Some(r) = round {
+            out.push_str(&format!("  round {r}\n"));
+        }
+        if let Some(c) = command {
+            // One line: a command with a line break is cut there.
+            let line: String = c
+                .chars()
+                .map(|ch| if ch.is_control() { ' ' } else { ch })
+                .collect();
+            out.push_str(&format!("  command {}\n", line.trim()));
+        }
+        out
+    }
 }
 
 /// One replayed, legal move.
@@ -127,6 +181,37 @@ impl DemoSet {
     pub fn file_of(&self, demo: &Demonstration) -> &DemoFile {
         &self.files[demo.file]
     }
+
+    /// Whether people gave demonstration `demo`'s labels: a file without a
+    /// `taught by` header, or `corrections` a person reviewed and kept.
+    pub fn by_people(&self, demo: usize) -> bool {
+        let d = &self.demos[demo];
+        d.corrections || self.author_of(d) == &Author::People
+    }
+
+    /// Who wrote the file of `demo` (people, for a set built without its
+    /// files, as unit tests build them).
+    pub fn author_of(&self, demo: &Demonstration) -> &Author {
+        const PEOPLE: &Author = &Author::People;
+        self.files.get(demo.file).map_or(PEOPLE, |f| &f.author)
+    }
+
+    /// Who demonstration `demo`'s labels are counted under: `people`, the
+    /// teacher (with its round), or the teacher's corrections that people
+    /// reviewed.
+    pub fn author_name(&self, demo: usize) -> String {
+        let d = &self.demos[demo];
+        match self.author_of(d) {
+            Author::People => "people".to_string(),
+            Author::Taught(t) if d.corrections => {
+                format!("people (reviewed corrections from {})", t.teacher)
+            }
+            Author::Taught(t) => match t.round {
+                Some(r) => format!("{} (round {r})", t.teacher),
+                None => t.teacher.clone(),
+            },
+        }
+    }
 }
 
 /// Reads and checks the `.demo` files named by `paths` (folders are walked
@@ -152,12 +237,15 @@ pub fn load(paths: &[PathBuf]) -> Result<DemoSet> {
             Err(e) => return Err(e),
         };
         let file = set.files.len();
-        set.files.push(DemoFile {
-            path: source.path.clone(),
-            sha256: sha256_hex(source.text.as_bytes()),
-        });
-        match check_source(&source, file) {
-            Ok(demos) => set.demos.extend(demos),
+        match check_file(&source, file) {
+            Ok((author, demos)) => {
+                set.files.push(DemoFile {
+                    path: source.path.clone(),
+                    sha256: sha256_hex(source.text.as_bytes()),
+                    author,
+                });
+                set.demos.extend(demos);
+            }
             Err(Error::Input(ds)) => diagnostics.extend(ds),
             Err(e) => return Err(e),
         }
@@ -169,9 +257,44 @@ pub fn load(paths: &[PathBuf]) -> Result<DemoSet> {
     }
 }
 
+/// Whether lrc wrote `source`: it parses and opens with a `taught by`
+/// header (people's files have none).
+pub fn is_taught(source: &Source) -> bool {
+    ast::parse_demo_file(source).is_ok_and(|f| f.taught_by.is_some())
+}
+
 /// Checks the demonstrations of one source; `file` is the index they record.
 pub fn check_source(source: &Source, file: usize) -> Result<Vec<Demonstration>> {
-    let asts = ast::parse_demo_file(source)?;
+    check_file(source, file).map(|(_, demos)| demos)
+}
+
+/// Checks one source: who wrote it (its `taught by` header) and its
+/// demonstrations; `file` is the index they record.
+pub fn check_file(source: &Source, file: usize) -> Result<(Author, Vec<Demonstration>)> {
+    let parsed = ast::parse_demo_file(source)?;
+    let author = match &parsed.taught_by {
+        None => Author::People,
+        Some(t) => {
+            let round = match &t.round {
+                None => None,
+                Some(w) => Some(w.text.parse::<u32>().map_err(|_| {
+                    Diagnostic::at(source, w.offset, format!("round `{}` is too large", w.text))
+                })?),
+            };
+            let (line, col) = source.line_col(t.teacher.offset);
+            Author::Taught(TaughtBy {
+                teacher: t.teacher.text.clone(),
+                round,
+                command: t.command.as_ref().map(|c| c.text.clone()),
+                at: Location {
+                    path: source.path.clone(),
+                    line,
+                    col,
+                },
+            })
+        }
+    };
+    let asts = parsed.demos;
     if asts.is_empty() {
         return Err(Diagnostic::at(
             source,
@@ -203,7 +326,7 @@ pub fn check_source(source: &Source, file: usize) -> Result<Vec<Demonstration>> 
         }
     }
     if diagnostics.is_empty() {
-        Ok(demos)
+        Ok((author, demos))
     } else {
         Err(Error::Input(diagnostics))
     }

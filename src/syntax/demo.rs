@@ -79,16 +79,65 @@ pub enum WorldBody {
     Demos(Vec<DemoAst>),
 }
 
+/// A file's `taught by` header: who wrote it, when lrc did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TaughtByAst {
+    /// The teacher as written (a file path or `builtin:NAME`).
+    pub teacher: Word,
+    /// The word after `round`, digits only.
+    pub round: Option<Word>,
+    /// The rest of the `command` line, as written.
+    pub command: Option<Word>,
+}
+
+/// A `.demo` file: its author header, if any, and its demonstrations.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DemoFileAst {
+    pub taught_by: Option<TaughtByAst>,
+    pub demos: Vec<DemoAst>,
+}
+
 /// Parses a `.demo` file.
-pub fn parse_demo_file(source: &Source) -> Result<Vec<DemoAst>> {
+pub fn parse_demo_file(source: &Source) -> Result<DemoFileAst> {
     let mut pairs = DemoParser::parse(Rule::demo_file, &source.text)
         .map_err(|e| super::pest_diagnostic(source, e, describe))?;
     let file = pairs.next().expect("the grammar yields one demo_file");
-    Ok(file
-        .into_inner()
-        .filter(|p| p.as_rule() == Rule::demo)
-        .map(demo)
-        .collect())
+    let mut out = DemoFileAst {
+        taught_by: None,
+        demos: Vec::new(),
+    };
+    for p in file.into_inner() {
+        match p.as_rule() {
+            Rule::taught_by => out.taught_by = Some(taught_by(p)),
+            Rule::demo => out.demos.push(demo(p)),
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+fn taught_by(p: Pair<'_, Rule>) -> TaughtByAst {
+    let mut out = TaughtByAst {
+        teacher: Word {
+            text: String::new(),
+            offset: 0,
+        },
+        round: None,
+        command: None,
+    };
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::teacher => out.teacher = word(q),
+            Rule::round_line => out.round = Some(word(only(q, Rule::round))),
+            Rule::command_line => {
+                let mut w = word(only(q, Rule::command));
+                w.text = w.text.trim_end().to_string();
+                out.command = Some(w);
+            }
+            _ => {}
+        }
+    }
+    out
 }
 
 /// Parses a world file: an optional `goal N` line, then one picture or a
@@ -130,6 +179,10 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::check => "`check` and a picture",
         Rule::cycle => "`cycle`",
         Rule::decisions_only => "`decisions only`",
+        Rule::taught_by => "`taught by TEACHER`",
+        Rule::teacher => "the teacher (a rule table, a model or builtin:NAME)",
+        Rule::round_line | Rule::round => "`round N`",
+        Rule::command_line | Rule::command => "`command` and the command line",
         Rule::corrections => "`corrections`",
         Rule::picture | Rule::row => "a picture row (`o`, `A`-`Z`, `#`, `.`, `=`)",
         Rule::move_line | Rule::module => "a move (`A NE`)",
@@ -223,7 +276,7 @@ mod tests {
     use super::*;
 
     fn parse(text: &str) -> Result<Vec<DemoAst>> {
-        parse_demo_file(&Source::new("t.demo", text))
+        parse_demo_file(&Source::new("t.demo", text)).map(|f| f.demos)
     }
 
     #[test]
@@ -249,6 +302,32 @@ mod tests {
         };
         assert_eq!(*offset, text.find("check").unwrap());
         assert_eq!(picture.rows.len(), 3);
+    }
+
+    #[test]
+    fn a_taught_file_names_its_teacher_round_and_command() {
+        let text = "// lrc wrote this\ntaught by rules/eastward.lr\n  round 2\n  command lrc teach demos/ -o out/  \n\ndemo a\nstart\no\nend\n";
+        let f = parse_demo_file(&Source::new("t.demo", text)).unwrap();
+        let t = f.taught_by.unwrap();
+        assert_eq!(t.teacher.text, "rules/eastward.lr");
+        assert_eq!(t.teacher.offset, text.find("rules/").unwrap());
+        assert_eq!(t.round.unwrap().text, "2");
+        assert_eq!(t.command.unwrap().text, "lrc teach demos/ -o out/");
+        assert_eq!(f.demos.len(), 1);
+        // Round and command are optional; a file without the header is
+        // people's.
+        let f = parse_demo_file(&Source::new("t.demo", "taught by builtin:planner\n")).unwrap();
+        assert_eq!(f.taught_by.unwrap().round, None);
+        let f = parse_demo_file(&Source::new("t.demo", "demo a\nstart\no\nend\n")).unwrap();
+        assert_eq!(f.taught_by, None);
+        // The header comes first or not at all.
+        let err = parse_demo_file(&Source::new(
+            "t.demo",
+            "demo a\nstart\no\nend\ntaught by x\n",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(err.starts_with("t.demo:5:1: error: syntax error"), "{err}");
     }
 
     #[test]

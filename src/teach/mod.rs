@@ -526,11 +526,17 @@ pub fn stubs(failures: &[Failure], table_name: &str) -> Result<Vec<(String, Stri
 /// The lessons of a round as one demonstration file's text: one
 /// demonstration per lesson (the configuration, the teacher's answer for
 /// the lettered module), the teacher and the episode in comments.
-pub fn lessons_text(lessons: &[Lesson], teacher: &str, round: usize) -> Result<String> {
+pub fn lessons_text(
+    lessons: &[Lesson],
+    teacher: &str,
+    round: usize,
+    command: Option<&str>,
+) -> Result<String> {
     let mut out = format!(
         "// Taught by `lrc teach` in round {round}: the answers of the teacher {teacher}\n\
          // on configurations the compiled table's own episodes visit, where the\n\
-         // table decided otherwise. Checked like any demonstration.\n\n"
+         // table decided otherwise. Checked like any demonstration.\n\n{}\n",
+        crate::demo::Author::header(teacher, Some(round as u32), command)
     );
     for (i, l) in lessons.iter().enumerate() {
         let teacher_says = match l.teacher {
@@ -549,6 +555,7 @@ pub fn lessons_text(lessons: &[Lesson], teacher: &str, round: usize) -> Result<S
             steps: vec![l.teacher],
             decisions_only: false,
             corrections: false,
+            taught_by: None,
         };
         out.push_str(&rec.to_demo_text()?);
         out.push('\n');
@@ -606,12 +613,14 @@ pub fn corrections_text(
     human: &TrainingSet,
     contradictions: &[(WindowKey, Label, Label)],
     teacher: &str,
+    command: Option<&str>,
 ) -> Result<Option<(String, usize)>> {
     let mut out = format!(
         "// Corrections proposed by `lrc teach --corrections`: the teacher {teacher}\n\
          // decides otherwise than people in these windows. Review each: keep a\n\
          // demonstration to accept the teacher's answer (it then supersedes every\n\
-         // other label of its window), delete it to keep people's label.\n\n"
+         // other label of its window), delete it to keep people's label.\n\n{}\n",
+        crate::demo::Author::header(teacher, None, command)
     );
     let mut n = 0;
     for &(key, _, theirs) in contradictions {
@@ -644,6 +653,7 @@ pub fn corrections_text(
             steps: vec![step],
             decisions_only: true,
             corrections: true,
+            taught_by: None,
         };
         out.push_str(&rec.to_demo_text()?);
         out.push('\n');
@@ -664,6 +674,7 @@ pub struct TeachConfig {
     verify_max_states: usize,
     base: Vec<crate::sim::Start>,
     taught_dir: String,
+    command: Option<String>,
 }
 
 impl TeachConfig {
@@ -683,6 +694,7 @@ impl TeachConfig {
             verify_max_states: 200_000,
             base: Vec::new(),
             taught_dir: "demos/taught".to_string(),
+            command: None,
         })
     }
 
@@ -735,6 +747,13 @@ impl TeachConfigBuilder {
     /// the sequential scheduler and the random one with seeds 0..10.
     pub fn exam(mut self, exam: RunMatrix) -> Self {
         self.0.exam = exam;
+        self
+    }
+
+    /// The command line written into every taught file's `taught by`
+    /// header (`command …`). Default none.
+    pub fn command(mut self, command: impl Into<String>) -> Self {
+        self.0.command = Some(command.into());
         self
     }
 
@@ -851,13 +870,13 @@ pub fn teach(
             text.to_string(),
         );
         let file = demos.files.len();
+        let (author, checked) = crate::demo::check_file(&source, file)?;
         demos.files.push(crate::demo::DemoFile {
             path: source.path.clone(),
             sha256: crate::demo::sha256_hex(text.as_bytes()),
+            author,
         });
-        demos
-            .demos
-            .extend(crate::demo::check_source(&source, file)?);
+        demos.demos.extend(checked);
         Ok(())
     };
     let mut base_files = Vec::new();
@@ -868,7 +887,14 @@ pub fn teach(
                 .record_trace(true),
         )?;
         let name = record::default_name(start, &sim);
-        let (text, _, _) = record::record_decisions(&name, teacher_name, teacher, start, &sim)?;
+        let (text, _, _) = record::record_decisions(
+            &name,
+            teacher_name,
+            (Some(0), cfg.command.as_deref()),
+            teacher,
+            start,
+            &sim,
+        )?;
         let file = format!("base-{name}.demo");
         add(&mut demos, &file, &text)?;
         base_files.push((file, text));
@@ -879,7 +905,7 @@ pub fn teach(
         let human_labels = set
             .samples
             .iter()
-            .filter(|s| s.origin.demo < human.demos.len())
+            .filter(|s| demos.by_people(s.origin.demo))
             .count();
         let exam = examine(
             &cfg.exam,
@@ -935,7 +961,7 @@ pub fn teach(
             return Ok((rounds, compiled));
         }
         let lessons: Vec<Lesson> = all.into_iter().take(cfg.max_lessons).collect();
-        let text = lessons_text(&lessons, teacher_name, round + 1)?;
+        let text = lessons_text(&lessons, teacher_name, round + 1, cfg.command.as_deref())?;
         let name = format!("round-{:02}.demo", round + 1);
         add(&mut demos, &name, &text)?;
         r.added = lessons.len();

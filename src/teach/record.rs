@@ -41,6 +41,10 @@ pub struct Recording {
     /// Written as `corrections` (which implies `decisions only`): each
     /// step supersedes the set's other labels of its window.
     pub corrections: bool,
+    /// The file's `taught by` header ([`crate::demo::Author::header`]),
+    /// written after the comments; `None` for a recording that is part of
+    /// a file whose header is written once at its top.
+    pub taught_by: Option<String>,
 }
 
 const LETTERS: u8 = 26;
@@ -55,6 +59,10 @@ impl Recording {
         let mut out = String::new();
         for c in &self.comments {
             out.push_str(&format!("// {c}\n").replace("// \n", "//\n"));
+        }
+        if let Some(header) = &self.taught_by {
+            out.push_str(header);
+            out.push('\n');
         }
         let mut world = self.start.clone();
         let mut part = 1;
@@ -190,6 +198,7 @@ fn scheduler_name(cfg: &crate::sim::SimConfig) -> String {
 pub fn record_episode(
     name: &str,
     label: &str,
+    command: Option<&str>,
     controller: &dyn crate::runtime::Controller,
     start: &crate::sim::Start,
     cfg: &crate::sim::SimConfig,
@@ -225,6 +234,7 @@ pub fn record_episode(
         steps: steps_of(trace),
         decisions_only: false,
         corrections: false,
+        taught_by: Some(crate::demo::Author::header(label, None, command)),
     };
     Ok((rec.to_demo_text()?, report))
 }
@@ -240,6 +250,7 @@ pub fn record_episode(
 pub fn record_decisions(
     name: &str,
     label: &str,
+    byline: (Option<u32>, Option<&str>),
     controller: &dyn crate::runtime::Controller,
     start: &crate::sim::Start,
     cfg: &crate::sim::SimConfig,
@@ -303,6 +314,7 @@ pub fn record_decisions(
         steps,
         decisions_only: true,
         corrections: false,
+        taught_by: Some(crate::demo::Author::header(label, byline.0, byline.1)),
     };
     Ok((rec.to_demo_text()?, report, labels))
 }
@@ -330,6 +342,7 @@ mod tests {
             ],
             decisions_only: false,
             corrections: false,
+            taught_by: None,
         };
         let text = rec.to_demo_text().unwrap();
         assert_eq!(
@@ -361,6 +374,7 @@ mod tests {
             steps,
             decisions_only: false,
             corrections: false,
+            taught_by: None,
         };
         let text = rec.to_demo_text().unwrap();
         assert!(text.contains("demo swing\n"));

@@ -143,6 +143,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         lrc::io::check_output_folder(out)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
+    lrc::controllers::check_teachers(&demos)?;
     if args.verify && args.verify_max_states == 0 {
         return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
     }

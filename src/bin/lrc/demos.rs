@@ -72,6 +72,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     match args.command {
         DemosCommand::Check { paths, plain } => {
             let set = lrc::demo::load(&paths)?;
+            lrc::controllers::check_teachers(&set)?;
             let (ts, relabels) = if plain {
                 (
                     lrc::dataset::TrainingSet::from_demos_plain(&set),
@@ -131,13 +132,21 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 let (text, report, _) = lrc::teach::record::record_decisions(
                     &name,
                     &controller,
+                    (None, Some(&crate::command_line())),
                     &teacher,
                     &start,
                     &cfg,
                 )?;
                 (text, report)
             } else {
-                lrc::teach::record::record_episode(&name, &controller, &teacher, &start, &cfg)?
+                lrc::teach::record::record_episode(
+                    &name,
+                    &controller,
+                    Some(&crate::command_line()),
+                    &teacher,
+                    &start,
+                    &cfg,
+                )?
             };
             lrc::io::write_atomic(&output, text.as_bytes())?;
             let result = lrc::sim::EvalResult::new(&start, &cfg, &report);

@@ -24,6 +24,7 @@ pub fn training_data(inputs: &[PathBuf]) -> lrc::Result<(Vec<(WindowKey, Label)>
     let mut hashes = Vec::new();
     if !demos.is_empty() {
         let set = lrc::demo::load(&demos)?;
+        lrc::controllers::check_teachers(&set)?;
         let ts = lrc::dataset::TrainingSet::from_demos(&set);
         data.extend(ts.samples.iter().map(|s| (s.key, s.label)));
         hashes.extend(set.files.iter().map(|f| InputHash {

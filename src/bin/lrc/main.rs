@@ -183,6 +183,17 @@ fn add_world_files(starts: &mut lrc::sim::StartSet, dir: &std::path::Path) -> lr
     Ok(files.len())
 }
 
+/// The command line as a person would type it again (`lrc` and the
+/// arguments, lossily decoded), for the `taught by` header of the files a
+/// command writes.
+fn command_line() -> String {
+    let args: Vec<String> = std::env::args_os()
+        .skip(1)
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    format!("lrc {}", args.join(" "))
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,

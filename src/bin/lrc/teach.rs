@@ -103,14 +103,7 @@ pub struct Args {
 
 /// Refuses a folder that exists and holds files, unless `force`.
 fn check_empty(dir: &Path, flag: &str, force: bool) -> lrc::Result<()> {
-    if force || !dir.exists() {
-        return Ok(());
-    }
-    let mut entries = std::fs::read_dir(dir).map_err(|e| lrc::Error::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    })?;
-    if entries.next().is_some() {
+    if !force && lrc::io::folder_has_entries(dir)? {
         return Err(lrc::Error::usage(format!(
             "{flag} {}: the folder is not empty (give --force to overwrite)",
             dir.display()
@@ -119,11 +112,32 @@ fn check_empty(dir: &Path, flag: &str, force: bool) -> lrc::Result<()> {
     Ok(())
 }
 
+/// With `--force`, the files an earlier run wrote into `dir` that this run
+/// does not write again are removed (`written` are this run's names), so a
+/// folder never mixes two runs: `lrc`'s own files only, told by `ours`.
+fn remove_stale(
+    dir: &Path,
+    written: &[String],
+    ours: impl Fn(&str, &lrc::Source) -> bool,
+) -> lrc::Result<()> {
+    let removed = lrc::io::remove_stale_demos(dir, |name, source| {
+        !written.iter().any(|w| w == name) && ours(name, source)
+    })?;
+    for path in removed {
+        outln!("removed {} (an earlier run's)", path.display());
+    }
+    Ok(())
+}
+
+/// A stub's file name as `teach::stubs` writes it: `stub-NNN.demo`.
+fn is_stub_name(name: &str) -> bool {
+    name.strip_prefix("stub-")
+        .and_then(|n| n.strip_suffix(".demo"))
+        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+}
+
 fn create_dir(dir: &Path) -> lrc::Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| lrc::Error::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    })
+    lrc::io::create_folder(dir)
 }
 
 fn share(t: (usize, usize)) -> String {
@@ -196,6 +210,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
     }
     let demos = lrc::demo::load(&args.demos)?;
+    lrc::controllers::check_teachers(&demos)?;
     let compile = CompileConfig::builder(ModelKind::Svm)
         .grid(grid.build())
         .matrix(
@@ -210,6 +225,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         base.add_rects(*r)?;
     }
     let cfg = TeachConfig::builder(compile)
+        .command(crate::command_line())
         .exam(exam)
         .rounds(args.rounds)
         .target(args.target)
@@ -252,6 +268,10 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             create_dir(dir)?;
             for (name, text) in &stubs {
                 lrc::io::write_atomic(&dir.join(name), text.as_bytes())?;
+            }
+            if args.force {
+                let names: Vec<String> = stubs.iter().map(|(n, _)| n.clone()).collect();
+                remove_stale(dir, &names, |name, _| is_stub_name(name))?;
             }
             outln!(
                 "wrote {} stubs (one per distinct failure) to {}",
@@ -313,7 +333,13 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         }
     }
     if let Some(file) = &args.corrections {
-        return match teach::corrections_text(&demos, &human, &explicit_contra, &teacher_name)? {
+        return match teach::corrections_text(
+            &demos,
+            &human,
+            &explicit_contra,
+            &teacher_name,
+            Some(&crate::command_line()),
+        )? {
             Some((text, n)) => {
                 lrc::io::write_atomic(file, text.as_bytes())?;
                 outln!(
@@ -358,6 +384,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     })?;
     if let Some(e) = write_error {
         return Err(e);
+    }
+    if args.force {
+        let names: Vec<String> = rounds
+            .iter()
+            .flat_map(|r| r.taught.iter().map(|(n, _)| n.clone()))
+            .collect();
+        remove_stale(&taught_dir, &names, |_, source| {
+            lrc::demo::is_taught(source)
+        })?;
     }
     let last = rounds.last().expect("a round ran");
     if let Some(out) = &args.output {
