@@ -61,7 +61,9 @@ impl Diagnostic {
             }),
             path: source.path.clone(),
             message: message.into(),
-            source_line: source.text.lines().nth(line - 1).map(str::to_string),
+            source_line: lines(&source.text)
+                .nth(line - 1)
+                .map(|(_, l)| l.to_string()),
             notes: Vec::new(),
         }
     }
@@ -99,7 +101,11 @@ impl fmt::Display for Diagnostic {
 pub struct Source {
     /// The path as the user gave it (or as found in a folder they gave).
     pub path: String,
+    /// The text, without the byte-order mark (U+FEFF) a file may start
+    /// with: offsets, lines and columns count from after it.
     pub text: String,
+    /// Whether the file started with a byte-order mark, skipped in `text`.
+    pub byte_order_mark: bool,
 }
 
 impl Source {
@@ -107,18 +113,78 @@ impl Source {
         Source {
             path: path.into(),
             text: text.into(),
+            byte_order_mark: false,
+        }
+    }
+
+    /// A source read from a file's text: a leading byte-order mark is
+    /// skipped (and remembered, so [`Source::file_text`] is the file).
+    pub fn from_file_text(path: impl Into<String>, text: impl Into<String>) -> Source {
+        let text: String = text.into();
+        match text.strip_prefix('\u{feff}') {
+            Some(rest) => Source {
+                path: path.into(),
+                text: rest.to_string(),
+                byte_order_mark: true,
+            },
+            None => Source::new(path, text),
+        }
+    }
+
+    /// The file's text as it was, byte-order mark included: what a hash of
+    /// the input (provenance) covers.
+    pub fn file_text(&self) -> std::borrow::Cow<'_, str> {
+        if self.byte_order_mark {
+            format!("\u{feff}{}", self.text).into()
+        } else {
+            self.text.as_str().into()
         }
     }
 
     /// The 1-based line and column (counted in characters) of a byte offset.
+    /// Lines end as the readers' grammars end them: at `\n`, `\r\n` or a
+    /// lone `\r` ([`lines`]).
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.text.len());
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let bytes = self.text.as_bytes();
+        let (mut line, mut line_start) = (1, 0);
+        for (i, &b) in bytes[..offset].iter().enumerate() {
+            let ends = b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n'));
+            if ends {
+                line += 1;
+                line_start = i + 1;
+            }
+        }
         let col = self.text[line_start..offset].chars().count() + 1;
         (line, col)
     }
+}
+
+/// The lines of `text` with the byte offset where each starts, without
+/// their ends: a line ends at `\n`, `\r\n` or a lone `\r`, as in both of
+/// lrc's grammars (pest's `NEWLINE`), so that a file with old Mac line ends
+/// is counted as its reader reads it. A last line without an end is a line;
+/// an empty text has none.
+pub fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let bytes = text.as_bytes();
+    let mut start = 0;
+    std::iter::from_fn(move || {
+        if start >= bytes.len() {
+            return None;
+        }
+        let from = start;
+        let mut i = from;
+        while i < bytes.len() && bytes[i] != b'\n' && bytes[i] != b'\r' {
+            i += 1;
+        }
+        let line = &text[from..i];
+        start = match bytes.get(i) {
+            Some(b'\r') if bytes.get(i + 1) == Some(&b'\n') => i + 2,
+            Some(_) => i + 1,
+            None => i,
+        };
+        Some((from, line))
+    })
 }
 
 /// Why a command could not finish: bad input or usage (exit 2), or a
@@ -215,6 +281,26 @@ mod tests {
         assert_eq!(s.line_col(3), (2, 1));
         // 'ç' is two bytes but one column.
         assert_eq!(s.line_col(7), (2, 4));
+    }
+
+    #[test]
+    fn lines_end_at_lf_crlf_and_a_lone_cr() {
+        // The same place, 2:5, whatever the line ends.
+        for text in ["ab\nçd xy\n", "ab\r\nçd xy\r\n", "ab\rçd xy\r"] {
+            let s = Source::new("a.demo", text);
+            let at = text.find('y').unwrap();
+            assert_eq!(s.line_col(at), (2, 5), "{text:?}");
+            let d = Diagnostic::at(&s, at, "here");
+            assert_eq!(d.source_line.as_deref(), Some("çd xy"), "{text:?}");
+        }
+        let split: Vec<_> = lines("a\rb\r\nc\n\nd").collect();
+        assert_eq!(split, [(0, "a"), (2, "b"), (5, "c"), (7, ""), (8, "d")]);
+        assert_eq!(lines("").count(), 0);
+        assert_eq!(lines("x\n").collect::<Vec<_>>(), [(0, "x")]);
+        // A CR right before the offset of its LF ends nothing yet.
+        let s = Source::new("a", "ab\r\ncd");
+        assert_eq!(s.line_col(3), (1, 4));
+        assert_eq!(s.line_col(4), (2, 1));
     }
 
     #[test]

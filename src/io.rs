@@ -6,58 +6,143 @@
 //! in the destination's folder, renamed over the destination only when it is
 //! whole, so an interrupted run leaves the previous file intact.
 
+use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::diag::{Diagnostic, Error, Result, Source};
 
 /// Reads a UTF-8 text file. A file that is not UTF-8 is bad input, reported
-/// at the line and column of its first invalid byte.
+/// at the line and column of its first invalid byte. A leading byte-order
+/// mark (U+FEFF, which some editors write) is skipped
+/// ([`Source::from_file_text`]).
 pub fn read_source(path: &Path) -> Result<Source> {
     let shown = path.display().to_string();
+    // A FIFO or a device would block the read or never end: only regular
+    // files (or links to them) are read.
+    let meta = std::fs::metadata(path).map_err(|e| io_error(&shown, &e))?;
+    if !meta.is_file() {
+        return Err(not_regular(&shown, &meta));
+    }
     let bytes = std::fs::read(path).map_err(|e| io_error(&shown, &e))?;
     match String::from_utf8(bytes) {
-        Ok(text) => Ok(Source::new(shown, text)),
+        Ok(text) => Ok(Source::from_file_text(shown, text)),
         Err(e) => {
             let valid = e.utf8_error().valid_up_to();
             let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();
-            let src = Source::new(shown, prefix);
-            Err(Diagnostic::at(&src, valid, "the file is not UTF-8 text").into())
+            let src = Source::from_file_text(shown, prefix);
+            let at = valid - if src.byte_order_mark { 3 } else { 0 };
+            Err(Diagnostic::at(&src, at, "the file is not UTF-8 text").into())
         }
     }
 }
 
 /// The files named by `paths`: a file as itself, a folder as every file
 /// under it whose extension is `ext`, recursively, sorted by path. A path
-/// that does not exist is bad input.
+/// that does not exist is bad input, and so is one that is not a regular
+/// file (a FIFO, a socket, a device: reading it could block for ever).
+/// Each folder is walked once, however many links lead to it, so a link
+/// that loops back is harmless.
 pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
-        let meta = std::fs::metadata(p).map_err(|e| io_error(&p.display().to_string(), &e))?;
+        let shown = p.display().to_string();
+        let meta = std::fs::metadata(p).map_err(|e| io_error(&shown, &e))?;
         if meta.is_dir() {
             let mut found = Vec::new();
-            walk(p, ext, &mut found)?;
+            walk(p, ext, &mut found, &mut BTreeSet::new())?;
             found.sort();
             out.extend(found);
-        } else {
+        } else if meta.is_file() {
             out.push(p.clone());
+        } else {
+            return Err(not_regular(&shown, &meta));
         }
     }
     Ok(out)
 }
 
-fn walk(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) -> Result<()> {
-    let entries = std::fs::read_dir(dir).map_err(|e| io_error(&dir.display().to_string(), &e))?;
-    for entry in entries {
-        let entry = entry.map_err(|e| io_error(&dir.display().to_string(), &e))?;
-        let path = entry.path();
-        if path.is_dir() {
-            walk(&path, ext, out)?;
-        } else if path.extension().is_some_and(|e| e == ext) {
-            out.push(path);
+/// Adds the files under `dir` with extension `ext` to `out`; `seen` holds
+/// the canonical paths of the folders walked so far.
+fn walk(dir: &Path, ext: &str, out: &mut Vec<PathBuf>, seen: &mut BTreeSet<PathBuf>) -> Result<()> {
+    let shown = dir.display().to_string();
+    let canonical = std::fs::canonicalize(dir).map_err(|e| io_error(&shown, &e))?;
+    if !seen.insert(canonical) {
+        return Ok(());
+    }
+    // In sorted order, so that of two links to one folder the same one is
+    // always walked.
+    let mut paths = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(|e| io_error(&shown, &e))? {
+        paths.push(entry.map_err(|e| io_error(&shown, &e))?.path());
+    }
+    paths.sort();
+    for path in paths {
+        let wanted = path.extension().is_some_and(|e| e == ext);
+        // Links are followed: to a folder, to a file.
+        match std::fs::metadata(&path) {
+            Ok(meta) if meta.is_dir() => walk(&path, ext, out, seen)?,
+            Ok(meta) if wanted && !meta.is_file() => {
+                return Err(not_regular(&path.display().to_string(), &meta))
+            }
+            Ok(_) if wanted => out.push(path),
+            Ok(_) => {}
+            Err(e) if wanted => return Err(io_error(&path.display().to_string(), &e)),
+            // A broken link that is no input is not the run's business.
+            Err(_) => {}
         }
     }
     Ok(())
+}
+
+/// The error for a path that exists but is not a regular file.
+fn not_regular(path: &str, meta: &std::fs::Metadata) -> Error {
+    let what = file_kind(meta);
+    Error::Io {
+        path: path.to_string(),
+        message: format!("not a regular file ({what}); lrc reads regular files only"),
+    }
+}
+
+#[cfg(unix)]
+fn file_kind(meta: &std::fs::Metadata) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    let t = meta.file_type();
+    if t.is_fifo() {
+        "a FIFO"
+    } else if t.is_socket() {
+        "a socket"
+    } else if t.is_char_device() || t.is_block_device() {
+        "a device"
+    } else if t.is_dir() {
+        "a folder"
+    } else {
+        "not a file"
+    }
+}
+
+#[cfg(not(unix))]
+fn file_kind(meta: &std::fs::Metadata) -> &'static str {
+    if meta.is_dir() {
+        "a folder"
+    } else {
+        "not a file"
+    }
+}
+
+/// The memory the system can still give (`MemAvailable` of
+/// `/proc/meminfo`), in bytes; `None` where that is not known.
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line
+        .trim_start_matches("MemAvailable:")
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    kb.checked_mul(1024)
 }
 
 /// Checks, before any long work, that `path` could be written by
@@ -162,6 +247,63 @@ mod tests {
         assert!(!missing.exists());
         // Nothing but the output is left behind.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_leading_byte_order_mark_is_skipped_and_kept_for_the_hash() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("bom.demo");
+        std::fs::write(&p, "\u{feff}ab\n").unwrap();
+        let s = read_source(&p).unwrap();
+        assert_eq!(s.text, "ab\n");
+        assert!(s.byte_order_mark);
+        assert_eq!(s.file_text().as_bytes(), std::fs::read(&p).unwrap());
+        std::fs::write(&p, b"\xef\xbb\xbfok\nab\xff\n").unwrap();
+        let err = read_source(&p).unwrap_err().to_string();
+        assert!(
+            err.contains("bom.demo:2:3: error: the file is not UTF-8"),
+            "{err}"
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn only_regular_files_are_read_and_each_folder_is_walked_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::create_dir(d.join("sub")).unwrap();
+        std::fs::write(d.join("sub/a.world"), "oo\n==\n").unwrap();
+        // A loop: sub/back leads to the top again, and twin to sub.
+        std::os::unix::fs::symlink(d, d.join("sub/back")).unwrap();
+        std::os::unix::fs::symlink(d.join("sub"), d.join("twin")).unwrap();
+        let files = collect_files(&[d.to_path_buf()], "world").unwrap();
+        assert_eq!(files, [d.join("sub/a.world")], "one world, found once");
+        // A FIFO is refused, named, before anything reads it.
+        let fifo = d.join("sub/pipe.world");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            eprintln!("mkfifo is not available; FIFOs not checked");
+            return;
+        }
+        for err in [
+            collect_files(&[d.to_path_buf()], "world").unwrap_err(),
+            collect_files(std::slice::from_ref(&fifo), "world").unwrap_err(),
+            read_source(&fifo).unwrap_err(),
+        ] {
+            assert_eq!(err.exit_code(), 2);
+            assert_eq!(
+                err.to_string(),
+                format!(
+                    "{}: not a regular file (a FIFO); lrc reads regular files only",
+                    fifo.display()
+                )
+            );
+        }
+        // A FIFO that is no input is not looked at.
+        assert_eq!(
+            collect_files(&[d.to_path_buf()], "demo").unwrap(),
+            Vec::<PathBuf>::new()
+        );
     }
 
     #[test]

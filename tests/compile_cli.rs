@@ -63,12 +63,94 @@ fn bad_input_exits_2_and_writes_nothing() {
     );
     assert!(err.contains("--lambda is for --model rls"), "{err}");
     let err = refused(&["compile", "demos/", "-o", o, "--gamma=-1"], &out);
-    assert!(err.contains("positive"), "{err}");
+    assert!(
+        err.contains("--gamma must be a number from 1e-4 to 1e2, not -1"),
+        "{err}"
+    );
+    // Values the solvers cannot work with are bad flags (exit 2), not a
+    // solver failure (exit 3).
+    for (flags, want) in [
+        (
+            &["--model", "rls", "--lambda", "1e308"][..],
+            "--lambda must be a number from 1e-9 to 1e3, not 1e308",
+        ),
+        (
+            &["--model", "rls", "--lambda", "1e-320"],
+            "--lambda must be a number from 1e-9 to 1e3, not 1e-320",
+        ),
+        (
+            &["--c", "1e308", "--gamma", "1e-308"],
+            "--c must be a number from 1e-3 to 1e7, not 1e308",
+        ),
+        (
+            &["--gamma", "1e-308"],
+            "--gamma must be a number from 1e-4 to 1e2, not 1e-308",
+        ),
+    ] {
+        let mut args = vec!["compile", "demos/", "-o", o];
+        args.extend_from_slice(flags);
+        let err = refused(&args, &out);
+        assert!(err.contains(want), "{flags:?}: {err}");
+    }
+    // A state bound for --verify that no machine holds.
+    let err = refused(
+        &[
+            "compile",
+            "demos/",
+            "-o",
+            o,
+            "--verify",
+            "--verify-max-states",
+            "1000000000000",
+        ],
+        &out,
+    );
+    assert!(
+        err.contains("--verify-max-states must be from 1 to"),
+        "{err}"
+    );
     let rust = dir.path().join("no-such-folder/rules.rs");
     let r = rust.to_str().unwrap();
     let err = refused(&["compile", "demos/", "-o", o, "--rust", r], &out);
     assert!(err.contains("does not exist"), "{err}");
     assert!(!rust.parent().unwrap().exists());
+}
+
+/// Demonstrations whose training set has one class, or none, are refused
+/// with the files named, and the class.
+#[test]
+fn a_training_set_of_one_class_or_none_names_the_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rules.lr");
+    let o = out.to_str().unwrap();
+    let one = dir.path().join("one.demo");
+    std::fs::write(
+        &one,
+        "demo only\ndecisions only\nstart\n  AB\n  ==\nA decides STAY\nB decides STAY\nend\n",
+    )
+    .unwrap();
+    let none = dir.path().join("none.demo");
+    std::fs::write(&none, "demo still\nstart\n  oo\n  ==\nend\n").unwrap();
+    let (one_s, none_s) = (one.to_str().unwrap(), none.to_str().unwrap());
+    let err = refused(&["compile", one_s, "-o", o], &out);
+    assert!(
+        err.contains(&format!(
+            "the training set of {one_s} has a single class: all 2 samples are labelled STAY"
+        )),
+        "{err}"
+    );
+    let err = refused(&["compile", none_s, "-o", o], &out);
+    assert!(
+        err.contains(&format!("the training set of {none_s} has no sample")),
+        "{err}"
+    );
+    let err = refused(&["compile", one_s, none_s, "-o", o], &out);
+    assert!(
+        err.contains(&format!(
+            "the training set of the 2 files {one_s}, {none_s} has a single class"
+        )),
+        "{err}"
+    );
 }
 
 #[test]

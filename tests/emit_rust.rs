@@ -264,3 +264,114 @@ proptest::proptest! {
         }
     }
 }
+
+/// A table whose comments, name and meta values carry every kind of
+/// character that could break a Rust comment: the bidirectional controls
+/// rustc refuses (`text_direction_codepoint_in_comment`), other control
+/// characters, line and paragraph separators, a byte-order mark, and text
+/// that looks like code or comment delimiters.
+fn hostile_table() -> String {
+    let mut text = String::from("// file \u{202e}comment\u{2066} */ /* fn x() {}\n");
+    text.push_str(
+        "// \u{0b}\u{0c}\u{1b}[31m\u{7f}\u{85}\u{2028}\u{2029}\u{feff}\u{200e}\u{061c}\n",
+    );
+    text.push_str("lrc-rules 1\nname \"evil \u{202b}name\u{2069}\"\nwindow 5x5\ncombine first match wins, no match: STAY\n");
+    text.push_str(
+        "meta note \"tab\\there \u{202d}\u{202a}\u{202c}\u{2067}\u{2068} \\\\ \\\" end\"\n\n",
+    );
+    for (i, c) in [
+        '\u{202a}', '\u{202b}', '\u{202c}', '\u{202d}', '\u{202e}', '\u{2066}', '\u{2067}',
+        '\u{2068}', '\u{2069}',
+    ]
+    .iter()
+    .enumerate()
+    {
+        text.push_str(&format!(
+            "// rule {i}: {c}reversed{c} \\u{{202e}} // /// //! */\nrule r{i} -> N\n  ? ? ? ? ?\n  ? ? ? ? ?\n  ? o @ ? ?\n  ? ? ? ? ?\n  ? ? ? ? ?\n\n"
+        ));
+    }
+    text
+}
+
+/// Every accepted table gives a module that compiles: hostile comments and
+/// hostile file names (a line break followed by code, a carriage return,
+/// bidirectional controls) end up escaped in comments, never as code. The
+/// modules, written by `lrc emit --rust` in both shapes, are checked by
+/// `cargo check` in a small crate that depends on `lrc-runtime` alone.
+#[test]
+fn hostile_tables_and_paths_give_modules_that_compile() {
+    let dir = tempfile::tempdir().unwrap();
+    let tables = dir.path().join("tables");
+    std::fs::create_dir(&tables).unwrap();
+    let text = hostile_table();
+    let table = lrc::rules::parse(&lrc::Source::new("t.lr", text.as_str()));
+    assert!(table.is_ok(), "the hostile table is accepted: {table:?}");
+    let names = [
+        "plain.lr",
+        "new\nfn injected() {}\n.lr",
+        "cr\rfn injected_too() {}\r.lr",
+        "bidi\u{202e}\u{2066}.lr",
+        "tab\tnul\u{1b}.lr",
+    ];
+    let krate = dir.path().join("krate");
+    std::fs::create_dir_all(krate.join("src")).unwrap();
+    let mut lib = String::new();
+    let mut modules = 0;
+    for name in names {
+        std::fs::write(tables.join(name), &text).unwrap();
+        for shape in ["chain", "tree"] {
+            let out = krate.join("src").join(format!("m{modules}.rs"));
+            let (code, stdout, stderr) = common::lrc_in(
+                &tables,
+                &[
+                    "emit",
+                    name,
+                    "--rust",
+                    "--shape",
+                    shape,
+                    "-o",
+                    out.to_str().unwrap(),
+                ],
+            );
+            assert_eq!((code, stdout.as_str()), (0, ""), "{name:?}: {stderr}");
+            let module = std::fs::read_to_string(&out).unwrap();
+            // Everything before the first `use` is comment.
+            for line in module.lines().take_while(|l| !l.starts_with("use ")) {
+                assert!(
+                    line.is_empty() || line.starts_with("// ") || line == "//",
+                    "{name:?}: a line of the preamble is not a comment: {line:?}"
+                );
+            }
+            assert!(!module.contains("\r"), "{name:?}");
+            assert!(
+                module.contains("\\u{202e}"),
+                "{name:?}: the escape is shown"
+            );
+            lib.push_str(&format!("pub mod m{modules};\n"));
+            modules += 1;
+        }
+    }
+    std::fs::write(krate.join("src/lib.rs"), lib).unwrap();
+    let runtime = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/lrc-runtime");
+    std::fs::write(
+        krate.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"hostile\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\n[dependencies]\nlrc-runtime = {{ path = {:?}, default-features = false }}\n\n[workspace]\n",
+            runtime.display().to_string()
+        ),
+    )
+    .unwrap();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let out = Command::new(cargo)
+        .args(["check", "--offline", "--quiet"])
+        .current_dir(&krate)
+        .env("CARGO_TARGET_DIR", dir.path().join("target"))
+        .env_remove("RUSTFLAGS")
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "the generated modules do not compile:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

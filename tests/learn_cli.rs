@@ -230,15 +230,41 @@ fn bad_parameters_and_grids_are_refused() {
     };
     run(
         &["--model", "svm", "--c", "0"],
-        "C must be a positive number, not 0",
+        "--c must be a number from 1e-3 to 1e7, not 0",
     );
     run(
         &["--model", "svm", "--gamma=-1"],
-        "gamma must be a positive number, not -1",
+        "--gamma must be a number from 1e-4 to 1e2, not -1",
     );
     run(
         &["--model", "rls", "--lambda", "0"],
-        "lambda must be a positive number, not 0",
+        "--lambda must be a number from 1e-9 to 1e3, not 0",
+    );
+    // Values the solvers cannot work with are bad flags (exit 2), not a
+    // solver failure (exit 3).
+    run(
+        &["--model", "rls", "--lambda", "1e308"],
+        "--lambda must be a number from 1e-9 to 1e3, not 1e308",
+    );
+    run(
+        &["--model", "rls", "--lambda", "1e-320"],
+        "--lambda must be a number from 1e-9 to 1e3, not 1e-320",
+    );
+    run(
+        &["--model", "svm", "--c", "1e308", "--gamma", "1e-308"],
+        "--c must be a number from 1e-3 to 1e7, not 1e308",
+    );
+    run(
+        &["--model", "svm", "--gamma", "1e-308"],
+        "--gamma must be a number from 1e-4 to 1e2, not 1e-308",
+    );
+    run(
+        &["--model", "svm", "--gamma", "NaN"],
+        "--gamma must be a number from 1e-4 to 1e2, not NaN",
+    );
+    run(
+        &["--model", "svm", "--c-grid", "1..1e308:3"],
+        "every value of --c-grid must be a number from 1e-3 to 1e7, not 1e308",
     );
     run(
         &["--model", "svm", "--c-grid", "1000..60000"],
@@ -279,13 +305,13 @@ fn bad_training_sets_and_model_files_are_refused() {
     std::fs::write(&one, "3 25:1\n3 25:1 27:1\n").unwrap();
     refused(
         &["train", &one, "--model", "svm", "-o", &out],
-        "a single class (E)",
+        &format!("the training set of {one} has a single class: all 2 samples are labelled E"),
     );
     let empty = path(&dir, "empty.libsvm");
     std::fs::write(&empty, "# nothing\n").unwrap();
     refused(
         &["train", &empty, "--model", "rls", "-o", &out],
-        "the training set has no samples",
+        &format!("the training set of {empty} has no sample"),
     );
     let samples = "tests/fixtures/learn/train.libsvm";
     let damaged = path(&dir, "damaged.json");

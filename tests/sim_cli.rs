@@ -260,6 +260,8 @@ fn world_files_are_start_worlds() {
     for bad in [
         "goal-zero",
         "goal-word",
+        "goal-plus",
+        "goal-huge",
         "module-in-floor",
         "module-under-floor",
         "split-by-obstacle",
@@ -359,4 +361,92 @@ fn eval_runs_the_seeds_from_the_first_seed_on() {
         .map(|r| r["seed"].as_u64().unwrap())
         .collect();
     assert_eq!(seeds, [40, 41, 42]);
+}
+
+/// A world file with a byte-order mark (as some editors write) reads as
+/// the same file without it; and one with CR-only line ends is read as
+/// lines, its errors counted on the lines the reader sees.
+#[test]
+fn a_byte_order_mark_is_skipped_and_cr_line_ends_are_counted() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = "goal 6\noo\noo\n==\n";
+    std::fs::write(dir.path().join("plain.world"), plain).unwrap();
+    std::fs::write(dir.path().join("bom.world"), format!("\u{feff}{plain}")).unwrap();
+    let sim = |world: &str| {
+        lrc_in(
+            dir.path(),
+            &["sim", "builtin:roll", "--world", world, "--json"],
+        )
+    };
+    let (code, with_bom, stderr) = sim("bom.world");
+    assert_eq!(code, sim("plain.world").0, "{stderr}");
+    assert_eq!(with_bom, sim("plain.world").1);
+    // A BOM elsewhere is named, not shown as an invisible character.
+    std::fs::write(dir.path().join("late.world"), "oo\n\u{feff}oo\n==\n").unwrap();
+    let (code, _, stderr) = sim("late.world");
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("found a byte-order mark (U+FEFF)"),
+        "{stderr}"
+    );
+    // The same mistake at 2:2, whatever the line ends.
+    for (name, end) in [("lf", "\n"), ("crlf", "\r\n"), ("cr", "\r")] {
+        let file = format!("{name}.world");
+        let text = ["oo", "ox", "=="].join(end) + end;
+        std::fs::write(dir.path().join(&file), text).unwrap();
+        let (code, _, stderr) = sim(&file);
+        assert_eq!(code, 2, "{name}");
+        assert!(
+            stderr.starts_with(&format!("{file}:2:2: error: syntax error")),
+            "{name}: {stderr}"
+        );
+        assert!(stderr.contains("2 | ox\n"), "{name}: {stderr}");
+    }
+}
+
+/// `--worlds DIR` reads regular files only (a FIFO named `*.world` would
+/// block for ever: it is refused, named, exit 2) and walks each folder
+/// once (a link back to a folder is not followed round and round).
+#[cfg(unix)]
+#[test]
+fn a_world_folder_with_a_fifo_or_a_link_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let worlds = dir.path().join("worlds");
+    std::fs::create_dir(&worlds).unwrap();
+    std::fs::write(worlds.join("pair.world"), "oo\n==\n").unwrap();
+    std::os::unix::fs::symlink(&worlds, worlds.join("again")).unwrap();
+    std::os::unix::fs::symlink(".", worlds.join("here")).unwrap();
+    let eval = || {
+        lrc_in(
+            dir.path(),
+            &[
+                "eval",
+                "builtin:roll",
+                "--rows",
+                "1",
+                "--cols",
+                "2",
+                "--worlds",
+                "worlds",
+                "--json",
+            ],
+        )
+    };
+    let (code, stdout, stderr) = eval();
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["total"], 2, "the rectangle and the world, once: {stdout}");
+    let made = std::process::Command::new("mkfifo")
+        .arg(worlds.join("pipe.world"))
+        .status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("mkfifo is not available; FIFOs not checked");
+        return;
+    }
+    let (code, stdout, stderr) = eval();
+    assert_eq!((code, stdout.as_str()), (2, ""), "{stderr}");
+    assert_eq!(
+        stderr,
+        "worlds/pipe.world: not a regular file (a FIFO); lrc reads regular files only\n"
+    );
 }

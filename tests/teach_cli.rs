@@ -351,3 +351,26 @@ fn corrections_are_proposed_for_a_person_and_supersede_people_once_kept() {
     let (code, _, _) = lrc(&["teach", "demos/east-small.demo", "--corrections", f]);
     assert_eq!(code, 2);
 }
+
+/// `teach --seeds 0` is refused as `eval --seeds 0` is, with the same
+/// message: the examination reports a random share, so it needs a seed.
+#[test]
+fn zero_seeds_are_refused_as_eval_refuses_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let stubs = dir.path().join("stubs");
+    let (code, stdout, teach_err) = lrc(&[
+        "teach",
+        "demos/east-small.demo",
+        "--rect",
+        "2x2",
+        "--seeds",
+        "0",
+        "--stubs",
+        stubs.to_str().unwrap(),
+    ]);
+    assert_eq!((code, stdout.as_str()), (2, ""), "{teach_err}");
+    let (code, _, eval_err) = lrc(&["eval", "builtin:roll", "--seeds", "0"]);
+    assert_eq!(code, 2);
+    assert_eq!(teach_err, eval_err);
+    assert!(!stubs.exists(), "nothing written");
+}

@@ -339,8 +339,19 @@ fn verify_on_the_command_line() {
 
 #[test]
 fn bad_input_exits_2() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["verify", "builtin:roll", "--rect", "4x5"], "20 modules"),
+        // A bound no machine holds is refused before any search grows
+        // memory: above the 32-bit state numbers, or above the memory
+        // available (2^31 states of 200 bytes is 400 GiB).
+        (
+            &["verify", "builtin:roll", "--max-states", "1000000000000"],
+            "--max-states must be from 1 to 2147483648 states per start, not 1000000000000",
+        ),
+        (
+            &["verify", "builtin:roll", "--max-states", "2147483648"],
+            "--max-states 2147483648: the searches may need",
+        ),
         (&["verify", "missing.lr"], "missing.lr"),
         (
             &["verify", "builtin:roll", "--worlds", "tests/bad_worlds"],
@@ -420,4 +431,104 @@ fn the_compiled_tables_disconnections_include_every_episodes() {
         }
     }
     assert!(seen_in_episodes > 0, "some random episode disconnects");
+}
+
+/// Overlapping rectangle ranges verify each start once: `3x3` is in
+/// `2..3x2..3` already, so its counterexample files are written once and
+/// the report lists it once.
+#[test]
+fn overlapping_rectangles_are_verified_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ce");
+    let (code, stdout, stderr) = common::lrc(&[
+        "verify",
+        "tests/verify/deadlock.lr",
+        "--rect",
+        "2..3x2..3",
+        "--rect",
+        "3x3",
+        "--rect",
+        "2..3x3",
+        "--json",
+        "--counterexamples",
+        out.to_str().unwrap(),
+    ]);
+    assert!(code == 0 || code == 1, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    let names: Vec<&str> = v["starts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["start"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["2x2", "2x3", "3x2", "3x3"]);
+    let kept: usize = v["starts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["counterexamples"].as_array().unwrap().len())
+        .sum();
+    let files = std::fs::read_dir(&out).map_or(0, |d| d.count());
+    assert_eq!(
+        files,
+        3 * kept,
+        "one trace, stub and picture per counterexample"
+    );
+}
+
+/// Below a robot without a floor the coordinates run out: a module that
+/// would step past y = -32768 cannot be encoded. That move is reported as
+/// what it is (its own reason, not the state bound), the state's other
+/// moves are still followed, and the state is no deadlock.
+#[test]
+fn a_move_past_the_coordinate_limit_is_its_own_reason_and_keeps_the_other_moves() {
+    use lrc::runtime::{Cell, FnController, Label};
+    // A pair that rolls east as `builtin:roll` does, except that the
+    // eastern module of a pair side by side swings down SW instead of
+    // waiting: at the bottom of the coordinates that swing leaves them.
+    fn walker(k: WindowKey) -> Label {
+        if k.at(0, -1) == Some(Cell::Module) {
+            Label::SE
+        } else if k.at(-1, 0) == Some(Cell::Module) {
+            Label::SW
+        } else if k.at(1, 0) == Some(Cell::Module) {
+            Label::NE
+        } else {
+            Label::Stay
+        }
+    }
+    let c = FnController(walker);
+    let edge = World::new(false, [Pos::new(0, -32768), Pos::new(1, -32768)], []).unwrap();
+    let d = verify::Decisions::new(&c);
+    let ex = verify::explore(&edge, &d, 5, 1000, |_| {}).unwrap();
+    // State 0: the west module's NE is an edge, the east module's SW
+    // passes the limit; both are kept.
+    assert_eq!(
+        ex.beyond_limit[0],
+        verify::BeyondLimit {
+            state: 0,
+            from: Pos::new(1, -32768),
+            dir: Label::SW
+        }
+    );
+    assert_eq!(ex.edges(0).len(), 1, "the other module's move is kept");
+    assert!(!ex.bound_hit() && !ex.complete());
+    let props = verify::properties(&ex);
+    assert!(props.traps.is_empty(), "{:?}", props.traps);
+    assert_eq!(props.doomed(), 0);
+    let start = Start::named("edge", edge).unwrap();
+    let report = run(&c, &[start]);
+    let s = &report.starts[0];
+    assert!(!s.complete && !s.bound_hit, "the bound was not reached");
+    assert_eq!(s.beyond_limit, ex.beyond_limit.len());
+    assert_eq!(s.deadlocks, 0);
+    assert_eq!((s.safety, s.progress), (Verdict::Unknown, Verdict::Unknown));
+    let text = report.to_text(3);
+    assert!(text.contains("incomplete (coordinate limit"), "{text}");
+    assert!(!text.contains("state bound hit"), "{text}");
+    let moves = match s.beyond_limit {
+        1 => "1 move".to_string(),
+        n => format!("{n} moves"),
+    };
+    assert!(text.contains(&format!("edge ({moves})")), "{text}");
 }

@@ -322,6 +322,8 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
     };
     let set = TrainingSet::from_demos(demos);
     let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
+    let files: Vec<String> = demos.files.iter().map(|f| f.path.clone()).collect();
+    crate::learn::check_classes(&data, &files)?;
     let (grid, chosen, model) = train(&data, cfg, progress)?;
     lap("train", &mut stages);
 

@@ -39,10 +39,9 @@ pub fn libsvm_text(samples: impl IntoIterator<Item = (WindowKey, Label)>) -> Str
 /// 0 means "not set".
 pub fn read_libsvm(source: &Source) -> Result<Vec<(Label, WindowKey)>> {
     let mut out = Vec::new();
-    let mut line_start = 0;
-    for line in source.text.split_inclusive('\n') {
-        let start = line_start;
-        line_start += line.len();
+    // Lines end as in lrc's other readers (and its diagnostics): `\n`,
+    // `\r\n` or a lone `\r`.
+    for (start, line) in crate::diag::lines(&source.text) {
         let content = line.split('#').next().unwrap_or("");
         let mut tokens = tokens(content, start).peekable();
         let Some((label_at, label_text)) = tokens.next() else {

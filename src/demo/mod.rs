@@ -154,7 +154,7 @@ pub fn load(paths: &[PathBuf]) -> Result<DemoSet> {
         let file = set.files.len();
         set.files.push(DemoFile {
             path: source.path.clone(),
-            sha256: sha256_hex(source.text.as_bytes()),
+            sha256: sha256_hex(source.file_text().as_bytes()),
         });
         match check_source(&source, file) {
             Ok(demos) => set.demos.extend(demos),
@@ -218,8 +218,9 @@ pub struct WorldFile {
     pub goal_dx: Option<u32>,
 }
 
-/// The largest goal a world file may set, in cells.
-pub const MAX_GOAL_DX: u32 = 1_000_000;
+/// The largest goal a world file may set, in cells (the simulator's bound,
+/// which keeps the move budget of an episode in reach).
+pub use crate::sim::MAX_GOAL_DX;
 
 /// The start world of a world file: an optional `goal N` line (N a whole
 /// number of cells, 1 to [`MAX_GOAL_DX`]), then one picture (comments
@@ -247,8 +248,11 @@ pub fn load_world(source: &Source) -> Result<WorldFile> {
 
 /// The goal word as a number of cells.
 fn goal(source: &Source, word: &ast::Word) -> Result<u32, Box<Diagnostic>> {
+    // Digits only: `+5` or ` 5` is not how a goal is written, though Rust
+    // would parse it.
+    let digits = !word.text.is_empty() && word.text.bytes().all(|b| b.is_ascii_digit());
     match word.text.parse::<u64>() {
-        Ok(n) if (1..=MAX_GOAL_DX as u64).contains(&n) => Ok(n as u32),
+        Ok(n) if digits && (1..=MAX_GOAL_DX as u64).contains(&n) => Ok(n as u32),
         _ => Err(Box::new(
             Diagnostic::at(
                 source,
@@ -258,7 +262,10 @@ fn goal(source: &Source, word: &ast::Word) -> Result<u32, Box<Diagnostic>> {
                     word.text
                 ),
             )
-            .with_note("`goal N`: success once the centre of mass has advanced N cells east"),
+            .with_note("`goal N`: success once the centre of mass has advanced N cells east")
+            .with_note(format!(
+                "an episode may take 20 × goal × modules moves, so a goal is at most {MAX_GOAL_DX} cells"
+            )),
         )),
     }
 }
@@ -712,9 +719,12 @@ mod tests {
         for bad in [
             "0",
             "-3",
+            "+5",
+            "05x",
             "twelve",
             "2.5",
-            "1000001",
+            "1001",
+            "1000000",
             "99999999999999999999",
         ] {
             let text = format!("goal {bad}\noo\n==\n");
@@ -723,7 +733,7 @@ mod tests {
                 .to_string();
             assert!(
                 err.starts_with(&format!(
-                    "w.world:1:6: error: the goal must be a whole number of cells from 1 to 1000000, not `{bad}`"
+                    "w.world:1:6: error: the goal must be a whole number of cells from 1 to 1000, not `{bad}`"
                 )),
                 "{err}"
             );

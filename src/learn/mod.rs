@@ -151,3 +151,63 @@ pub fn fit_model(data: &[(WindowKey, Label)], point: &GridPoint) -> Result<Model
         PointParams::Rls(p) => Classifier::Rls(fit_rls(data, p)?),
     }))
 }
+
+/// Checks, before any training, that `data` has samples of two classes at
+/// least; `inputs` are the files it was read from, which the error names
+/// with the one class there is (or says there is none).
+pub fn check_classes(data: &[(WindowKey, Label)], inputs: &[String]) -> Result<()> {
+    let classes: std::collections::BTreeSet<Label> = data.iter().map(|&(_, l)| l).collect();
+    if classes.len() >= 2 {
+        return Ok(());
+    }
+    let files = match inputs {
+        [] => "no file".to_string(),
+        [one] => one.clone(),
+        many => format!("the {} files {}", many.len(), many.join(", ")),
+    };
+    let what = match classes.first() {
+        None => "has no sample (no move, no decision)".to_string(),
+        Some(c) => format!(
+            "has a single class: all {} samples are labelled {c}",
+            data.len()
+        ),
+    };
+    Err(crate::diag::Error::usage(format!(
+        "the training set of {files} {what}; a classifier needs samples of two classes at least"
+    )))
+}
+
+/// The values of C (SVM) the solvers are given: beyond them the dual's
+/// bounds (C × the samples a point merges) overflow or vanish in double
+/// precision and the solve fails, which is no fault of the input's data.
+pub const C_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e7;
+
+/// The values of γ: the kernel is exp(−γd) for Hamming distances d from 0
+/// to 50, so below 1e-4 every kernel value is 1 to within 0.5% (the kernel
+/// matrix is numerically singular), and above 100 every value but d = 0 is
+/// below 1e-43 (each window only sees itself).
+pub const GAMMA_RANGE: std::ops::RangeInclusive<f64> = 1e-4..=1e2;
+
+/// The values of λ (RLS): G = K + λnI must stay positive definite in
+/// double precision and its entries finite.
+pub const LAMBDA_RANGE: std::ops::RangeInclusive<f64> = 1e-9..=1e3;
+
+/// `Err` (a usage error naming `name` and the range) unless `v` lies in
+/// `range`: one of [`C_RANGE`], [`GAMMA_RANGE`], [`LAMBDA_RANGE`].
+pub fn check_range(name: &str, v: f64, range: &std::ops::RangeInclusive<f64>) -> Result<()> {
+    if range.contains(&v) {
+        return Ok(());
+    }
+    // The value as the user would write it: 0.5 and 60000 plainly, 1e308
+    // and 1e-320 as exponents (not 309 digits).
+    let shown = if v.is_finite() && v != 0.0 && !(1e-3..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    };
+    Err(crate::diag::Error::usage(format!(
+        "{name} must be a number from {:e} to {:e}, not {shown}",
+        range.start(),
+        range.end()
+    )))
+}

@@ -70,7 +70,7 @@ impl Provenance {
                 .iter()
                 .map(|s| InputHash {
                     path: s.path.clone(),
-                    sha256: sha256_hex(s.text.as_bytes()),
+                    sha256: sha256_hex(s.file_text().as_bytes()),
                 })
                 .collect(),
             ..Provenance::default()

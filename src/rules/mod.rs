@@ -19,6 +19,7 @@ mod compile;
 mod print;
 mod read;
 
+use std::collections::HashMap;
 use std::fmt;
 
 use crate::diag::{Error, Result, Source};
@@ -414,21 +415,27 @@ impl Table {
         if !one_line(&self.header.name) {
             out.push(Problem::NameLines);
         }
+        // The first index of each key and name seen so far, so that the
+        // check is linear in the table (a table may have 100,000 rules).
+        let mut keys: HashMap<&str, usize> = HashMap::new();
         for (index, (key, value)) in self.header.meta.iter().enumerate() {
+            let first = *keys.entry(key.as_str()).or_insert(index);
             let key = key.clone();
             if !is_word(&key, true) {
                 out.push(Problem::MetaKey { index, key });
-            } else if self.header.meta[..index].iter().any(|(k, _)| *k == key) {
+            } else if first < index {
                 out.push(Problem::DuplicateMetaKey { index, key });
             } else if !one_line(value) {
                 out.push(Problem::MetaValueLines { index, key });
             }
         }
+        let mut names: HashMap<&str, usize> = HashMap::new();
         for (index, rule) in self.rules.iter().enumerate() {
+            let first = *names.entry(rule.name.as_str()).or_insert(index);
             let name = rule.name.clone();
             if !is_word(&name, false) {
                 out.push(Problem::RuleName { index, name });
-            } else if let Some(first) = self.rules[..index].iter().position(|r| r.name == name) {
+            } else if first < index {
                 out.push(Problem::DuplicateRule { index, first, name });
             } else if !comment_ok(&rule.comment) {
                 out.push(Problem::RuleComment { index, name });

@@ -104,6 +104,46 @@ fn table_new_refuses_what_would_not_round_trip() {
     assert_eq!(again, ok);
 }
 
+/// A large table reads back as itself, and its duplicate names are found
+/// where they are: the checks that once compared every rule with every
+/// earlier one (quadratic: 20 s for 100,000 rules) now keep one map of the
+/// names seen.
+#[test]
+fn a_large_table_reads_and_its_duplicates_are_located() {
+    let n = 50_000;
+    let rules: Vec<Rule> = (0..n)
+        .map(|i| Rule::new(format!("r{i}"), Pattern::ANY, Label::Stay))
+        .collect();
+    let table = Table::new(Header::new("big"), rules).unwrap();
+    let text = print(&table);
+    assert_eq!(parse(&Source::new("big.lr", text.as_str())).unwrap(), table);
+    // Two late rules take the names of early ones.
+    let renamed = text
+        .replace("rule r49998 ->", "rule r7 ->")
+        .replace("rule r49999 ->", "rule r0 ->");
+    let err = parse(&Source::new("big.lr", renamed.as_str()))
+        .unwrap_err()
+        .to_string();
+    let line_of = |name: &str| {
+        text[..text.find(&format!("rule {name} ->")).unwrap()]
+            .matches('\n')
+            .count()
+            + 1
+    };
+    for (late, early) in [("r49998", "r7"), ("r49999", "r0")] {
+        let expected = format!(
+            "big.lr:{}:6: error: a second rule named `{early}`",
+            line_of(late)
+        );
+        assert!(err.contains(&expected), "{expected}\n{err}");
+        assert!(
+            err.contains(&format!("the first is on line {}", line_of(early))),
+            "{err}"
+        );
+    }
+    assert_eq!(err.matches("error:").count(), 2, "{err}");
+}
+
 #[test]
 fn overlap_is_exactly_a_common_window() {
     let p = |rows: [&str; 5]| Pattern::from_picture(rows).unwrap();

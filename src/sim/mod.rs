@@ -44,6 +44,12 @@ pub const SUCCESS_DX: i64 = DEFAULT_GOAL_DX as i64;
 /// The goal distance of a start world that sets none: 5 cells.
 pub const DEFAULT_GOAL_DX: u32 = 5;
 
+/// The farthest goal a start may set, in cells. The default move budget
+/// grows with the goal (20 × goal × modules moves), so a goal of a million
+/// cells would let one episode of a small robot run for minutes; a course
+/// longer than this is many courses.
+pub const MAX_GOAL_DX: u32 = 1000;
+
 /// The settings of one episode. Build with [`SimConfig::builder`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SimConfig {
@@ -140,13 +146,20 @@ impl SimConfigBuilder {
         self
     }
 
-    /// Validates the settings: a move budget and a goal must be at least 1.
+    /// Validates the settings: a move budget must be at least 1, a goal
+    /// from 1 to [`MAX_GOAL_DX`].
     pub fn build(self) -> crate::Result<SimConfig> {
         if self.0.max_moves == Some(0) {
             return Err(crate::Error::usage("the move budget must be at least 1"));
         }
         if self.0.goal_dx == 0 {
             return Err(crate::Error::usage("the goal distance must be at least 1"));
+        }
+        if self.0.goal_dx > MAX_GOAL_DX {
+            return Err(crate::Error::usage(format!(
+                "the goal distance must be at most {MAX_GOAL_DX} cells, not {}",
+                self.0.goal_dx
+            )));
         }
         Ok(self.0)
     }

@@ -218,6 +218,8 @@ pub struct StartSet {
     starts: Vec<Start>,
     /// Modules in the rectangles so far (bounded by [`MAX_SET_MODULES`]).
     rect_modules: u64,
+    /// The rectangles (rows, cols) in the set, each added once.
+    rect_sizes: std::collections::BTreeSet<(u32, u32)>,
 }
 
 impl StartSet {
@@ -240,12 +242,23 @@ impl StartSet {
         StartSet::rectangles(Rects::new(span, span)).expect("49 small rectangles")
     }
 
-    /// Adds every rectangle of `rects` (rows first, then cols). Refuses a
+    /// Adds every rectangle of `rects` (rows first, then cols) that the set
+    /// does not hold yet: overlapping ranges (`2..4x2..4` and `3x3`) give
+    /// each rectangle once, where it first came, so no start is run or
+    /// verified twice (and no two results share a name). Refuses a
     /// rectangle of more than [`MAX_MODULES`] modules, and rectangles that
     /// would hold more than [`MAX_SET_MODULES`] modules together.
     pub fn add_rects(&mut self, rects: Rects) -> Result<()> {
         rects.check_largest().map_err(Error::usage)?;
-        let total = self.rect_modules.saturating_add(rects.modules());
+        // At most MAX_MODULES rectangles (rows.hi × cols.hi ≤ MAX_MODULES).
+        let fresh: Vec<(u32, u32)> = rects
+            .rows
+            .sizes()
+            .flat_map(|rows| rects.cols.sizes().map(move |cols| (rows, cols)))
+            .filter(|size| !self.rect_sizes.contains(size))
+            .collect();
+        let modules: u64 = fresh.iter().map(|&(r, c)| r as u64 * c as u64).sum();
+        let total = self.rect_modules.saturating_add(modules);
         if total > MAX_SET_MODULES {
             return Err(Error::usage(format!(
                 "the rectangles {rects} hold {} modules in all; at most {MAX_SET_MODULES}",
@@ -253,16 +266,19 @@ impl StartSet {
             )));
         }
         self.rect_modules = total;
-        for rows in rects.rows.sizes() {
-            for cols in rects.cols.sizes() {
-                self.starts.push(Start::rectangle(rows, cols));
-            }
+        for (rows, cols) in fresh {
+            self.rect_sizes.insert((rows, cols));
+            self.starts.push(Start::rectangle(rows, cols));
         }
         Ok(())
     }
 
-    /// Adds one start.
+    /// Adds one start (a rectangle among them is then not added again by
+    /// [`StartSet::add_rects`]).
     pub fn push(&mut self, start: Start) {
+        if let Some(size) = start.rect {
+            self.rect_sizes.insert(size);
+        }
         self.starts.push(start);
     }
 }

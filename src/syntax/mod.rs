@@ -48,7 +48,26 @@ pub(crate) fn pest_diagnostic<R: pest::RuleType>(
     let found = match source.text[offset.min(source.text.len())..].chars().next() {
         None => "the end of the file".to_string(),
         Some('\n') | Some('\r') => "the end of the line".to_string(),
+        Some('\u{feff}') => "a byte-order mark (U+FEFF)".to_string(),
+        // A character that shows as nothing (or moves the text around) is
+        // named by its code point.
+        Some(c) if invisible(c) => format!("the invisible character U+{:04X}", c as u32),
         Some(c) => format!("`{c}`"),
     };
     Diagnostic::at(source, offset, format!("{message}, found {found}"))
+}
+
+/// Whether `c` shows as nothing, or changes how the text around it shows:
+/// control characters, the bidirectional controls, zero-width characters,
+/// line and paragraph separators.
+fn invisible(c: char) -> bool {
+    c.is_control()
+        || matches!(
+            c,
+            '\u{061c}'
+                | '\u{200b}'..='\u{200f}'
+                | '\u{2028}'..='\u{202e}'
+                | '\u{2060}'..='\u{2069}'
+                | '\u{feff}'
+        )
 }

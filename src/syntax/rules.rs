@@ -222,17 +222,19 @@ fn syntax_error(source: &Source, e: &pest::error::Error<Rule>) -> Diagnostic {
         pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
     };
     let before = &source.text[..offset.min(source.text.len())];
-    let header_started = before
-        .lines()
-        .any(|l| l.trim_start().starts_with("lrc-rules"));
+    let header_started =
+        crate::diag::lines(before).any(|(_, l)| l.trim_start().starts_with("lrc-rules"));
     let mut offset = offset;
     if offset >= source.text.len() && header_started {
         // Failing at the end: point at the last line that says something.
         let trimmed = source.text.trim_end();
-        offset = trimmed.rfind('\n').map_or(0, |i| i + 1);
+        offset = trimmed.rfind(['\n', '\r']).map_or(0, |i| i + 1);
         offset += trimmed[offset..].len() - trimmed[offset..].trim_start().len();
     }
-    let line_text = source.text[offset..].lines().next().unwrap_or("").trim();
+    let line_text = crate::diag::lines(&source.text[offset..])
+        .next()
+        .map_or("", |(_, l)| l)
+        .trim();
     let first_word = line_text.split_whitespace().next().unwrap_or("");
     let (message, note) = if !header_started || expected.contains(&Rule::magic) {
         (

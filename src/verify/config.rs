@@ -311,17 +311,23 @@ pub enum Turn {
     Move { from: Pos, dir: Label, to: Config },
     /// A move legal but for connectivity.
     Disconnects { from: Pos, dir: Label },
+    /// A legal move whose configuration does not encode: the robot would
+    /// pass lrc's 16-bit coordinates (x or y beyond −32768..=32767, which
+    /// a robot without a floor can reach by walking away for ever).
+    BeyondLimit { from: Pos, dir: Label },
 }
 
 /// Every turn that changes something in `c`: for each module (in bit
 /// order), its decision if it is a move that passes the local rules.
-/// `decide` gives the locally legal move of a window, if any.
+/// `decide` gives the locally legal move of a window, if any. A move past
+/// the coordinate limit is a turn of its own ([`Turn::BeyondLimit`]); the
+/// other modules' turns are listed all the same.
 pub fn turns(
     space: &Space,
     c: Config,
     mut decide: impl FnMut(WindowKey) -> Option<Label>,
     out: &mut Vec<Turn>,
-) -> Result<(), TooWide> {
+) {
     for p in c.positions() {
         let Some(dir) = decide(space.window(c, p)) else {
             continue;
@@ -330,10 +336,11 @@ pub fn turns(
             out.push(Turn::Disconnects { from: p, dir });
             continue;
         }
-        let to = c.moved(p, p.step(dir))?;
-        out.push(Turn::Move { from: p, dir, to });
+        out.push(match c.moved(p, p.step(dir)) {
+            Ok(to) => Turn::Move { from: p, dir, to },
+            Err(TooWide) => Turn::BeyondLimit { from: p, dir },
+        });
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -162,6 +162,17 @@ pub struct Disconnection {
     pub dir: Label,
 }
 
+/// A legal move the search cannot follow: its configuration lies past
+/// lrc's 16-bit coordinates ([`Config::encode`]). The state it leaves from
+/// is expanded (its other moves are edges) but counts as open: what lies
+/// beyond is not known.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BeyondLimit {
+    pub state: u32,
+    pub from: Pos,
+    pub dir: Label,
+}
+
 /// The explored graph of one start.
 #[derive(Clone, Debug)]
 pub struct Explored {
@@ -179,9 +190,8 @@ pub struct Explored {
     pub offsets: Vec<u32>,
     pub targets: Vec<u32>,
     pub disconnections: Vec<Disconnection>,
-    /// A move led to a configuration too wide to encode (only possible for
-    /// robots above [`super::MAX_MODULES`], refused before the search).
-    pub too_wide: bool,
+    /// The moves past the coordinate limit, in the order found.
+    pub beyond_limit: Vec<BeyondLimit>,
     /// The sum of x that counts as success.
     pub goal_sum: i64,
     /// The goal distance it comes from.
@@ -189,9 +199,24 @@ pub struct Explored {
 }
 
 impl Explored {
-    /// Whether every reachable state was expanded.
+    /// Whether every reachable state was expanded and every move followed.
     pub fn complete(&self) -> bool {
-        self.expanded == self.states.len() && !self.too_wide
+        !self.bound_hit() && self.beyond_limit.is_empty()
+    }
+
+    /// Whether the state bound stopped the search (states are left open).
+    pub fn bound_hit(&self) -> bool {
+        self.expanded < self.states.len()
+    }
+
+    /// Per state, whether what follows it is unknown: not expanded, or a
+    /// move from it passes the coordinate limit.
+    pub fn open(&self) -> Vec<bool> {
+        let mut open: Vec<bool> = (0..self.states.len()).map(|i| i >= self.expanded).collect();
+        for b in &self.beyond_limit {
+            open[b.state as usize] = true;
+        }
+        open
     }
 
     /// The edges of state `i` (none for an open or success state).
@@ -228,12 +253,6 @@ impl Explored {
     }
 }
 
-/// What one expansion produced, in module order.
-struct Expansion {
-    turns: Vec<Turn>,
-    too_wide: bool,
-}
-
 /// Explores `start` up to `max_states` stored states (the states found while
 /// expanding the last block are kept, so the count may pass the bound by
 /// one block's successors). `goal_dx`: the advance of the centre of mass
@@ -258,13 +277,13 @@ pub fn explore(
         offsets: vec![0],
         targets: Vec::new(),
         disconnections: Vec::new(),
-        too_wide: false,
+        beyond_limit: Vec::new(),
         goal_sum,
         goal_dx,
     };
     let mut index: QuickMap<Config, u32> = QuickMap::default();
     index.insert(first, 0);
-    while ex.expanded < ex.states.len() && ex.states.len() < max_states && !ex.too_wide {
+    while ex.expanded < ex.states.len() && ex.states.len() < max_states {
         let lo = ex.expanded;
         // A small block while the search is small, so a tiny bound is not
         // overshot by a whole block.
@@ -274,22 +293,25 @@ pub fn explore(
             (lo..hi).map(|i| (i, ex.states[i], ex.success[i])).collect();
         let expand = |&(_, c, success): &(usize, Config, bool)| {
             let mut out = Vec::new();
-            let too_wide =
-                !success && turns(&ex.space, c, |k| decisions.legal_move(k), &mut out).is_err();
-            Expansion {
-                turns: out,
-                too_wide,
+            if !success {
+                turns(&ex.space, c, |k| decisions.legal_move(k), &mut out);
             }
+            out
         };
-        let results: Vec<Expansion> = if block.len() > 64 {
+        let results: Vec<Vec<Turn>> = if block.len() > 64 {
             block.par_iter().map(expand).collect()
         } else {
             block.iter().map(expand).collect()
         };
         for ((i, _, _), result) in block.iter().zip(results) {
             let i = *i as u32;
-            for turn in result.turns {
+            for turn in result {
                 match turn {
+                    Turn::BeyondLimit { from, dir } => ex.beyond_limit.push(BeyondLimit {
+                        state: i,
+                        from,
+                        dir,
+                    }),
                     Turn::Disconnects { from, dir } => ex.disconnections.push(Disconnection {
                         state: i,
                         from,
@@ -307,7 +329,6 @@ pub fn explore(
                     }
                 }
             }
-            ex.too_wide |= result.too_wide;
             ex.offsets.push(ex.targets.len() as u32);
         }
         ex.expanded = hi;

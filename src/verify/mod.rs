@@ -49,8 +49,29 @@ use crate::sim::Start;
 
 pub use config::{Config, Space, MAX_MODULES};
 pub use counterexample::{Counterexample, Kind};
-pub use explore::{explore, Decisions, Disconnection, Explored};
+pub use explore::{explore, BeyondLimit, Decisions, Disconnection, Explored};
 pub use properties::{properties, Properties, Trap, TrapKind};
+
+/// The largest state bound: states are numbered in 32 bits, and a search
+/// may pass its bound by one block's successors.
+pub const MAX_STATE_BOUND: usize = 1 << 31;
+
+/// What one stored state may cost at the peak of a search and its analysis,
+/// in bytes, counted high: the configuration (24), its parent, flag and
+/// edge offset (9), its edges (4 each), its entry in the index (about 40,
+/// twice that while the table grows), spare capacity of the growing lists,
+/// then the graph and the components of the analysis.
+pub const BYTES_PER_STATE: u64 = 200;
+
+/// The memory `starts` searches of at most `max_states` states each may
+/// take together: [`BYTES_PER_STATE`] per state, for as many searches as
+/// run at once (one per thread, at most one per start).
+pub fn memory_estimate(max_states: usize, starts: usize) -> u64 {
+    let at_once = starts.clamp(1, rayon::current_num_threads().max(1)) as u64;
+    (max_states as u64)
+        .saturating_mul(BYTES_PER_STATE)
+        .saturating_mul(at_once)
+}
 
 /// The settings of a verification. Build with [`VerifySettings::builder`].
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -104,12 +125,18 @@ impl VerifySettingsBuilder {
         self
     }
 
-    /// Validates: at least one state.
+    /// Validates: at least one state, at most [`MAX_STATE_BOUND`].
     pub fn build(self) -> Result<VerifySettings> {
         if self.0.max_states == 0 {
             return Err(Error::usage(
                 "the state bound of a verification must be at least 1 state per start",
             ));
+        }
+        if self.0.max_states > MAX_STATE_BOUND {
+            return Err(Error::usage(format!(
+                "the state bound of a verification must be at most {MAX_STATE_BOUND} states per start, not {}",
+                self.0.max_states
+            )));
         }
         Ok(self.0)
     }
@@ -154,8 +181,14 @@ pub struct StartReport {
     pub edges: usize,
     /// Configurations at the goal.
     pub success_states: usize,
-    /// Whether every reachable configuration was expanded.
+    /// Whether every reachable configuration was expanded (the state bound
+    /// was not hit and no move passed the coordinate limit).
     pub complete: bool,
+    /// Whether the state bound stopped the search.
+    pub bound_hit: bool,
+    /// Legal moves not followed because they pass lrc's 16-bit
+    /// coordinates (a robot without a floor walking away).
+    pub beyond_limit: usize,
     pub safety: Verdict,
     pub progress: Verdict,
     /// Disconnecting decisions (configuration, module) found.
@@ -372,6 +405,8 @@ fn verify_start(decisions: &Decisions, start: &Start, settings: &VerifySettings)
         edges: ex.targets.len(),
         success_states: ex.success.iter().filter(|&&s| s).count(),
         complete,
+        bound_hit: ex.bound_hit(),
+        beyond_limit: ex.beyond_limit.len(),
         safety: verdict(!ex.disconnections.is_empty()),
         progress: verdict(props.doomed() > 0),
         disconnecting_moves: ex.disconnections.len(),

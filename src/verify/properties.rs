@@ -10,7 +10,8 @@
 //! when modules move in it for ever. A component with a cycle that an edge
 //! does leave, and from which success is still reachable, is a cycle only an
 //! unfair order keeps the robot in. When the search is incomplete the open
-//! states (found, not expanded) count as "success may be reachable": every
+//! states (found, not expanded, or with a move past the coordinate limit)
+//! count as "success may be reachable": every
 //! trap reported is then still certain, but its absence proves nothing.
 
 use petgraph::algo::kosaraju_scc;
@@ -70,7 +71,9 @@ pub fn properties(ex: &Explored) -> Properties {
             graph.add_edge(NodeIndex::new(i), NodeIndex::new(j as usize), ());
         }
     }
-    let can_succeed = co_reachable(ex, &graph);
+    // Open states: not expanded, or with a move past the coordinate limit.
+    let open_states = ex.open();
+    let can_succeed = co_reachable(ex, &graph, &open_states);
     let mut component = vec![0u32; n];
     let mut sccs: Vec<Vec<u32>> = kosaraju_scc(&graph)
         .into_iter()
@@ -91,7 +94,7 @@ pub fn properties(ex: &Explored) -> Properties {
     let mut traps = Vec::new();
     let mut unfair_cycles = Vec::new();
     for (k, c) in sccs.into_iter().enumerate() {
-        let open = c.iter().any(|&s| s as usize >= ex.expanded);
+        let open = c.iter().any(|&s| open_states[s as usize]);
         let success = c.iter().any(|&s| ex.success[s as usize]);
         let leaves = c.iter().any(|&s| {
             ex.edges(s as usize)
@@ -121,12 +124,10 @@ pub fn properties(ex: &Explored) -> Properties {
 
 /// Per state, whether a success state or an open state is reachable:
 /// a breadth-first search backwards from them.
-fn co_reachable(ex: &Explored, graph: &DiGraph<(), (), u32>) -> Vec<bool> {
+fn co_reachable(ex: &Explored, graph: &DiGraph<(), (), u32>, open: &[bool]) -> Vec<bool> {
     let n = ex.states.len();
     let mut reach = vec![false; n];
-    let mut queue: Vec<usize> = (0..n)
-        .filter(|&i| ex.success[i] || i >= ex.expanded)
-        .collect();
+    let mut queue: Vec<usize> = (0..n).filter(|&i| ex.success[i] || open[i]).collect();
     for &i in &queue {
         reach[i] = true;
     }

@@ -59,6 +59,8 @@ impl StartReport {
             "edges": self.edges,
             "success_states": self.success_states,
             "complete": self.complete,
+            "state_bound_hit": self.bound_hit,
+            "beyond_coordinate_limit": self.beyond_limit,
             "safety": self.safety.name(),
             "progress": self.progress.name(),
             "disconnecting_moves": self.disconnecting_moves,
@@ -168,10 +170,28 @@ impl Report {
             .filter(|s| !s.complete)
             .map(|s| s.name.as_str())
             .collect();
-        if !incomplete.is_empty() {
+        let bound_hit: Vec<&str> = self
+            .starts
+            .iter()
+            .filter(|s| s.bound_hit)
+            .map(|s| s.name.as_str())
+            .collect();
+        if !bound_hit.is_empty() {
             out.push_str(&format!(
                 "incomplete (state bound hit; verdicts cover the states explored, nothing is proved): {}\n",
-                incomplete.join(", ")
+                bound_hit.join(", ")
+            ));
+        }
+        let beyond: Vec<String> = self
+            .starts
+            .iter()
+            .filter(|s| s.beyond_limit > 0)
+            .map(|s| format!("{} ({})", s.name, plural(s.beyond_limit, "move")))
+            .collect();
+        if !beyond.is_empty() {
+            out.push_str(&format!(
+                "incomplete (coordinate limit: moves that take a module past lrc's 16-bit coordinates, x and y from -32768 to 32767, are not followed; the other moves are, and nothing is proved): {}\n",
+                beyond.join(", ")
             ));
         }
         let states = self.states();

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use lrc::compile::{CompileConfig, Select};
 use lrc::enumerate::EnumerateConfig;
-use lrc::learn::{Grid, GridSettings, ModelKind, Spacing};
+use lrc::learn::{Grid, GridSettings, ModelKind, Spacing, C_RANGE, GAMMA_RANGE, LAMBDA_RANGE};
 use lrc::sim::{Rects, RunMatrix};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -101,12 +101,19 @@ pub struct Args {
     no_held_out: bool,
 }
 
-pub(crate) fn fixed(v: Option<f64>, spacing: Spacing, flag: &str) -> lrc::Result<Option<Grid>> {
+/// A fixed parameter `--FLAG V` as a grid of one value; V must lie in
+/// `range` (`lrc::learn::C_RANGE` and the others), where the solvers work.
+pub(crate) fn fixed(
+    v: Option<f64>,
+    spacing: Spacing,
+    flag: &str,
+    range: &std::ops::RangeInclusive<f64>,
+) -> lrc::Result<Option<Grid>> {
     match v {
-        Some(v) if !(v.is_finite() && v > 0.0) => Err(lrc::Error::usage(format!(
-            "--{flag} must be a positive number, not {v}"
-        ))),
-        Some(v) => Grid::single(v, spacing).map(Some),
+        Some(v) => {
+            lrc::learn::check_range(&format!("--{flag}"), v, range)?;
+            Grid::single(v, spacing).map(Some)
+        }
         None => Ok(None),
     }
 }
@@ -126,16 +133,19 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         _ => {}
     }
     let mut grid = GridSettings::builder(kind);
-    if let Some(g) = fixed(args.c, Spacing::Geometric, "c")? {
+    if let Some(g) = fixed(args.c, Spacing::Geometric, "c", &C_RANGE)? {
         grid = grid.c(g);
     }
-    if let Some(g) = fixed(args.gamma, Spacing::Linear, "gamma")? {
+    if let Some(g) = fixed(args.gamma, Spacing::Linear, "gamma", &GAMMA_RANGE)? {
         grid = grid.gamma(g);
     }
-    if let Some(g) = fixed(args.lambda, Spacing::Geometric, "lambda")? {
+    if let Some(g) = fixed(args.lambda, Spacing::Geometric, "lambda", &LAMBDA_RANGE)? {
         grid = grid.lambda(g);
     }
     let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
+    if args.verify {
+        crate::check_state_bound("--verify-max-states", args.verify_max_states, starts.len())?;
+    }
     let matrix = RunMatrix::builder(starts)
         .sequential_and_random(args.seeds)
         .build()?;

@@ -40,6 +40,8 @@ pub fn training_data(inputs: &[PathBuf]) -> lrc::Result<(Vec<(WindowKey, Label)>
         );
         hashes.extend(Provenance::of_sources(std::slice::from_ref(&source)).inputs);
     }
+    let files: Vec<String> = hashes.iter().map(|h| h.path.clone()).collect();
+    lrc::learn::check_classes(&data, &files)?;
     Ok((
         data,
         Provenance {

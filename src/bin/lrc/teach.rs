@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use lrc::compile::CompileConfig;
-use lrc::learn::{GridSettings, ModelKind, Spacing};
-use lrc::sim::{Rects, RunMatrix, StartSet};
+use lrc::learn::{GridSettings, ModelKind, Spacing, C_RANGE, GAMMA_RANGE};
+use lrc::sim::{Rects, RunMatrix, Scheduler, StartSet};
 use lrc::teach::{self, TeachConfig};
 
 /// Run the table compiled from the demonstrations on the start set (the
@@ -143,15 +143,18 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         return Err(lrc::Error::usage("--target must be between 0 and 1"));
     }
     let mut grid = GridSettings::builder(ModelKind::Svm);
-    if let Some(g) = crate::compile::fixed(args.c, Spacing::Geometric, "c")? {
+    if let Some(g) = crate::compile::fixed(args.c, Spacing::Geometric, "c", &C_RANGE)? {
         grid = grid.c(g);
     }
-    if let Some(g) = crate::compile::fixed(args.gamma, Spacing::Linear, "gamma")? {
+    if let Some(g) = crate::compile::fixed(args.gamma, Spacing::Linear, "gamma", &GAMMA_RANGE)? {
         grid = grid.gamma(g);
     }
     let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
+    // Both schedulers always (the examination reports both shares), so
+    // --seeds 0 is refused as `lrc eval` refuses it.
     let exam = RunMatrix::builder(starts.clone())
-        .sequential_and_random(args.seeds)
+        .schedulers(&[Scheduler::Sequential, Scheduler::Random])
+        .seeds(args.seeds)
         .first_seed(args.first_seed)
         .build()?;
     if let Some(dir) = &args.stubs {
@@ -193,6 +196,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     if args.verify_max_states == 0 {
         return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
+    }
+    if !verify.is_empty() {
+        crate::check_state_bound("--verify-max-states", args.verify_max_states, verify.len())?;
     }
     let demos = lrc::demo::load(&args.demos)?;
     let compile = CompileConfig::builder(ModelKind::Svm)

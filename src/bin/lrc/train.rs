@@ -11,7 +11,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::learn::{Grid, GridSettings, ModelKind, Spacing, Validation};
+use lrc::learn::{
+    Grid, GridSettings, ModelKind, Spacing, Validation, C_RANGE, GAMMA_RANGE, LAMBDA_RANGE,
+};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum Kind {
@@ -61,22 +63,30 @@ pub struct Args {
     output: PathBuf,
 }
 
+/// `--FLAG V` or `--FLAG-grid LO..HI:N` as a grid; every value must lie in
+/// `range` (`lrc::learn::C_RANGE` and the others), where the solvers work.
 fn grid(
     fixed: Option<f64>,
     text: &Option<String>,
     spacing: Spacing,
     flag: &str,
+    range: &std::ops::RangeInclusive<f64>,
 ) -> lrc::Result<Option<Grid>> {
     match (fixed, text) {
         (Some(v), _) => {
-            let name = match flag {
-                "--c" => "C",
-                other => &other[2..],
-            };
-            lrc::learn::svm::positive(name, v)?;
+            lrc::learn::check_range(flag, v, range)?;
             Grid::single(v, spacing).map(Some)
         }
-        (None, Some(t)) => Grid::parse(t, spacing, &format!("{flag}-grid")).map(Some),
+        (None, Some(t)) => {
+            let what = format!("{flag}-grid");
+            let g = Grid::parse(t, spacing, &what)?;
+            // The ends are LO and HI exactly, and every value lies between.
+            let values = g.values();
+            for v in [values[0], values[values.len() - 1]] {
+                lrc::learn::check_range(&format!("every value of {what}"), v, range)?;
+            }
+            Ok(Some(g))
+        }
         (None, None) => Ok(None),
     }
 }
@@ -99,10 +109,16 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         return Err(lrc::Error::usage(m));
     }
     let mut settings = GridSettings::builder(kind);
-    if let Some(g) = grid(args.c, &args.c_grid, Spacing::Geometric, "--c")? {
+    if let Some(g) = grid(args.c, &args.c_grid, Spacing::Geometric, "--c", &C_RANGE)? {
         settings = settings.c(g);
     }
-    if let Some(g) = grid(args.gamma, &args.gamma_grid, Spacing::Linear, "--gamma")? {
+    if let Some(g) = grid(
+        args.gamma,
+        &args.gamma_grid,
+        Spacing::Linear,
+        "--gamma",
+        &GAMMA_RANGE,
+    )? {
         settings = settings.gamma(g);
     }
     if let Some(g) = grid(
@@ -110,6 +126,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         &args.lambda_grid,
         Spacing::Geometric,
         "--lambda",
+        &LAMBDA_RANGE,
     )? {
         settings = settings.lambda(g);
     }

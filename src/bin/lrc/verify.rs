@@ -43,10 +43,6 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if args.max_states == 0 {
         return Err(lrc::Error::usage("--max-states must be at least 1"));
     }
-    let settings = VerifySettings::builder()
-        .max_states(args.max_states)
-        .counterexamples(args.keep)
-        .build()?;
     let mut starts = StartSet::new();
     for &rects in &args.rect {
         starts.add_rects(rects)?;
@@ -54,6 +50,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(dir) = &args.worlds {
         crate::add_world_files(&mut starts, dir)?;
     }
+    crate::check_state_bound("--max-states", args.max_states, starts.len())?;
+    let settings = VerifySettings::builder()
+        .max_states(args.max_states)
+        .counterexamples(args.keep)
+        .build()?;
     verify::check_starts(&starts)?;
     let controller = lrc::controllers::load(&args.controller)?;
     if let Some(dir) = &args.counterexamples {
