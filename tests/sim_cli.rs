@@ -380,7 +380,10 @@ fn a_byte_order_mark_is_skipped_and_cr_line_ends_are_counted() {
     };
     let (code, with_bom, stderr) = sim("bom.world");
     assert_eq!(code, sim("plain.world").0, "{stderr}");
-    assert_eq!(with_bom.replace("bom.world", "plain.world"), sim("plain.world").1);
+    assert_eq!(
+        with_bom.replace("bom.world", "plain.world"),
+        sim("plain.world").1
+    );
     // A BOM elsewhere is named, not shown as an invisible character.
     std::fs::write(dir.path().join("late.world"), "oo\n\u{feff}oo\n==\n").unwrap();
     let (code, _, stderr) = sim("late.world");

@@ -350,7 +350,7 @@ fn bad_input_exits_2() {
         ),
         (
             &["verify", "builtin:roll", "--max-states", "2147483648"],
-            "--max-states 2147483648: the searches may need",
+            "--max-states 2147483648: a search of that many states may need",
         ),
         (&["verify", "missing.lr"], "missing.lr"),
         (

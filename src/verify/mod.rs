@@ -60,17 +60,15 @@ pub const MAX_STATE_BOUND: usize = 1 << 31;
 /// in bytes, counted high: the configuration (24), its parent, flag and
 /// edge offset (9), its edges (4 each), its entry in the index (about 40,
 /// twice that while the table grows), spare capacity of the growing lists,
-/// then the graph and the components of the analysis.
+/// then the graph and the components of the analysis. (Measured: 200 MB
+/// at the peak of `lrc verify rules/eastward.lr --rect 2x7`, 1 048 492
+/// states.)
 pub const BYTES_PER_STATE: u64 = 200;
 
-/// The memory `starts` searches of at most `max_states` states each may
-/// take together: [`BYTES_PER_STATE`] per state, for as many searches as
-/// run at once (one per thread, at most one per start).
-pub fn memory_estimate(max_states: usize, starts: usize) -> u64 {
-    let at_once = starts.clamp(1, rayon::current_num_threads().max(1)) as u64;
-    (max_states as u64)
-        .saturating_mul(BYTES_PER_STATE)
-        .saturating_mul(at_once)
+/// The memory one search of at most `max_states` states may take:
+/// [`BYTES_PER_STATE`] per state.
+pub fn memory_estimate(max_states: usize) -> u64 {
+    (max_states as u64).saturating_mul(BYTES_PER_STATE)
 }
 
 /// The settings of a verification. Build with [`VerifySettings::builder`].

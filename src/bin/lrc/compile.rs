@@ -144,7 +144,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
     if args.verify {
-        crate::check_state_bound("--verify-max-states", args.verify_max_states, starts.len())?;
+        crate::check_state_bound("--verify-max-states", args.verify_max_states)?;
     }
     let matrix = RunMatrix::builder(starts)
         .sequential_and_random(args.seeds)

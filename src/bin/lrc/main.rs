@@ -183,26 +183,25 @@ fn add_world_files(starts: &mut lrc::sim::StartSet, dir: &std::path::Path) -> lr
     Ok(files.len())
 }
 
-/// Refuses a verifier's state bound (`flag`) that the machine cannot hold:
-/// above `lrc::verify::MAX_STATE_BOUND`, or, for searches of `starts`
-/// starts, more memory than is available (`lrc::verify::memory_estimate`
-/// against `MemAvailable`), before any search runs.
-fn check_state_bound(flag: &str, max_states: usize, starts: usize) -> lrc::Result<()> {
+/// Refuses a verifier's state bound (`flag`) that the machine cannot hold,
+/// before any search runs: above `lrc::verify::MAX_STATE_BOUND`, or one
+/// search of that many states needing more memory than is available
+/// (`lrc::verify::memory_estimate` against `MemAvailable`).
+fn check_state_bound(flag: &str, max_states: usize) -> lrc::Result<()> {
     let max = lrc::verify::MAX_STATE_BOUND;
     if max_states == 0 || max_states > max {
         return Err(lrc::Error::usage(format!(
             "{flag} must be from 1 to {max} states per start, not {max_states}"
         )));
     }
-    let need = lrc::verify::memory_estimate(max_states, starts);
+    let need = lrc::verify::memory_estimate(max_states);
     if let Some(available) = lrc::io::available_memory() {
         if need > available {
             let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
             return Err(lrc::Error::usage(format!(
-                "{flag} {max_states}: the searches may need {:.1} GiB ({} bytes per state, {} at once), more than the {:.1} GiB of memory available; give a smaller bound",
+                "{flag} {max_states}: a search of that many states may need {:.1} GiB ({} bytes per state), more than the {:.1} GiB of memory available; give a smaller bound",
                 gib(need),
                 lrc::verify::BYTES_PER_STATE,
-                need / (max_states as u64 * lrc::verify::BYTES_PER_STATE),
                 gib(available)
             )));
         }

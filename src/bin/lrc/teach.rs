@@ -198,7 +198,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
     }
     if !verify.is_empty() {
-        crate::check_state_bound("--verify-max-states", args.verify_max_states, verify.len())?;
+        crate::check_state_bound("--verify-max-states", args.verify_max_states)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
     let compile = CompileConfig::builder(ModelKind::Svm)

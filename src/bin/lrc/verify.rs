@@ -50,7 +50,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(dir) = &args.worlds {
         crate::add_world_files(&mut starts, dir)?;
     }
-    crate::check_state_bound("--max-states", args.max_states, starts.len())?;
+    crate::check_state_bound("--max-states", args.max_states)?;
     let settings = VerifySettings::builder()
         .max_states(args.max_states)
         .counterexamples(args.keep)
