@@ -20,6 +20,27 @@ fn eastward_parses_and_prints_to_itself() {
     insta::assert_snapshot!("eastward_printed", print(&table));
 }
 
+/// A `.lr` file reads the same with `\r\n` or CR-only line ends (as the
+/// demonstration language and the diagnostics count lines), and its errors
+/// are on the lines the reader sees.
+#[test]
+fn crlf_and_cr_line_ends_read_as_lines() {
+    let text = include_str!("../../rules/eastward.lr");
+    for end in ["\r\n", "\r"] {
+        let other = text.replace('\n', end);
+        assert_eq!(
+            parse(&Source::new("e.lr", other.as_str())).unwrap(),
+            eastward()
+        );
+        let bad = other.replacen("-> ", "-> UP ", 1);
+        let err = parse(&Source::new("e.lr", bad.as_str()))
+            .unwrap_err()
+            .to_string();
+        let line = text[..text.find("-> ").unwrap()].matches('\n').count() + 1;
+        assert!(err.starts_with(&format!("e.lr:{line}:")), "{end:?}: {err}");
+    }
+}
+
 #[test]
 fn each_symbol_compiles_to_its_bits() {
     // North neighbour: offset (0, 1) is cell 11, bits 22 (robot), 23 (obstacle).
