@@ -20,6 +20,27 @@ fn eastward_parses_and_prints_to_itself() {
     insta::assert_snapshot!("eastward_printed", print(&table));
 }
 
+/// A `.lr` file reads the same with `\r\n` or CR-only line ends (as the
+/// demonstration language and the diagnostics count lines), and its errors
+/// are on the lines the reader sees.
+#[test]
+fn crlf_and_cr_line_ends_read_as_lines() {
+    let text = include_str!("../../rules/eastward.lr");
+    for end in ["\r\n", "\r"] {
+        let other = text.replace('\n', end);
+        assert_eq!(
+            parse(&Source::new("e.lr", other.as_str())).unwrap(),
+            eastward()
+        );
+        let bad = other.replacen("-> ", "-> UP ", 1);
+        let err = parse(&Source::new("e.lr", bad.as_str()))
+            .unwrap_err()
+            .to_string();
+        let line = text[..text.find("-> ").unwrap()].matches('\n').count() + 1;
+        assert!(err.starts_with(&format!("e.lr:{line}:")), "{end:?}: {err}");
+    }
+}
+
 #[test]
 fn each_symbol_compiles_to_its_bits() {
     // North neighbour: offset (0, 1) is cell 11, bits 22 (robot), 23 (obstacle).
@@ -102,6 +123,46 @@ fn table_new_refuses_what_would_not_round_trip() {
     assert_eq!(ok.header().meta("loocv.error"), Some("0.05"));
     let again = parse(&Source::new("t.lr", print(&ok))).unwrap();
     assert_eq!(again, ok);
+}
+
+/// A large table reads back as itself, and its duplicate names are found
+/// where they are: the checks that once compared every rule with every
+/// earlier one (quadratic: 20 s for 100,000 rules) now keep one map of the
+/// names seen.
+#[test]
+fn a_large_table_reads_and_its_duplicates_are_located() {
+    let n = 50_000;
+    let rules: Vec<Rule> = (0..n)
+        .map(|i| Rule::new(format!("r{i}"), Pattern::ANY, Label::Stay))
+        .collect();
+    let table = Table::new(Header::new("big"), rules).unwrap();
+    let text = print(&table);
+    assert_eq!(parse(&Source::new("big.lr", text.as_str())).unwrap(), table);
+    // Two late rules take the names of early ones.
+    let renamed = text
+        .replace("rule r49998 ->", "rule r7 ->")
+        .replace("rule r49999 ->", "rule r0 ->");
+    let err = parse(&Source::new("big.lr", renamed.as_str()))
+        .unwrap_err()
+        .to_string();
+    let line_of = |name: &str| {
+        text[..text.find(&format!("rule {name} ->")).unwrap()]
+            .matches('\n')
+            .count()
+            + 1
+    };
+    for (late, early) in [("r49998", "r7"), ("r49999", "r0")] {
+        let expected = format!(
+            "big.lr:{}:6: error: a second rule named `{early}`",
+            line_of(late)
+        );
+        assert!(err.contains(&expected), "{expected}\n{err}");
+        assert!(
+            err.contains(&format!("the first is on line {}", line_of(early))),
+            "{err}"
+        );
+    }
+    assert_eq!(err.matches("error:").count(), 2, "{err}");
 }
 
 #[test]
