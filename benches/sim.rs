@@ -1,7 +1,8 @@
 //! Simulator speed: moves per second on 8×8, 32×32 and 100×100 rectangles.
 //!
 //! - `episode/RxC`: whole episodes of an eastward rule set (the built-in
-//!   caterpillar, run through `lrc::runtime::RuleSet`), up to 2000 moves;
+//!   caterpillar, run through `lrc::runtime::RuleSet` unguarded, as the
+//!   builtin is), up to 2000 moves;
 //!   throughput is executed moves, so it includes every module's decision
 //!   in every round (a round costs one decision per module by definition).
 //! - `move/RxC`: the move machinery alone (connectivity test, relocation,
@@ -19,7 +20,7 @@ const SIZES: [u32; 3] = [8, 32, 100];
 
 fn episodes(c: &mut Criterion) {
     let rules = lrc::controllers::caterpillar_rules();
-    let controller = RuleSet::new(&rules);
+    let controller = RuleSet::unguarded(&rules);
     let cfg = SimConfig::builder().max_moves(2000).build().unwrap();
     let mut group = c.benchmark_group("episode");
     group.sample_size(10);
