@@ -49,6 +49,59 @@ const fn spread(x: u32) -> u32 {
     (x | ((x >> 1) & !ROW4) | ((x << 1) & !ROW0) | (x >> 5) | (x << 5)) & ALL
 }
 
+/// The ring's cells clockwise from north, as cell indices k = 5c + r: N,
+/// NE, E, SE, S, SW, W, NW. Consecutive ones (and NW, N) share an edge.
+const RING: [usize; 8] = [11, 16, 17, 18, 13, 8, 7, 6];
+
+/// The ring's modules as 8 bits, bit i for `RING[i]`.
+#[inline]
+const fn ring_index(others: u32) -> u32 {
+    let mut out = 0;
+    let mut i = 0;
+    while i < 8 {
+        out |= ((others >> RING[i]) & 1) << i;
+        i += 1;
+    }
+    out
+}
+
+/// For each ring of 8 bits: whether its edge neighbours (bits 0, 2, 4, 6)
+/// all lie in one run of present cells around the cycle (trivially, when
+/// there are at most one).
+const RING_JOINS: [u32; 8] = ring_joins();
+
+const fn ring_joins() -> [u32; 8] {
+    let mut table = [0u32; 8];
+    let mut ring = 0u32;
+    while ring < 256 {
+        let edges = ring & 0b0101_0101;
+        let joined = if edges.count_ones() <= 1 {
+            true
+        } else {
+            // Walk the cycle from each present edge neighbour to collect its
+            // run; the edges are joined when one run holds them all.
+            let start = edges.trailing_zeros();
+            let mut run = 1u32 << start;
+            let mut i = (start + 1) % 8;
+            while ring & (1 << i) != 0 && run & (1 << i) == 0 {
+                run |= 1 << i;
+                i = (i + 1) % 8;
+            }
+            let mut i = (start + 7) % 8;
+            while ring & (1 << i) != 0 && run & (1 << i) == 0 {
+                run |= 1 << i;
+                i = (i + 7) % 8;
+            }
+            run & edges == edges
+        };
+        if joined {
+            table[(ring >> 5) as usize] |= 1 << (ring & 31);
+        }
+        ring += 1;
+    }
+    table
+}
+
 /// Whether the window proves that the modules other than the centre stay
 /// one group when the centre leaves: its edge neighbours (those that are
 /// modules) are joined by a path of modules inside the window that avoids
@@ -60,7 +113,15 @@ pub const fn proves_connected(key: WindowKey) -> bool {
     if edge & edge.wrapping_sub(1) == 0 {
         return true; // zero or one edge neighbour
     }
-    // Flood from the lowest edge neighbour through the other modules.
+    // Most windows are decided by the mover's 8-cell ring alone: its cells
+    // in clockwise order form a cycle of edge-adjacent cells, and the edge
+    // neighbours are joined there when one run of present ring cells holds
+    // them all.
+    let ring = ring_index(others);
+    if RING_JOINS[(ring >> 5) as usize] & (1 << (ring & 31)) != 0 {
+        return true;
+    }
+    // Else flood from the lowest edge neighbour through the other modules.
     let mut reach = edge & edge.wrapping_neg();
     loop {
         if reach & edge == edge {
@@ -135,6 +196,49 @@ mod tests {
         assert!(proves_connected(tip));
         // STAY is never touched.
         assert_eq!(guard(bridge, Label::Stay), Label::Stay);
+    }
+
+    /// The plain flood fill, without the ring's shortcut.
+    fn flood(key: WindowKey) -> bool {
+        let others = modules(key) & !(1 << CENTRE);
+        let edge = others & EDGE;
+        if edge.count_ones() <= 1 {
+            return true;
+        }
+        let mut reach = edge & edge.wrapping_neg();
+        loop {
+            let next = spread(reach) & others;
+            if next == reach {
+                return reach & edge == edge;
+            }
+            reach = next;
+        }
+    }
+
+    #[test]
+    fn the_rings_shortcut_never_changes_the_answer() {
+        // Every ring of 8 cells, alone and with the outer cells all modules
+        // or a few of them: the shortcut agrees with the flood fill.
+        let ring_cells = RING;
+        for ring in 0..256u32 {
+            for outer in [0u64, u64::MAX, 0x0123_4567_89ab_cdef, 0xfedc_ba98_7654_3210] {
+                let key = WindowKey::from_fn(|c, r| {
+                    let k = 5 * c + r;
+                    if let Some(i) = ring_cells.iter().position(|&x| x == k) {
+                        if ring & (1 << i) != 0 {
+                            Cell::Module
+                        } else {
+                            Cell::Empty
+                        }
+                    } else if (outer >> (k % 64)) & 1 != 0 {
+                        Cell::Module
+                    } else {
+                        Cell::Empty
+                    }
+                });
+                assert_eq!(proves_connected(key), flood(key), "ring {ring:08b}\n{key}");
+            }
+        }
     }
 
     #[test]
