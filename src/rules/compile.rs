@@ -6,7 +6,7 @@
 //! generated Rust and this controller decide by the very same
 //! mask-and-compare; only the ownership differs (this one owns its rules).
 
-use crate::runtime::{guard, CompiledRule, Controller, Label, RuleSet, WindowKey, SIDE};
+use crate::runtime::{CompiledRule, Controller, Label, RuleSet, WindowKey, SIDE};
 
 use super::{Combine, Pattern, Table};
 
@@ -108,20 +108,20 @@ impl TableController {
 
     /// The deciding rule's action before the guard: what the patterns say.
     pub fn decide_unguarded(&self, key: WindowKey) -> Label {
-        match self.deciding_rule(key) {
-            Some(i) => self.rules[i].action,
-            None => Label::Stay,
+        self.rule_set().first_match_action(key)
+    }
+
+    /// The rules as the runtime's `RuleSet`, guarded as the header says.
+    fn rule_set(&self) -> RuleSet<'_> {
+        match (self.combine, self.guarded) {
+            (Combine::FirstMatch, true) => RuleSet::new(&self.rules),
+            (Combine::FirstMatch, false) => RuleSet::unguarded(&self.rules),
         }
     }
 }
 
 impl Controller for TableController {
     fn decide(&self, key: WindowKey) -> Label {
-        let label = self.decide_unguarded(key);
-        if self.guarded {
-            guard(key, label)
-        } else {
-            label
-        }
+        self.rule_set().decide(key)
     }
 }
