@@ -7,12 +7,15 @@
 //! before the file is read, so a wrong file is refused with a clear message
 //! rather than half-parsed. The built-ins (`builtin:NAME`) are hand-written
 //! rule sets that need no file: baselines and test fixtures for the
-//! simulator, not learned gaits.
+//! simulator, not learned gaits; `builtin:planner` ([`crate::plan`]) is the
+//! one built-in that is no window controller but a `sim::Decider`, loaded
+//! by [`load_decider`] for the commands that run episodes.
 
 use std::path::Path;
 
 use crate::diag::{Diagnostic, Error, Result};
 use crate::runtime::{CompiledRule, Controller, Label, RuleSet, WindowKey};
+use crate::sim::Decider;
 
 /// A controller as the binary holds it.
 pub type BoxedController = Box<dyn Controller + Send + Sync>;
@@ -21,7 +24,7 @@ pub type BoxedController = Box<dyn Controller + Send + Sync>;
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
 /// The built-in controllers: name and one-line description.
-pub const BUILTINS: [(&str, &str); 4] = [
+pub const BUILTINS: [(&str, &str); 5] = [
     ("stay", "every module always stays"),
     ("east", "every module always decides E"),
     (
@@ -32,7 +35,14 @@ pub const BUILTINS: [(&str, &str); 4] = [
         "caterpillar",
         "the top-west module climbs, crosses the top and walks down the east face",
     ),
+    (
+        "planner",
+        "an exact search from each start to its goal; every turn a move that brings the goal nearer, or STAY (eval, sim, demos record, teach --teacher; options: builtin:planner,states=N,height=H,west=W,prefer=FILE)",
+    ),
 ];
+
+/// The name of the planner among the built-ins.
+pub const PLANNER: &str = "planner";
 
 /// Loads the controller named by `arg`: `builtin:NAME`, or a file whose
 /// extension says what it holds.
@@ -44,6 +54,11 @@ pub fn load(arg: &str) -> Result<BoxedController> {
 /// (`lrc eval`, `sim`, `verify`): a table that opts out of the guard.
 pub fn load_with_warning(arg: &str) -> Result<Loaded> {
     if let Some(name) = arg.strip_prefix(BUILTIN_PREFIX) {
+        if is_planner(name) {
+            return Err(Error::usage(format!(
+                "{arg} sees the whole world, not only a window, so it is no rule table's controller: it runs in lrc eval, sim, demos record and teach --teacher, not here"
+            )));
+        }
         return builtin(name)
             .map(|controller| Loaded {
                 controller,
@@ -86,6 +101,82 @@ pub fn load_with_warning(arg: &str) -> Result<Loaded> {
     Ok(Loaded {
         controller: Box::new(table.controller()),
         warning,
+    })
+}
+
+fn is_planner(name: &str) -> bool {
+    name == PLANNER || name.starts_with("planner,")
+}
+
+/// What decides episodes, as the binary holds it: a window controller or
+/// the planner.
+pub enum AnyDecider {
+    Window(BoxedController),
+    Planner(crate::plan::Planner),
+}
+
+impl AnyDecider {
+    pub fn decider(&self) -> &dyn Decider {
+        match self {
+            AnyDecider::Window(c) => c,
+            AnyDecider::Planner(p) => p,
+        }
+    }
+
+    /// The window controller, when it is one (the planner is not).
+    pub fn window(&self) -> Option<&dyn Controller> {
+        match self {
+            AnyDecider::Window(c) => Some(c),
+            AnyDecider::Planner(_) => None,
+        }
+    }
+}
+
+/// A loaded decider and what a person should be told about it.
+pub struct LoadedDecider {
+    pub decider: AnyDecider,
+    pub warning: Option<String>,
+}
+
+/// Loads what decides the turns of episodes (`lrc eval`, `sim`, `demos
+/// record`, `teach --teacher`): `builtin:planner` with its options
+/// (`builtin:planner,states=N,height=H,west=W,prefer=FILE`, each
+/// [`crate::plan::PlanSettings`]'s setting, `prefer` a controller whose
+/// answers win the planner's ties), or any controller [`load_with_warning`]
+/// loads.
+pub fn load_decider(arg: &str) -> Result<LoadedDecider> {
+    let Some(name) = arg.strip_prefix(BUILTIN_PREFIX).filter(|n| is_planner(n)) else {
+        let loaded = load_with_warning(arg)?;
+        return Ok(LoadedDecider {
+            decider: AnyDecider::Window(loaded.controller),
+            warning: loaded.warning,
+        });
+    };
+    let mut settings = crate::plan::PlanSettings::builder();
+    let mut preferred = None;
+    for option in name.split(',').skip(1) {
+        let bad = || {
+            Error::usage(format!(
+                "{arg}: `{option}` is not a planner option: expected states=N, height=H, west=W or prefer=FILE"
+            ))
+        };
+        let (key, value) = option.split_once('=').ok_or_else(bad)?;
+        let number = || -> Result<u64> {
+            value.parse::<u64>().map_err(|_| {
+                Error::usage(format!("{arg}: `{option}`: {key} is a whole number"))
+            })
+        };
+        match key {
+            "states" => settings = settings.max_states(number()? as usize),
+            "height" => settings = settings.height(number()?.min(u32::MAX as u64) as u32),
+            "west" => settings = settings.west(number()?.min(u32::MAX as u64) as u32),
+            "prefer" => preferred = Some(load(value)?),
+            _ => return Err(bad()),
+        }
+    }
+    Ok(LoadedDecider {
+        decider: AnyDecider::Planner(crate::plan::Planner::new(settings.build()?, preferred)),
+        warning: None,
     })
 }
 
@@ -252,12 +343,19 @@ mod tests {
         assert!(err.contains("missing.lr: no such file"), "{err}");
         let err = load("builtin:nope").err().unwrap().to_string();
         assert!(
-            err.contains("expected one of stay, east, roll, caterpillar"),
+            err.contains("expected one of stay, east, roll, caterpillar, planner"),
             "{err}"
         );
         for (name, _) in BUILTINS {
-            assert!(load(&format!("builtin:{name}")).is_ok());
+            assert!(load_decider(&format!("builtin:{name}")).is_ok());
+            assert_eq!(load(&format!("builtin:{name}")).is_ok(), name != PLANNER);
         }
+        let err = load("builtin:planner").err().unwrap().to_string();
+        assert!(err.contains("sees the whole world"), "{err}");
+        for bad in ["builtin:planner,states", "builtin:planner,depth=3", "builtin:planner,states=x", "builtin:planner,states=0"] {
+            assert_eq!(load_decider(bad).err().unwrap().exit_code(), 2, "{bad}");
+        }
+        assert!(load_decider("builtin:planner,states=10,height=2,west=0,prefer=builtin:east").is_ok());
     }
 
     #[test]

@@ -201,6 +201,11 @@ pub enum Error {
     /// A bad flag or parameter, not tied to a file.
     #[error("{0}")]
     Usage(String),
+    /// The command ran and found that it cannot do what it was asked on
+    /// valid input (the planner: a start whose goal no sequence of legal
+    /// moves reaches within its bounds). Exit 1, as a found failure.
+    #[error("{0}")]
+    Infeasible(String),
     /// A numerical solver gave up on valid input (clarabel did not solve a
     /// dual, faer found a system not positive definite).
     #[error("solver failure: {0}")]
@@ -216,6 +221,8 @@ impl From<Diagnostic> for Error {
     }
 }
 
+/// The exit code of a command that ran and found a failure.
+pub const EXIT_FAILURE: u8 = 1;
 /// The exit code of bad input or usage.
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// The exit code of a numerical solver failure.
@@ -236,12 +243,13 @@ impl Error {
         Error::Internal(message.into())
     }
 
-    /// The process exit code for this error: 2 for bad input, usage and
-    /// files that cannot be read or written; 3 for a solver failure; 4 for
-    /// an internal error.
+    /// The process exit code for this error: 1 for an infeasible task; 2
+    /// for bad input, usage and files that cannot be read or written; 3 for
+    /// a solver failure; 4 for an internal error.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Input(_) | Error::Io { .. } | Error::Usage(_) => EXIT_BAD_INPUT,
+            Error::Infeasible(_) => EXIT_FAILURE,
             Error::Solver(_) => EXIT_SOLVER,
             Error::Internal(_) => EXIT_INTERNAL,
         }

@@ -74,6 +74,7 @@ with_full_feature! {
     pub mod learn;
     pub mod memo;
     pub mod minimise;
+    pub mod plan;
     pub mod progress;
     pub mod sim;
     pub mod svg;

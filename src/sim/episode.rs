@@ -13,6 +13,7 @@
 use crate::lattice::{check_local, Cell, Pos, World};
 use crate::runtime::{Controller, Label, WindowKey};
 
+use super::decider::{Decider, Turns, Windows};
 use super::grid::Grid;
 use super::scheduler::TurnOrder;
 use super::trace::{Trace, TraceMove};
@@ -77,6 +78,39 @@ pub fn run_episode_observed(
     world: &World,
     controller: &dyn Controller,
     cfg: &SimConfig,
+    observe: impl FnMut(&Grid, Pos, WindowKey, Label),
+) -> EpisodeReport {
+    run_turns(world, &mut Windows(controller), cfg, observe)
+}
+
+/// Runs one episode of any [`Decider`] (a window controller or the
+/// planner): an error when the decider refuses the start world
+/// ([`Decider::begin`]).
+pub fn run_decided(
+    world: &World,
+    decider: &dyn Decider,
+    cfg: &SimConfig,
+) -> crate::Result<EpisodeReport> {
+    run_decided_observed(world, decider, cfg, |_, _, _, _| {})
+}
+
+/// [`run_decided`] with an observer, as [`run_episode_observed`]. A turn
+/// the decider has no answer for is STAY.
+pub fn run_decided_observed(
+    world: &World,
+    decider: &dyn Decider,
+    cfg: &SimConfig,
+    observe: impl FnMut(&Grid, Pos, WindowKey, Label),
+) -> crate::Result<EpisodeReport> {
+    let mut turns = decider.begin(world, cfg.goal_dx())?;
+    Ok(run_turns(world, &mut *turns, cfg, observe))
+}
+
+/// The episode loop, for any turns' decisions.
+fn run_turns(
+    world: &World,
+    decide: &mut dyn Turns,
+    cfg: &SimConfig,
     mut observe: impl FnMut(&Grid, Pos, WindowKey, Label),
 ) -> EpisodeReport {
     let mut grid = Grid::new(world);
@@ -96,7 +130,7 @@ pub fn run_episode_observed(
         for m in order {
             let from = grid.pos(m);
             let key = grid.key(m);
-            let dir = controller.decide(key);
+            let dir = decide.decide(&grid, from, key).unwrap_or(Label::Stay);
             observe(&grid, from, key, dir);
             if dir == Label::Stay {
                 continue;

@@ -16,7 +16,7 @@ use crate::progress::Progress;
 use crate::runtime::Controller;
 
 use super::{
-    run_episode, EpisodeReport, Outcome, RunMatrix, Scheduler, SimConfig, Start, DEFAULT_GOAL_DX,
+    run_decided, Decider, EpisodeReport, Outcome, RunMatrix, Scheduler, SimConfig, Start, DEFAULT_GOAL_DX,
 };
 
 /// One episode of an evaluation.
@@ -122,17 +122,33 @@ pub fn eval(
     controller: &dyn Controller,
     progress: &dyn Progress,
 ) -> EvalReport {
+    eval_decided(matrix, &controller, progress)
+        .expect("a window controller begins every episode")
+}
+
+/// [`eval`] for any [`Decider`]: the first refusal in job order is the
+/// error (whatever the thread count).
+pub fn eval_decided(
+    matrix: &RunMatrix,
+    decider: &dyn Decider,
+    progress: &dyn Progress,
+) -> crate::Result<EvalReport> {
     let runs = matrix.runs();
     let bar = progress.stage("episodes", runs.len() as u64);
-    let results: Vec<EvalResult> = runs
+    let results: Vec<crate::Result<EvalResult>> = runs
         .par_iter()
         .map(|run| {
-            let r = run_episode(&run.start.world, controller, &run.sim);
+            let r = run_decided(&run.start.world, decider, &run.sim)
+                .map_err(|e| super::for_start(e, &run.start.name))?;
             bar.inc(1);
-            EvalResult::new(run.start, &run.sim, &r)
+            Ok(EvalResult::new(run.start, &run.sim, &r))
         })
         .collect();
     drop(bar);
+    Ok(report(results.into_iter().collect::<crate::Result<_>>()?))
+}
+
+fn report(results: Vec<EvalResult>) -> EvalReport {
     let success = results.iter().filter(|r| r.outcome.is_success()).count();
     EvalReport {
         total: results.len(),

@@ -246,6 +246,11 @@ impl Grid {
         self.pos[m as usize]
     }
 
+    /// Every module's position, by module id.
+    pub fn positions(&self) -> &[Pos] {
+        &self.pos
+    }
+
     /// Module `m`'s window as it is now.
     #[inline]
     pub fn key(&self, m: ModuleId) -> WindowKey {

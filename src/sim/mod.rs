@@ -8,6 +8,9 @@
 //! - [`StartSet`], [`RunMatrix`]: the start worlds (rectangles such as
 //!   `2..8x2..8`, world files) × schedulers × seeds every multi-episode
 //!   pass runs, parsed and limited in one place.
+//! - [`Decider`]: what decides the turns, a window `Controller` or a
+//!   decider that sees the world (the planner); [`run_decided`],
+//!   [`eval_decided`] run either.
 //! - [`eval`]: a run matrix's episodes in parallel (rayon), results in a
 //!   fixed order whatever the thread count.
 //! - [`Trace`]: the JSON Lines record outside tools replay.
@@ -18,6 +21,7 @@
 //! test, so a move costs O(1) whatever the robot's size; the plain
 //! [`crate::lattice`] model is the reference it is tested against.
 
+mod decider;
 mod episode;
 mod eval;
 mod generate;
@@ -27,8 +31,11 @@ mod scheduler;
 mod starts;
 mod trace;
 
-pub use episode::{run_episode, run_episode_observed, EpisodeReport, Outcome};
-pub use eval::{eval, EvalReport, EvalResult};
+pub use decider::{for_start, Decider, Turns, Windows};
+pub use episode::{
+    run_decided, run_decided_observed, run_episode, run_episode_observed, EpisodeReport, Outcome,
+};
+pub use eval::{eval, eval_decided, EvalReport, EvalResult};
 pub use generate::{generated_course, generated_courses};
 pub use grid::{Grid, ModuleId};
 pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};

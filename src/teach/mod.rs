@@ -31,7 +31,10 @@ use crate::diag::{Result, Source};
 use crate::lattice::{check_local, check_move, Cell, Label, Pos, World};
 use crate::progress::Progress;
 use crate::runtime::{Controller, WindowKey};
-use crate::sim::{run_episode_observed, Outcome, RunMatrix, Scheduler, SimConfig};
+use crate::sim::{
+    for_start, run_episode_observed, Decider, Grid, Outcome, RunMatrix, Scheduler, SimConfig,
+    Turns,
+};
 
 use record::{Recording, Step};
 
@@ -119,6 +122,9 @@ pub struct Examination {
     pub lessons: Vec<Lesson>,
     /// Visited decisions where the teacher's own move would disconnect.
     pub teacher_cuts: usize,
+    /// Visited decisions the teacher has no answer for (the planner,
+    /// asked about a configuration its search never reached).
+    pub teacher_silent: usize,
 }
 
 /// How many moves before a failure a stub starts.
@@ -139,16 +145,30 @@ fn effective(key: WindowKey, label: Label) -> Label {
 enum Answer {
     /// The same effective decision.
     Agrees,
+    /// No answer here (a configuration the planner never reached).
+    Silent,
     /// Another move, which would disconnect the robot (not taught).
     Cuts,
     /// Another decision, as the step to record.
     Lesson(Step),
 }
 
-/// Asks `teacher` about the module at `at` in `world` (window `key`), where
-/// the table's effective decision is `mine`.
-fn ask(teacher: &dyn Controller, key: WindowKey, world: &World, at: Pos, mine: Label) -> Answer {
-    let theirs = effective(key, teacher.decide(key));
+/// Asks the teacher's turns about the module at `at` in `grid` (window
+/// `key`; `world` the same configuration), where the table's effective
+/// decision is `mine`, which a teacher with several equally good answers
+/// prefers (`Turns::decide_preferring`).
+fn ask(
+    teacher: &mut dyn Turns,
+    grid: &Grid,
+    key: WindowKey,
+    world: &World,
+    at: Pos,
+    mine: Label,
+) -> Answer {
+    let Some(said) = teacher.decide_preferring(grid, at, key, mine) else {
+        return Answer::Silent;
+    };
+    let theirs = effective(key, said);
     if mine == theirs {
         Answer::Agrees
     } else if theirs == Label::Stay {
@@ -161,14 +181,16 @@ fn ask(teacher: &dyn Controller, key: WindowKey, world: &World, at: Pos, mine: L
 }
 
 /// Runs `table` on every episode of `matrix`; with a teacher, collects its
-/// lessons (skipping windows in `human`, which people have labelled).
+/// lessons (skipping windows in `human`, which people have labelled). An
+/// error when the teacher refuses a start (the planner: beyond its bound,
+/// or a goal it cannot reach), the first in job order.
 pub fn examine(
     matrix: &RunMatrix,
     table: &crate::rules::Table,
-    teacher: Option<&dyn Controller>,
+    teacher: Option<&dyn Decider>,
     human: &BTreeSet<WindowKey>,
     progress: &dyn Progress,
-) -> Examination {
+) -> Result<Examination> {
     let controller = table.controller();
     let jobs = matrix.runs();
     struct Job {
@@ -178,9 +200,10 @@ pub fn examine(
         failure: Option<Failure>,
         lessons: Vec<Lesson>,
         teacher_cuts: usize,
+        teacher_silent: usize,
     }
     let bar = progress.stage("episodes", jobs.len() as u64);
-    let done: Vec<Job> = jobs
+    let done: Vec<Result<Job>> = jobs
         .par_iter()
         .map(|run| {
             let start = run.start;
@@ -200,18 +223,31 @@ pub fn examine(
             let mut windows = BTreeSet::new();
             let mut lessons = Vec::new();
             let mut asked = BTreeSet::new();
-            let mut teacher_cuts = 0;
+            let (mut teacher_cuts, mut teacher_silent) = (0, 0);
+            let mut turns = match teacher {
+                Some(t) => Some(
+                    t.begin(&start.world, start.goal_dx)
+                        .map_err(|e| for_start(e, &start.name))?,
+                ),
+                None => None,
+            };
             let report =
                 run_episode_observed(&start.world, &controller, &cfg, |grid, at, key, label| {
                     windows.insert(key);
-                    let Some(teacher) = teacher else { return };
+                    let Some(teacher) = turns.as_deref_mut() else {
+                        return;
+                    };
                     if human.contains(&key) || !asked.insert(key) {
                         return;
                     }
                     let mine = effective(key, label);
                     let world = grid.to_world();
-                    let step = match ask(teacher, key, &world, at, mine) {
+                    let step = match ask(teacher, grid, key, &world, at, mine) {
                         Answer::Agrees => return,
+                        Answer::Silent => {
+                            teacher_silent += 1;
+                            return;
+                        }
                         Answer::Cuts => {
                             teacher_cuts += 1;
                             return;
@@ -237,14 +273,15 @@ pub fn examine(
                     report.outcome,
                 )
             });
-            Job {
+            Ok(Job {
                 scheduler,
                 success: report.outcome.is_success(),
                 windows,
                 failure,
                 lessons,
                 teacher_cuts,
-            }
+                teacher_silent,
+            })
         })
         .collect();
     drop(bar);
@@ -252,6 +289,7 @@ pub fn examine(
     let mut windows = BTreeSet::new();
     let mut taught = BTreeSet::new();
     for job in done {
+        let job = job?;
         let tally = match job.scheduler {
             Scheduler::Sequential => &mut ex.sequential,
             Scheduler::Random => &mut ex.random,
@@ -261,6 +299,7 @@ pub fn examine(
         windows.extend(job.windows);
         ex.failures.extend(job.failure);
         ex.teacher_cuts += job.teacher_cuts;
+        ex.teacher_silent += job.teacher_silent;
         for l in job.lessons {
             if taught.insert(l.key) {
                 ex.lessons.push(l);
@@ -272,7 +311,7 @@ pub fn examine(
         .values()
         .map(Vec::len)
         .sum();
-    ex
+    Ok(ex)
 }
 
 /// What the verifier says of the table on the small starts, and the
@@ -287,6 +326,8 @@ pub struct Verified {
     pub lessons: Vec<Lesson>,
     /// Decisions there where the teacher's own move would disconnect.
     pub teacher_cuts: usize,
+    /// Decisions there the teacher has no answer for.
+    pub teacher_silent: usize,
 }
 
 /// Every turn order on `starts` (as `lrc verify`): the verdicts, and the
@@ -298,7 +339,7 @@ pub struct Verified {
 pub fn verify_lessons(
     starts: &[crate::sim::Start],
     table: &crate::rules::Table,
-    teacher: &dyn Controller,
+    teacher: &dyn Decider,
     human: &BTreeSet<WindowKey>,
     max_states: usize,
 ) -> Result<Verified> {
@@ -306,9 +347,12 @@ pub fn verify_lessons(
     crate::verify::check_starts(starts)?;
     let controller = table.controller();
     let decisions = Decisions::new(&controller);
-    let per_start: Vec<(bool, Vec<Lesson>, usize)> = starts
+    let per_start: Vec<Result<(bool, Vec<Lesson>, usize, usize)>> = starts
         .par_iter()
         .map(|start| {
+            let mut turns = teacher
+                .begin(&start.world, start.goal_dx)
+                .map_err(|e| for_start(e, &start.name))?;
             let ex = explore(&start.world, &decisions, start.goal_dx, max_states, |_| {})
                 .expect("check_starts refused starts that do not encode");
             let props = properties(&ex);
@@ -331,19 +375,24 @@ pub fn verify_lessons(
                 wrong.extend(t.states.iter().copied());
             }
             let mut lessons = Vec::new();
-            let mut cuts = 0;
+            let (mut cuts, mut silent) = (0, 0);
             let mut asked = BTreeSet::new();
             for &i in &wrong {
                 let config = ex.states[i as usize];
                 let world = config.world(&ex.space);
+                let grid = Grid::new(&world);
                 for at in config.positions() {
                     let key = ex.space.window(config, at);
                     if human.contains(&key) || !asked.insert(key) {
                         continue;
                     }
                     let mine = effective(key, controller.decide(key));
-                    let step = match ask(teacher, key, &world, at, mine) {
+                    let step = match ask(&mut *turns, &grid, key, &world, at, mine) {
                         Answer::Agrees => continue,
+                        Answer::Silent => {
+                            silent += 1;
+                            continue;
+                        }
                         Answer::Cuts => {
                             cuts += 1;
                             continue;
@@ -361,7 +410,7 @@ pub fn verify_lessons(
                     });
                 }
             }
-            (clean, lessons, cuts)
+            Ok((clean, lessons, cuts, silent))
         })
         .collect();
     let mut out = Verified {
@@ -369,9 +418,11 @@ pub fn verify_lessons(
         ..Verified::default()
     };
     let mut seen = BTreeSet::new();
-    for (clean, lessons, cuts) in per_start {
+    for one in per_start {
+        let (clean, lessons, cuts, silent) = one?;
         out.clean += usize::from(clean);
         out.teacher_cuts += cuts;
+        out.teacher_silent += silent;
         out.lessons
             .extend(lessons.into_iter().filter(|l| seen.insert(l.key)));
     }
@@ -851,7 +902,7 @@ pub struct Round {
 /// recompiles. `on_round` sees each round as it finishes (to print it).
 pub fn teach(
     human: &DemoSet,
-    teacher: &dyn Controller,
+    teacher: &dyn Decider,
     teacher_name: &str,
     cfg: &TeachConfig,
     progress: &dyn Progress,
@@ -913,7 +964,7 @@ pub fn teach(
             Some(teacher),
             &human_keys,
             progress,
-        );
+        )?;
         let verified = if cfg.verify.is_empty() {
             None
         } else {

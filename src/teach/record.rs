@@ -199,11 +199,12 @@ pub fn record_episode(
     name: &str,
     label: &str,
     command: Option<&str>,
-    controller: &dyn crate::runtime::Controller,
+    controller: &dyn crate::sim::Decider,
     start: &crate::sim::Start,
     cfg: &crate::sim::SimConfig,
 ) -> Result<(String, crate::sim::EpisodeReport)> {
-    let report = crate::sim::run_episode(&start.world, controller, cfg);
+    let report = crate::sim::run_decided(&start.world, controller, cfg)
+        .map_err(|e| crate::sim::for_start(e, &start.name))?;
     let trace = report
         .trace
         .as_ref()
@@ -251,7 +252,7 @@ pub fn record_decisions(
     name: &str,
     label: &str,
     byline: (Option<u32>, Option<&str>),
-    controller: &dyn crate::runtime::Controller,
+    controller: &dyn crate::sim::Decider,
     start: &crate::sim::Start,
     cfg: &crate::sim::SimConfig,
 ) -> Result<(String, crate::sim::EpisodeReport, usize)> {
@@ -259,11 +260,12 @@ pub fn record_decisions(
     // Every turn in order: where the module stood and whether it moves.
     let mut turns: Vec<(Pos, crate::runtime::WindowKey, bool)> = Vec::new();
     let report =
-        crate::sim::run_episode_observed(&start.world, controller, cfg, |_, at, key, dir| {
+        crate::sim::run_decided_observed(&start.world, controller, cfg, |_, at, key, dir| {
             let moves = dir != Label::Stay
                 && check_local(|dx, dy| key.at(dx, dy).unwrap_or(Cell::Empty), dir).is_ok();
             turns.push((at, key, moves));
-        });
+        })
+        .map_err(|e| crate::sim::for_start(e, &start.name))?;
     let trace = report
         .trace
         .as_ref()

@@ -49,7 +49,7 @@ use crate::sim::Start;
 
 pub use config::{Config, Space, MAX_MODULES};
 pub use counterexample::{Counterexample, Kind};
-pub use explore::{explore, BeyondLimit, Decisions, Disconnection, Explored};
+pub use explore::{explore, BeyondLimit, Decisions, Disconnection, Explored, QuickHasher};
 pub use properties::{properties, Properties, Trap, TrapKind};
 
 /// The largest state bound: states are numbered in 32 bits, and a search

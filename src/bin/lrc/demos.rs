@@ -107,7 +107,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             decisions,
             output,
         } => {
-            let teacher = lrc::controllers::load(&controller)?;
+            let loaded = lrc::controllers::load_decider(&controller)?;
+            let teacher = loaded.decider.decider();
             let start = match (&world, rect) {
                 (Some(path), _) => crate::world_file(path)?,
                 (None, Some((rows, cols))) => lrc::sim::Start::rectangle(rows, cols),
@@ -133,7 +134,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                     &name,
                     &controller,
                     (None, Some(&crate::command_line())),
-                    &teacher,
+                    teacher,
                     &start,
                     &cfg,
                 )?;
@@ -143,7 +144,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                     &name,
                     &controller,
                     Some(&crate::command_line()),
-                    &teacher,
+                    teacher,
                     &start,
                     &cfg,
                 )?

@@ -11,7 +11,7 @@ use lrc::sim::{self, Rects, RunMatrix, Scheduler, Span, StartSet};
 #[derive(clap::Args)]
 pub struct Args {
     /// The controller: a trained model (.json), a rule table (.lr) or
-    /// builtin:NAME (stay, east, roll, caterpillar).
+    /// builtin:NAME (stay, east, roll, caterpillar, planner).
     pub controller: String,
     /// The rows of the rectangles, an inclusive range.
     #[arg(long, default_value = "2..8")]
@@ -51,11 +51,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
-    let loaded = lrc::controllers::load_with_warning(&args.controller)?;
+    let loaded = lrc::controllers::load_decider(&args.controller)?;
     if let Some(warning) = &loaded.warning {
         eprintln!("{warning}");
     }
-    let controller = loaded.controller;
+    let decider = loaded.decider;
     let mut starts = StartSet::rectangles(Rects::new(args.rows, args.cols))?;
     if let Some(dir) = &args.worlds {
         crate::add_world_files(&mut starts, dir)?;
@@ -79,7 +79,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         b = b.max_moves(m);
     }
     let matrix = b.build()?;
-    let report = sim::eval(&matrix, &controller, &crate::bars::Bars::from_env());
+    let report = sim::eval_decided(&matrix, decider.decider(), &crate::bars::Bars::from_env())?;
     if let Some(path) = &args.svg {
         lrc::io::write_atomic(path, sim::matrix_svg(&report).as_bytes())?;
     }

@@ -11,7 +11,7 @@ use lrc::sim::{self, Scheduler, SimConfig};
 #[command(group(clap::ArgGroup::new("start").required(true).args(["rect", "world"])))]
 pub struct Args {
     /// The controller: a trained model (.json), a rule table (.lr) or
-    /// builtin:NAME (stay, east, roll, caterpillar).
+    /// builtin:NAME (stay, east, roll, caterpillar, planner).
     pub controller: String,
     /// A ROWSxCOLS rectangle on a floor, its south-west corner at (0, 0).
     #[arg(long, value_parser = one_rect)]
@@ -48,11 +48,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
-    let loaded = lrc::controllers::load_with_warning(&args.controller)?;
+    let loaded = lrc::controllers::load_decider(&args.controller)?;
     if let Some(warning) = &loaded.warning {
         eprintln!("{warning}");
     }
-    let controller = loaded.controller;
+    let decider = loaded.decider;
     let start = match (&args.world, args.rect) {
         (Some(path), _) => crate::world_file(path)?,
         (None, Some((rows, cols))) => sim::Start::rectangle(rows, cols),
@@ -70,12 +70,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let bar =
         crate::bars::Bars::from_env().bar(cfg.move_budget(start.world.modules().len()), "moves");
     let mut decisions = 0u64;
-    let report = sim::run_episode_observed(&start.world, &controller, &cfg, |grid, _, _, _| {
-        decisions += 1;
-        if decisions.is_multiple_of(4096) {
-            bar.set_position(grid.moves());
-        }
-    });
+    let report =
+        sim::run_decided_observed(&start.world, decider.decider(), &cfg, |grid, _, _, _| {
+            decisions += 1;
+            if decisions.is_multiple_of(4096) {
+                bar.set_position(grid.moves());
+            }
+        })
+        .map_err(|e| sim::for_start(e, &start.name))?;
     bar.finish_and_clear();
     if let Some(trace) = &report.trace {
         if let Some(path) = &args.trace {

@@ -178,7 +178,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let teacher = match &args.teacher {
         Some(t) => {
             // A teacher that does not load is the first thing to say.
-            let teacher = lrc::controllers::load(t)?;
+            let teacher = lrc::controllers::load_decider(t)?.decider;
             match &args.corrections {
                 // Only the proposals are written: no round runs.
                 Some(file) => {
@@ -252,7 +252,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             None,
             &Default::default(),
             &bars,
-        );
+        )?;
         outln!(
             "table: sequential {}, random {}, hazard windows {}",
             share(exam.sequential),
@@ -294,7 +294,18 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
 
     let teacher_name = args.teacher.clone().unwrap_or_default();
     let human = lrc::dataset::TrainingSet::from_demos(&demos);
-    let contra = teach::contradictions(&human, &teacher);
+    // A window controller is asked about every window people labelled; the
+    // planner needs a start world and a goal, which a demonstration's
+    // window does not give, so it is not.
+    let contra = match teacher.window() {
+        Some(window) => teach::contradictions(&human, window),
+        None if args.corrections.is_some() => {
+            return Err(lrc::Error::usage(format!(
+                "--corrections asks the teacher about the windows people labelled, alone; {teacher_name} needs a start world and a goal"
+            )))
+        }
+        None => Vec::new(),
+    };
     let explicit = lrc::dataset::TrainingSet::explicit_keys(&demos);
     // The contradictions of labels people gave by a move or decision: never
     // taught, listed, and what `--corrections` proposes.
@@ -364,30 +375,31 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
     let mut write_error = None;
-    let (rounds, compiled) = teach::teach(&demos, &teacher, &teacher_name, &cfg, &bars, |r| {
-        let verified = match &r.verified {
-            Some(v) => format!("{}/{} clean", v.clean, v.starts),
-            None => "-".to_string(),
-        };
-        outln!(
-            "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {:>7}  {:<9} {}",
-            r.round,
-            r.human_labels,
-            r.taught_labels,
-            r.added,
-            share(r.exam.sequential),
-            share(r.exam.random),
-            r.exam.hazards,
-            r.exam.failures.len(),
-            verified,
-            r.yielded
-        );
-        for (name, text) in &r.taught {
-            if let Err(e) = lrc::io::write_atomic(&taught_dir.join(name), text.as_bytes()) {
-                write_error.get_or_insert(e);
+    let (rounds, compiled) =
+        teach::teach(&demos, teacher.decider(), &teacher_name, &cfg, &bars, |r| {
+            let verified = match &r.verified {
+                Some(v) => format!("{}/{} clean", v.clean, v.starts),
+                None => "-".to_string(),
+            };
+            outln!(
+                "{:>5}  {:>6} + {:<19} {:>5}  {:<17} {:<17} {:>7}  {:>7}  {:<9} {}",
+                r.round,
+                r.human_labels,
+                r.taught_labels,
+                r.added,
+                share(r.exam.sequential),
+                share(r.exam.random),
+                r.exam.hazards,
+                r.exam.failures.len(),
+                verified,
+                r.yielded
+            );
+            for (name, text) in &r.taught {
+                if let Err(e) = lrc::io::write_atomic(&taught_dir.join(name), text.as_bytes()) {
+                    write_error.get_or_insert(e);
+                }
             }
-        }
-    })?;
+        })?;
     if let Some(e) = write_error {
         return Err(e);
     }
