@@ -65,8 +65,8 @@ fn plain_distances(start: &Plain, goal_dx: i64, x_lo: i32, y_hi: i32) -> BTreeMa
             continue;
         }
         for &p in &w.modules {
-            for dir in 1..=8 {
-                let t = (p.0 + DELTAS[dir].0, p.1 + DELTAS[dir].1);
+            for (dir, d) in DELTAS.iter().enumerate().skip(1) {
+                let t = (p.0 + d.0, p.1 + d.1);
                 if t.0 < x_lo || t.1 > y_hi || !w.legal_local(p, dir) || !w.connected_without(p) {
                     continue;
                 }

@@ -191,9 +191,9 @@ impl PlanError {
             PlanError::Modules { modules, max } => Error::usage(format!(
                 "{modules} modules are beyond the planner's bound of {max} modules (a configuration must fit 128 bits)"
             )),
-            PlanError::TooFar => Error::usage(format!(
-                "the start lies too far from the origin for the planner (x, y must fit 16 bits)"
-            )),
+            PlanError::TooFar => Error::usage(
+                "the start lies too far from the origin for the planner (x, y must fit 16 bits)",
+            ),
             PlanError::Bound { max_states } => Error::usage(format!(
                 "the planner's search passed its bound of {max_states} configurations (states=N raises it; {bounds})"
             )),
@@ -280,8 +280,11 @@ pub fn window_answers(plan: &Plan, preferred: Option<&dyn Controller>) -> Window
 pub struct Planner {
     settings: PlanSettings,
     preferred: Option<Box<dyn Controller + Send + Sync>>,
-    plans: Mutex<HashMap<PlanKey, Arc<OnceLock<std::result::Result<Arc<Plan>, PlanError>>>>>,
+    plans: Mutex<HashMap<PlanKey, Arc<OnceLock<Planned>>>>,
 }
+
+/// A start's plan, or why there is none; searched once.
+type Planned = std::result::Result<Arc<Plan>, PlanError>;
 
 /// What a plan depends on: the world and the goal.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]

@@ -347,7 +347,9 @@ pub fn verify_lessons(
     crate::verify::check_starts(starts)?;
     let controller = table.controller();
     let decisions = Decisions::new(&controller);
-    let per_start: Vec<Result<(bool, Vec<Lesson>, usize, usize)>> = starts
+    // Per start: clean, the lessons, the teacher's cuts and silences.
+    type PerStart = (bool, Vec<Lesson>, usize, usize);
+    let per_start: Vec<Result<PerStart>> = starts
         .par_iter()
         .map(|start| {
             let mut turns = teacher
