@@ -38,7 +38,9 @@
 //! rule execution; its own dependency-free crate), [`lattice`] (the model of
 //! `MODEL.md`), [`sim`] (episodes, schedulers, traces, evaluation over a
 //! matrix of start worlds; [`sim::run_episode`], [`sim::eval`]),
-//! [`controllers`] (controllers named on the command line), [`diag`]
+//! [`controllers`] (controllers named on the command line), [`plan`] (the
+//! planner, `builtin:planner`: an exact search to the goal that answers
+//! each turn; a `sim::Decider`, not a window controller), [`diag`]
 //! (diagnostics as data),
 //! [`io`] (all file access), [`svg`] and [`progress`] (what a person looks
 //! at).
