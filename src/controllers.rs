@@ -331,6 +331,47 @@ pub fn caterpillar_rules() -> Vec<CompiledRule> {
     ]
 }
 
+/// Checks that every teacher a demonstration file names in its `taught by`
+/// header loads (`builtin:NAME` or a controller file): a located error at
+/// the teacher's name for each that does not, so provenance never names a
+/// teacher nobody can run again.
+pub fn check_teachers(set: &crate::demo::DemoSet) -> Result<()> {
+    let mut diagnostics = Vec::new();
+    let mut loaded = std::collections::BTreeSet::new();
+    for file in &set.files {
+        let crate::demo::Author::Taught(t) = &file.author else {
+            continue;
+        };
+        if loaded.contains(&t.teacher) {
+            continue;
+        }
+        match load_decider(&t.teacher) {
+            Ok(_) => {
+                loaded.insert(t.teacher.clone());
+            }
+            Err(e) => {
+                let why = e.to_string();
+                let why = why.lines().next().unwrap_or_default().to_string();
+                diagnostics.push(Diagnostic {
+                    location: Some(t.at.clone()),
+                    path: file.path.clone(),
+                    message: format!(
+                        "the teacher `{}` named by `taught by` does not load: {why}",
+                        t.teacher
+                    ),
+                    source_line: None,
+                    notes: Vec::new(),
+                });
+            }
+        }
+    }
+    if diagnostics.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Input(diagnostics))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -371,46 +412,5 @@ mod tests {
             roll.decide(w.window(crate::lattice::Pos::new(1, 0))),
             Label::Stay
         );
-    }
-}
-
-/// Checks that every teacher a demonstration file names in its `taught by`
-/// header loads (`builtin:NAME` or a controller file): a located error at
-/// the teacher's name for each that does not, so provenance never names a
-/// teacher nobody can run again.
-pub fn check_teachers(set: &crate::demo::DemoSet) -> Result<()> {
-    let mut diagnostics = Vec::new();
-    let mut loaded = std::collections::BTreeSet::new();
-    for file in &set.files {
-        let crate::demo::Author::Taught(t) = &file.author else {
-            continue;
-        };
-        if loaded.contains(&t.teacher) {
-            continue;
-        }
-        match load(&t.teacher) {
-            Ok(_) => {
-                loaded.insert(t.teacher.clone());
-            }
-            Err(e) => {
-                let why = e.to_string();
-                let why = why.lines().next().unwrap_or_default().to_string();
-                diagnostics.push(Diagnostic {
-                    location: Some(t.at.clone()),
-                    path: file.path.clone(),
-                    message: format!(
-                        "the teacher `{}` named by `taught by` does not load: {why}",
-                        t.teacher
-                    ),
-                    source_line: None,
-                    notes: Vec::new(),
-                });
-            }
-        }
-    }
-    if diagnostics.is_empty() {
-        Ok(())
-    } else {
-        Err(Error::Input(diagnostics))
     }
 }
