@@ -1,5 +1,5 @@
 //! Emission: the compiled rule table as a `.lr` file with its provenance,
-//! and any table as generated Rust ([`rust`]).
+//! and any table as generated Rust ([`rust`]) or C ([`c`]).
 //!
 //! The header records what the table was made from, so that a reader can
 //! rebuild it: the demonstration files and their SHA-256, the model and its
@@ -8,6 +8,7 @@
 //! on the run (no date, no timing, no absolute path the user did not give),
 //! so the same input gives a byte-identical file; timings go to the report.
 
+pub mod c;
 pub mod rust;
 
 #[cfg(feature = "full")]

@@ -37,6 +37,12 @@ pub struct Args {
     /// `lrc emit --rust` would from the `.lr` file).
     #[arg(long, value_name = "FILE")]
     rust: Option<PathBuf>,
+    /// Also write the table as C (as `lrc emit --c` would): FILE.c and its
+    /// header FILE.h beside it; without FILE, beside the -o table
+    /// (`rules.lr` gives `rules.c` and `rules.h`). Named so because `--c`
+    /// is the SVM's C.
+    #[arg(long, value_name = "FILE.c", num_args = 0..=1, default_missing_value = "")]
+    c_file: Option<PathBuf>,
     /// The classifier.
     #[arg(long, value_enum, default_value = "svm")]
     model: Kind,
@@ -149,7 +155,28 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let matrix = RunMatrix::builder(starts)
         .sequential_and_random(args.seeds)
         .build()?;
-    for out in args.output.iter().chain(&args.problems).chain(&args.rust) {
+    let c_file = match &args.c_file {
+        None => None,
+        Some(p) if !p.as_os_str().is_empty() => Some(p.clone()),
+        Some(_) => match &args.output {
+            Some(out) => Some(out.with_extension("c")),
+            None => {
+                return Err(lrc::Error::usage(
+                    "--c-file without a FILE writes beside the table, so it needs -o",
+                ))
+            }
+        },
+    };
+    if let Some(c) = &c_file {
+        lrc::emit::c::header_path(c)?;
+    }
+    for out in args
+        .output
+        .iter()
+        .chain(&args.problems)
+        .chain(&args.rust)
+        .chain(&c_file)
+    {
         lrc::io::check_output_folder(out)?;
     }
     let demos = lrc::demo::load(&args.demos)?;
@@ -204,6 +231,13 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         let settings = lrc::emit::rust::RustSettings::default();
         let code = lrc::emit::rust::generate(&compiled.table, &origin, &settings);
         lrc::io::write_atomic(path, code.as_bytes())?;
+    }
+    if let Some(path) = &c_file {
+        let origin = match &args.output {
+            Some(out) => out.display().to_string(),
+            None => "the table `lrc compile` printed".to_string(),
+        };
+        crate::emit::write_c(&compiled.table, &origin, path)?;
     }
     match &args.output {
         Some(out) => lrc::io::write_atomic(out, compiled.text.as_bytes())?,

@@ -1,4 +1,5 @@
-//! `lrc emit RULES.lr --rust [-o rules.rs]`: a rule table as generated Rust.
+//! `lrc emit RULES.lr --rust [-o rules.rs]`, `lrc emit RULES.lr --c -o rules.c`:
+//! a rule table as generated Rust or C.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -6,7 +7,7 @@ use std::process::ExitCode;
 
 use lrc::emit::rust::{RustSettings, Shape};
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum ShapeArg {
     Tree,
     Chain,
@@ -14,23 +15,29 @@ enum ShapeArg {
 
 /// Generate code from a rule file (.lr): with --rust, a self-contained
 /// Rust module (`decide` and a `Controller`) that links against
-/// lrc-runtime alone. Writes it with -o (its folder must exist), else
-/// prints it.
+/// lrc-runtime alone, written with -o (its folder must exist), else
+/// printed; with --c, a C99 source file and its header
+/// (`lrc_label lrc_decide(uint64_t window)`), written with -o NAME.c and
+/// NAME.h beside it.
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("target").required(true).args(["rust", "c"])))]
 pub struct Args {
     /// The rule file.
     pub file: PathBuf,
-    /// Generate Rust (the only target today; required so that the command
-    /// line says what it makes).
-    #[arg(long, required = true)]
+    /// Generate Rust.
+    #[arg(long)]
     pub rust: bool,
+    /// Generate C99 (needs -o NAME.c; the header NAME.h goes beside it).
+    #[arg(long, requires = "output")]
+    pub c: bool,
     /// The file to write (its folder must exist).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// The shape of `decide`: one match arm per rule in table order (the
-    /// faster one measured), or a decision tree over the tested cells.
-    #[arg(long, value_enum, default_value = "chain")]
-    shape: ShapeArg,
+    /// With --rust, the shape of `decide`: one match arm per rule in table
+    /// order (the default, the faster one measured), or a decision tree
+    /// over the tested cells.
+    #[arg(long, value_enum)]
+    shape: Option<ShapeArg>,
     /// With --shape tree: the most cells tested on the way to a node
     /// before it tests its remaining rules in order (default: no limit).
     #[arg(long, value_name = "N")]
@@ -38,9 +45,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
+    if args.c {
+        return run_c(&args);
+    }
     let shape = match args.shape {
-        ShapeArg::Tree => Shape::Tree,
-        ShapeArg::Chain => Shape::Chain,
+        Some(ShapeArg::Tree) => Shape::Tree,
+        Some(ShapeArg::Chain) | None => Shape::Chain,
     };
     let mut settings = RustSettings::builder().shape(shape);
     if let Some(depth) = args.max_depth {
@@ -63,4 +73,33 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--c`: both files checked before anything is read, written after
+/// everything is generated.
+fn run_c(args: &Args) -> lrc::Result<ExitCode> {
+    if args.shape.is_some() || args.max_depth.is_some() {
+        return Err(lrc::Error::usage(
+            "--shape and --max-depth are for --rust; the C is one test per rule",
+        ));
+    }
+    let out = args
+        .output
+        .as_ref()
+        .ok_or_else(|| lrc::Error::usage("--c needs -o NAME.c"))?;
+    lrc::emit::c::header_path(out)?;
+    lrc::io::check_output_folder(out)?;
+    let source = lrc::io::read_source(&args.file)?;
+    let table = lrc::rules::parse(&source)?;
+    write_c(&table, &source.path, out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes `table` as C to `out` (NAME.c) and its header beside it, the
+/// header first (the source includes it). Shared with `lrc compile`.
+pub fn write_c(table: &lrc::rules::Table, origin: &str, out: &std::path::Path) -> lrc::Result<()> {
+    let (header_path, header_name) = lrc::emit::c::header_path(out)?;
+    let code = lrc::emit::c::generate(table, origin, &header_name);
+    lrc::io::write_atomic(&header_path, code.header.as_bytes())?;
+    lrc::io::write_atomic(out, code.source.as_bytes())
 }
