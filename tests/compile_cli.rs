@@ -114,6 +114,24 @@ fn bad_input_exits_2_and_writes_nothing() {
     let err = refused(&["compile", "demos/", "-o", o, "--rust", r], &out);
     assert!(err.contains("does not exist"), "{err}");
     assert!(!rust.parent().unwrap().exists());
+    // --c-file beside a table that is not written, or not named NAME.c.
+    let o2 = lrc(&["compile", "demos/", "--c-file"]);
+    assert_eq!(o2.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o2.stderr).contains("needs -o"));
+    let txt = dir.path().join("rules.txt");
+    let err = refused(
+        &[
+            "compile",
+            "demos/",
+            "-o",
+            o,
+            "--c-file",
+            txt.to_str().unwrap(),
+        ],
+        &out,
+    );
+    assert!(err.contains("must be named NAME.c"), "{err}");
+    assert!(!txt.exists());
 }
 
 /// Demonstrations whose training set has one class, or none, are refused
@@ -178,6 +196,7 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
         problems.to_str().unwrap(),
         "--rust",
         rust.to_str().unwrap(),
+        "--c-file",
     ];
     let o = lrc(&args);
     let report = String::from_utf8(o.stdout).unwrap();
@@ -204,6 +223,11 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
         &lrc::emit::rust::RustSettings::default(),
     );
     assert_eq!(std::fs::read_to_string(&rust).unwrap(), generated);
+    // --c-file without a FILE writes `lrc emit --c`'s pair beside the table.
+    let c = lrc::emit::c::generate(&table, out.to_str().unwrap(), "rules.h");
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_eq!(read("rules.c"), c.source);
+    assert_eq!(read("rules.h"), c.header);
     let fmt = lrc(&["fmt", "--check", out.to_str().unwrap()]);
     assert_eq!(
         fmt.status.code(),

@@ -41,8 +41,8 @@ pub struct Args {
     /// header FILE.h beside it; without FILE, beside the -o table
     /// (`rules.lr` gives `rules.c` and `rules.h`). Named so because `--c`
     /// is the SVM's C.
-    #[arg(long, value_name = "FILE.c", num_args = 0..=1, default_missing_value = "")]
-    c_file: Option<PathBuf>,
+    #[arg(long, value_name = "FILE.c", num_args = 0..=1)]
+    c_file: Option<Option<PathBuf>>,
     /// The classifier.
     #[arg(long, value_enum, default_value = "svm")]
     model: Kind,
@@ -157,8 +157,8 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .build()?;
     let c_file = match &args.c_file {
         None => None,
-        Some(p) if !p.as_os_str().is_empty() => Some(p.clone()),
-        Some(_) => match &args.output {
+        Some(Some(p)) => Some(p.clone()),
+        Some(None) => match &args.output {
             Some(out) => Some(out.with_extension("c")),
             None => {
                 return Err(lrc::Error::usage(
