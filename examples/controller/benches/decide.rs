@@ -1,8 +1,9 @@
 //! Decisions per second on the windows the episodes of 2..8 × 2..8 meet
 //! (both schedulers, every decision in the order the episodes make it),
 //! and on 100,000 uniform random valid keys: the generated code (the chain,
-//! the decision tree, and the tree at most three cells deep),
-//! lrc's interpreter (`TableController` over the parsed `.lr` file) and,
+//! the decision tree, and the tree at most three cells deep), the C of
+//! `lrc emit --c` (compiled by the cc crate in `examples/c-controller`'s
+//! build script, called through FFI), lrc's interpreter (`TableController` over the parsed `.lr` file) and,
 //! for the compiled table, the SVM it was compiled from (C and gamma from
 //! the table's provenance, fitted on `demos/`). Run with
 //! `cargo bench -p lrc-example-controller`.
@@ -43,6 +44,8 @@ struct Subject {
     chain: fn(WindowKey) -> Label,
     /// The tree at most three cells deep, then chains.
     tree3: fn(WindowKey) -> Label,
+    /// The generated C's `lrc_decide`.
+    c: fn(WindowKey) -> Label,
 }
 
 /// `n` valid keys, every cell uniform over empty, module and obstacle
@@ -101,6 +104,7 @@ fn decisions(c: &mut Criterion) {
             tree: eastward_tree::decide,
             chain: eastward::decide,
             tree3: eastward_tree3::decide,
+            c: lrc_example_c_controller::eastward,
         },
         Subject {
             name: "demos",
@@ -108,6 +112,7 @@ fn decisions(c: &mut Criterion) {
             tree: demos_tree::decide,
             chain: demos::decide,
             tree3: demos_tree3::decide,
+            c: lrc_example_c_controller::demos,
         },
     ];
     for Subject {
@@ -116,6 +121,7 @@ fn decisions(c: &mut Criterion) {
         tree,
         chain,
         tree3,
+        c: c_decide,
     } in subjects
     {
         let (table, interpreted) = common::interpreted(path);
@@ -125,6 +131,10 @@ fn decisions(c: &mut Criterion) {
             ("uniform", uniform_keys(100_000)),
         ];
         for (input, windows) in inputs {
+            // Like with like: the C decides every window as the chain.
+            for &k in &windows {
+                assert_eq!(c_decide(k), chain(k), "{name}: C and Rust differ on\n{k}");
+            }
             let mut group = c.benchmark_group(format!("decide/{name}/{input}"));
             group.throughput(Throughput::Elements(windows.len() as u64));
             group.bench_function("generated tree", |b| b.iter(|| run(tree, &windows)));
@@ -132,6 +142,7 @@ fn decisions(c: &mut Criterion) {
             group.bench_function("generated tree depth 3", |b| {
                 b.iter(|| run(tree3, &windows))
             });
+            group.bench_function("generated C", |b| b.iter(|| run(c_decide, &windows)));
             group.bench_function("interpreted", |b| {
                 b.iter(|| run(|k| interpreted.decide(k), &windows))
             });

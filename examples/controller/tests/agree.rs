@@ -208,3 +208,21 @@ fn the_small_tables_decide_as_written() {
     );
     assert_eq!(overlapping::decide(WindowKey::LONE), Label::N);
 }
+
+#[test]
+fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
+    // `examples/c-controller`'s C (the cc crate); tests/emit_c.rs checks
+    // the same C through the host's cc on 100,000-window probes.
+    let c: [(&str, fn(WindowKey) -> Label); 2] = [
+        ("rules/eastward.lr", lrc_example_c_controller::eastward),
+        ("rules/demos.lr", lrc_example_c_controller::demos),
+    ];
+    for (path, decide) in c {
+        let (_, interpreted) = common::interpreted(path);
+        let windows = common::episode_windows(&interpreted);
+        assert!(!windows.is_empty());
+        for key in windows {
+            assert_eq!(decide(key), interpreted.decide(key), "{path}:\n{key}");
+        }
+    }
+}
