@@ -407,9 +407,9 @@ fn the_text_is_printable_ascii_and_includes_stdint_alone() {
                 );
                 assert!(!line.contains("??"), "{name} {file}:{}: {line}", n + 1);
                 assert!(!line.ends_with('\\'), "{name} {file}:{}: {line}", n + 1);
-                if line.starts_with("//") {
+                if let Some(comment) = line.strip_prefix("//") {
                     assert!(
-                        !line.contains("*/") && !line[2..].contains("/*"),
+                        !comment.contains("*/") && !comment.contains("/*"),
                         "{name} {file}:{}: {line}",
                         n + 1
                     );

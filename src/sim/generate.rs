@@ -25,7 +25,7 @@ pub fn generated_course(seed: u64, index: u64) -> Start {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
     let rows = 2 + below(&mut rng, 5) as i32;
     let cols = 2 + below(&mut rng, 5) as i32;
-    let floor = index % 2 == 0;
+    let floor = index.is_multiple_of(2);
     let mut obstacles = Vec::new();
     let mut x = cols + below(&mut rng, 3) as i32;
     let count = 1 + below(&mut rng, 4);

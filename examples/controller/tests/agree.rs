@@ -213,11 +213,9 @@ fn the_small_tables_decide_as_written() {
 fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
     // `examples/c-controller`'s C (the cc crate); tests/emit_c.rs checks
     // the same C through the host's cc on 100,000-window probes.
-    let c: [(&str, fn(WindowKey) -> Label); 2] = [
-        ("rules/eastward.lr", lrc_example_c_controller::eastward),
-        ("rules/demos.lr", lrc_example_c_controller::demos),
-    ];
-    for (path, decide) in c {
+    let eastward: fn(WindowKey) -> Label = lrc_example_c_controller::eastward;
+    let demos: fn(WindowKey) -> Label = lrc_example_c_controller::demos;
+    for (path, decide) in [("rules/eastward.lr", eastward), ("rules/demos.lr", demos)] {
         let (_, interpreted) = common::interpreted(path);
         let windows = common::episode_windows(&interpreted);
         assert!(!windows.is_empty());
