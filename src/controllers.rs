@@ -240,42 +240,6 @@ pub fn caterpillar_rules() -> Vec<CompiledRule> {
     ]
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn files_are_told_apart_by_extension_before_reading() {
-        let err = load("gait.txt").err().unwrap().to_string();
-        assert!(err.contains("unknown controller file"), "{err}");
-        let err = load("missing.lr").err().unwrap().to_string();
-        assert!(err.contains("missing.lr: no such file"), "{err}");
-        let err = load("builtin:nope").err().unwrap().to_string();
-        assert!(
-            err.contains("expected one of stay, east, roll, caterpillar"),
-            "{err}"
-        );
-        for (name, _) in BUILTINS {
-            assert!(load(&format!("builtin:{name}")).is_ok());
-        }
-    }
-
-    #[test]
-    fn rules_read_the_window_as_drawn() {
-        let roll = builtin("roll").unwrap();
-        // A lone pair on the floor: the west one rolls NE.
-        let w = crate::lattice::World::rectangle(1, 2);
-        assert_eq!(
-            roll.decide(w.window(crate::lattice::Pos::new(0, 0))),
-            Label::NE
-        );
-        assert_eq!(
-            roll.decide(w.window(crate::lattice::Pos::new(1, 0))),
-            Label::Stay
-        );
-    }
-}
-
 /// Checks that every teacher a demonstration file names in its `taught by`
 /// header loads (`builtin:NAME` or a controller file): a located error at
 /// the teacher's name for each that does not, so provenance never names a
@@ -314,5 +278,41 @@ pub fn check_teachers(set: &crate::demo::DemoSet) -> Result<()> {
         Ok(())
     } else {
         Err(Error::Input(diagnostics))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn files_are_told_apart_by_extension_before_reading() {
+        let err = load("gait.txt").err().unwrap().to_string();
+        assert!(err.contains("unknown controller file"), "{err}");
+        let err = load("missing.lr").err().unwrap().to_string();
+        assert!(err.contains("missing.lr: no such file"), "{err}");
+        let err = load("builtin:nope").err().unwrap().to_string();
+        assert!(
+            err.contains("expected one of stay, east, roll, caterpillar"),
+            "{err}"
+        );
+        for (name, _) in BUILTINS {
+            assert!(load(&format!("builtin:{name}")).is_ok());
+        }
+    }
+
+    #[test]
+    fn rules_read_the_window_as_drawn() {
+        let roll = builtin("roll").unwrap();
+        // A lone pair on the floor: the west one rolls NE.
+        let w = crate::lattice::World::rectangle(1, 2);
+        assert_eq!(
+            roll.decide(w.window(crate::lattice::Pos::new(0, 0))),
+            Label::NE
+        );
+        assert_eq!(
+            roll.decide(w.window(crate::lattice::Pos::new(1, 0))),
+            Label::Stay
+        );
     }
 }
