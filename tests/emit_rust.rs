@@ -149,10 +149,16 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
                 eprintln!("rustfmt is not installed; layout not checked");
                 return;
             };
+            let first_difference = formatted
+                .lines()
+                .zip(code.lines())
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!("rustfmt: {a}\nlrc:     {b}"));
             assert!(
                 formatted == code,
-                "{path} {:?} is not rustfmt's layout",
-                settings.shape()
+                "{path} {:?} is not rustfmt's layout\n{}",
+                settings.shape(),
+                first_difference.unwrap_or_default()
             );
             checked += 1;
         }

@@ -24,10 +24,9 @@
 //! 3^24 windows; its dead rules are about every window.
 
 mod cover;
-mod proof;
 
 pub use cover::{covered, Covered, Cube, Domain};
-pub use proof::counterexample;
+pub use crate::rules::counterexample;
 
 use std::collections::{BTreeMap, BTreeSet};
 

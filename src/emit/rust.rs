@@ -150,9 +150,28 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
         }
     };
     let uses_bits = body.has_split();
-    let key = if body.reads_key() { "key" } else { "_key" };
+    // A guarded table guards only the rules whose pattern does not prove
+    // their move safe (`Table::self_guarded`): elsewhere the guard could
+    // never change the answer, so it costs nothing there.
+    let guarded: Vec<bool> = if table.header().guarded() {
+        table.self_guarded().iter().map(|proved| !proved).collect()
+    } else {
+        vec![false; actions.len()]
+    };
+    let uses_guard = guarded
+        .iter()
+        .zip(&actions)
+        .any(|(&g, &a)| g && a != Label::Stay);
+    let key = if body.reads_key() || uses_guard {
+        "key"
+    } else {
+        "_key"
+    };
     if uses_bits {
         let _ = writeln!(out, "use lrc_runtime::bits;");
+    }
+    if uses_guard {
+        let _ = writeln!(out, "use lrc_runtime::guard;");
     }
     let _ = writeln!(out, "use lrc_runtime::{{Controller, Label, WindowKey}};");
     out.push('\n');
@@ -170,31 +189,20 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
          \n",
     );
     if table.header().guarded() {
-        // The guard wraps the rules, as `TableController` does: the same
-        // answer as the interpreter, and a move costs one flood fill.
         out.push_str(
             "/// What a module that sees `key` does: the action of the first rule\n\
              /// whose pattern matches, STAY when none does, and STAY for a move\n\
              /// the window cannot prove keeps the robot connected (the runtime's\n\
-             /// guard).\n\
-             #[inline]\n\
-             pub fn decide(key: WindowKey) -> Label {\n\
-             \x20   lrc_runtime::guard(key, first_match(key))\n\
-             }\n\
-             \n\
-             /// The action of the first rule whose pattern matches, STAY when none\n\
-             /// does, before the guard.\n\
-             #[inline(always)]\n",
+             /// guard, called for the rules whose pattern does not prove it).\n",
         );
-        let _ = writeln!(out, "fn first_match({key}: WindowKey) -> Label {{");
     } else {
         out.push_str(
             "/// What a module that sees `key` does: the action of the first rule\n\
              /// whose pattern matches, STAY when none does. The table is\n\
              /// unguarded (`meta unguarded`): a move may disconnect the robot.\n",
         );
-        let _ = writeln!(out, "pub fn decide({key}: WindowKey) -> Label {{");
     }
+    let _ = writeln!(out, "pub fn decide({key}: WindowKey) -> Label {{");
     // `decide`, then each deferred subtree as a function, in the order
     // they are called (numbered from 1), until none is left.
     let mut pending = vec![body];
@@ -212,6 +220,7 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
         let emitter = Emitter {
             names: &names,
             actions: &actions,
+            guarded: &guarded,
             first_subtree: next_id,
         };
         let mut later = Vec::new();
@@ -395,6 +404,8 @@ const MAX_LEVEL: usize = 3;
 struct Emitter<'a> {
     names: &'a [&'a str],
     actions: &'a [Label],
+    /// Per rule, whether its answer goes through the runtime's guard.
+    guarded: &'a [bool],
     /// The number of the first subtree function this emitter defers.
     first_subtree: usize,
 }
@@ -453,7 +464,7 @@ impl Emitter<'_> {
                     if let Some(r) = rule {
                         let _ = writeln!(out, "{pad}// {}", self.names[*r]);
                     }
-                    let _ = writeln!(out, "{pad}{pattern} => {},", self.answer(*rule));
+                    arm(out, &pad, &pattern, &self.answer(*rule));
                 }
                 // Deeper subtrees become functions of their own, so that
                 // no line outgrows rustfmt's width.
@@ -491,17 +502,13 @@ impl Emitter<'_> {
         let mut ends_in_wildcard = false;
         for c in &live {
             let _ = writeln!(out, "{inner}// {}", self.names[c.rule]);
-            let action = format!("Label::{}", label_variant(self.actions[c.rule]));
+            let action = self.answer(Some(c.rule));
             if c.mask == 0 {
                 let _ = writeln!(out, "{inner}_ => {action},");
                 ends_in_wildcard = true;
             } else {
-                let _ = writeln!(
-                    out,
-                    "{inner}k if k & {} == {} => {action},",
-                    hex(c.mask),
-                    hex(c.value)
-                );
+                let lhs = format!("k if k & {} == {}", hex(c.mask), hex(c.value));
+                arm(out, &inner, &lhs, &action);
             }
         }
         if !ends_in_wildcard {
@@ -512,9 +519,23 @@ impl Emitter<'_> {
 
     fn answer(&self, rule: Option<usize>) -> String {
         match rule {
+            Some(r) if self.guarded[r] && self.actions[r] != Label::Stay => {
+                format!("guard(key, Label::{})", label_variant(self.actions[r]))
+            }
             Some(r) => format!("Label::{}", label_variant(self.actions[r])),
             None => "Label::Stay".to_string(),
         }
+    }
+}
+
+/// One match arm `lhs => rhs,` at indentation `pad`, laid out as rustfmt
+/// lays it out: a body that would pass its 100 columns goes into a block.
+fn arm(out: &mut String, pad: &str, lhs: &str, rhs: &str) {
+    let line = format!("{pad}{lhs} => {rhs},");
+    if line.chars().count() <= 100 {
+        let _ = writeln!(out, "{line}");
+    } else {
+        let _ = writeln!(out, "{pad}{lhs} => {{\n{pad}    {rhs}\n{pad}}}");
     }
 }
 

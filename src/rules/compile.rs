@@ -66,6 +66,17 @@ impl Table {
             .collect()
     }
 
+    /// Per rule, whether its pattern alone proves its move safe: every
+    /// window it matches where the move is legal proves the robot stays
+    /// connected ([`super::counterexample`] finds none), so the guard never
+    /// changes its answer. STAY rules are trivially so.
+    pub fn self_guarded(&self) -> Vec<bool> {
+        self.compile()
+            .iter()
+            .map(|r| super::counterexample(r, |_| true).is_none())
+            .collect()
+    }
+
     /// The controller that executes this table by its combining rule,
     /// guarded unless the header says `meta unguarded`.
     pub fn controller(&self) -> TableController {

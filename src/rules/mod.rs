@@ -17,6 +17,7 @@
 
 mod compile;
 mod print;
+mod proof;
 mod read;
 
 use std::collections::HashMap;
@@ -27,6 +28,7 @@ use crate::runtime::{Label, SIDE};
 
 pub use compile::TableController;
 pub use print::print;
+pub use proof::counterexample;
 pub use read::parse;
 
 /// The meta key by which a table opts out of the runtime's guard

@@ -13,8 +13,16 @@
 //! window of the pattern's 3^16 outer completions is skipped by this: each
 //! is at least as well connected as the one tried.
 
-use crate::lattice::check_local;
-use crate::runtime::{proves_connected, Cell, CompiledRule, Label, WindowKey, CENTRE, SIDE};
+use crate::runtime::{
+    proves_connected, Cell, CompiledRule, Label, Motion, WindowKey, CENTRE, SIDE,
+};
+
+/// Whether `label` is locally legal for the centre of `key`: MODEL.md's
+/// rules but connectivity, as the runtime plans them (`Motion::plan`, held
+/// equal to `lattice::check_local` by a proptest).
+fn legal(key: WindowKey, label: Label) -> bool {
+    Motion::plan(label, key).is_ok()
+}
 
 /// The cells a pattern's (mask, value) admits at cell k.
 fn admitted(rule: &CompiledRule, k: usize) -> Vec<Cell> {
@@ -76,8 +84,7 @@ pub fn counterexample(rule: &CompiledRule, fires: impl Fn(WindowKey) -> bool) ->
         for (i, &k) in ring.iter().enumerate() {
             key = key.with_cell(k, choices[i][index[i]]);
         }
-        let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
-        if check_local(cell, rule.action).is_ok() && !proves_connected(key) {
+        if legal(key, rule.action) && !proves_connected(key) {
             if fires(key) {
                 return Some(key);
             }
@@ -130,8 +137,7 @@ mod tests {
         let key = counterexample(&open, |_| true).expect("a counterexample");
         assert!(!proves_connected(key));
         assert_eq!(key.at(0, 1), Some(Cell::Module));
-        let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
-        assert!(check_local(cell, Label::E).is_ok());
+        assert!(legal(key, Label::E));
         // STAY never disconnects.
         let stay = rule(["?????", "?????", "?o@.?", "?oo??", "?????"], Label::Stay);
         assert_eq!(counterexample(&stay, |_| true), None);
@@ -157,8 +163,7 @@ mod tests {
             if !p.matches(key) {
                 continue; // not a window of the pattern
             }
-            let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
-            if check_local(cell, p.action).is_ok() && !proves_connected(key) {
+            if legal(key, p.action) && !proves_connected(key) {
                 any = true;
             }
         }
