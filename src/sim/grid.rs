@@ -35,48 +35,6 @@ const RING: [(i32, i32); 8] = [
     (-1, 1),
 ];
 
-/// For each occupancy of the ring (bit i = `RING[i]` holds a module): whether
-/// all the occupied edge neighbours (even i) lie in one circular run of
-/// occupied ring cells, so that they are connected to each other through
-/// the ring alone.
-const RING_CONNECTS: [bool; 256] = ring_table();
-
-const fn ring_table() -> [bool; 256] {
-    let mut out = [false; 256];
-    let mut mask = 0usize;
-    while mask < 256 {
-        // Count the runs (maximal circular arcs of set bits) that hold an
-        // edge neighbour.
-        let mut runs_with_edge = 0;
-        if mask == 255 {
-            runs_with_edge = 1;
-        } else {
-            let mut i = 0;
-            while i < 8 {
-                let set = mask & (1 << i) != 0;
-                let prev = mask & (1 << ((i + 7) % 8)) != 0;
-                if set && !prev {
-                    // A run starts at i; walk it.
-                    let mut j = i;
-                    let mut has_edge = false;
-                    while mask & (1 << (j % 8)) != 0 {
-                        if (j % 8) % 2 == 0 {
-                            has_edge = true;
-                        }
-                        j += 1;
-                    }
-                    if has_edge {
-                        runs_with_edge += 1;
-                    }
-                }
-                i += 1;
-            }
-        }
-        out[mask] = runs_with_edge <= 1;
-        mask += 1;
-    }
-    out
-}
 
 /// A module's index in the grid; fixed for the whole episode (traces and
 /// schedulers need identities, the model does not).
@@ -304,13 +262,13 @@ impl Grid {
         if !self.connected {
             return self.count_reachable(Some(p)) + 1 == self.pos.len();
         }
-        let mut ring = 0usize;
+        let mut ring = 0u8;
         for (i, &(dx, dy)) in RING.iter().enumerate() {
             if self.cell(p.offset(dx, dy)) == Cell::Module {
                 ring |= 1 << i;
             }
         }
-        if RING_CONNECTS[ring] {
+        if crate::runtime::guard::ring_joins(ring) {
             return true;
         }
         if self.box_joins_neighbours(p, 4) {
@@ -501,16 +459,17 @@ mod tests {
 
     #[test]
     fn ring_table_joins_runs_only() {
+        use crate::runtime::guard::ring_joins;
         // N and S alone: two runs.
-        assert!(!RING_CONNECTS[0b0001_0001]);
+        assert!(!ring_joins(0b0001_0001));
         // N, NE, E: one run.
-        assert!(RING_CONNECTS[0b0000_0111]);
+        assert!(ring_joins(0b0000_0111));
         // N and W joined through NW (bit 7 wraps to bit 0).
-        assert!(RING_CONNECTS[0b1100_0001]);
+        assert!(ring_joins(0b1100_0001));
         // Corners alone never matter.
-        assert!(RING_CONNECTS[0b1010_1010]);
-        assert!(RING_CONNECTS[0]);
-        assert!(RING_CONNECTS[255]);
+        assert!(ring_joins(0b1010_1010));
+        assert!(ring_joins(0));
+        assert!(ring_joins(255));
     }
 
     #[test]

@@ -68,9 +68,18 @@ const fn ring_index(others: u32) -> u32 {
 /// For each ring of 8 bits: whether its edge neighbours (bits 0, 2, 4, 6)
 /// all lie in one run of present cells around the cycle (trivially, when
 /// there are at most one).
-const RING_JOINS: [u32; 8] = ring_joins();
+const RING_JOINS: [u32; 8] = ring_table();
 
-const fn ring_joins() -> [u32; 8] {
+/// Whether the occupied edge neighbours of a ring (bit i: `RING[i]`, in
+/// the order N, NE, E, SE, S, SW, W, NW, holds a module) lie in one run of
+/// occupied ring cells, so that the ring alone joins them: the shortcut of
+/// [`proves_connected`], and of the simulator's connectivity test.
+#[inline]
+pub const fn ring_joins(ring: u8) -> bool {
+    RING_JOINS[(ring >> 5) as usize] & (1 << (ring & 31)) != 0
+}
+
+const fn ring_table() -> [u32; 8] {
     let mut table = [0u32; 8];
     let mut ring = 0u32;
     while ring < 256 {
@@ -117,8 +126,7 @@ pub const fn proves_connected(key: WindowKey) -> bool {
     // in clockwise order form a cycle of edge-adjacent cells, and the edge
     // neighbours are joined there when one run of present ring cells holds
     // them all.
-    let ring = ring_index(others);
-    if RING_JOINS[(ring >> 5) as usize] & (1 << (ring & 31)) != 0 {
+    if ring_joins(ring_index(others) as u8) {
         return true;
     }
     // Else flood from the lowest edge neighbour through the other modules.
