@@ -47,7 +47,10 @@ pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
         let shown = p.display().to_string();
-        let meta = std::fs::metadata(p).map_err(|e| io_error(&shown, &e))?;
+        let meta = std::fs::metadata(p).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => not_found(p),
+            _ => io_error(&shown, &e),
+        })?;
         if meta.is_dir() {
             let mut found = Vec::new();
             walk(p, ext, &mut found, &mut BTreeSet::new())?;
@@ -241,6 +244,53 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// An input path that does not exist, with the nearest name beside it when
+/// one is a likely typo (`demo/` for `demos/`: at most two edits).
+fn not_found(path: &Path) -> Error {
+    let shown = path.display().to_string();
+    let message = match near_miss(path) {
+        Some(near) => format!("no such file or folder; did you mean `{near}`?"),
+        None => "no such file or folder".to_string(),
+    };
+    Error::Io {
+        path: shown,
+        message,
+    }
+}
+
+/// The entry of `path`'s folder whose name is nearest to `path`'s (at most
+/// two edits, ties to the first in sorted order), written as the user would
+/// type it (a folder with its `/` when they gave one).
+fn near_miss(path: &Path) -> Option<String> {
+    let name = path.file_name()?.to_str()?;
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut names: Vec<String> = std::fs::read_dir(&parent)
+        .ok()?
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .collect();
+    names.sort();
+    let (distance, best) = names
+        .iter()
+        .map(|n| (strsim::levenshtein(name, n), n))
+        .min_by_key(|(d, _)| *d)?;
+    if distance == 0 || distance > 2 || distance >= name.chars().count() {
+        return None;
+    }
+    let suggestion = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.join(best).display().to_string(),
+        _ => best.clone(),
+    };
+    let slash = path.to_str().is_some_and(|s| s.ends_with('/'));
+    Some(if slash {
+        format!("{suggestion}/")
+    } else {
+        suggestion
+    })
+}
+
 fn io_error(path: &str, e: &std::io::Error) -> Error {
     let message = match e.kind() {
         std::io::ErrorKind::NotFound => "no such file or folder".to_string(),
@@ -256,6 +306,21 @@ fn io_error(path: &str, e: &std::io::Error) -> Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_missing_input_suggests_the_nearest_name_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("demos")).unwrap();
+        let err = collect_files(&[dir.path().join("demo/")], "demo")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("did you mean `"), "{err}");
+        assert!(err.ends_with("demos/`?"), "{err}");
+        let err = collect_files(&[dir.path().join("elsewhere")], "demo")
+            .unwrap_err()
+            .to_string();
+        assert!(!err.contains("did you mean"), "{err}");
+    }
 
     #[test]
     fn invalid_utf8_is_located() {

@@ -173,8 +173,10 @@ impl CompileReport {
     }
 }
 
-/// The failing episodes: every sequential one by name, the random ones
-/// counted per start.
+/// The failing episodes of the start set (not the held-out ones, which
+/// have their own line): every sequential one by name, the random ones
+/// counted per start. Each line says which it is, so neither reads as the
+/// held-out line's.
 fn failures(report: &crate::sim::EvalReport) -> String {
     use crate::sim::Scheduler;
     let mut out = String::new();
@@ -185,7 +187,10 @@ fn failures(report: &crate::sim::EvalReport) -> String {
         .map(|r| format!("{} {}", r.world, r.outcome.name()))
         .collect();
     if !seq.is_empty() {
-        out.push_str(&format!("failing    sequential: {}\n", seq.join(", ")));
+        out.push_str(&format!(
+            "failing    on the start set, sequential: {}\n",
+            seq.join(", ")
+        ));
     }
     let mut random: Vec<(String, usize, usize)> = Vec::new();
     for r in report
@@ -209,7 +214,7 @@ fn failures(report: &crate::sim::EvalReport) -> String {
         .collect();
     if !failing.is_empty() {
         out.push_str(&format!(
-            "           random (failed/seeds): {}\n",
+            "failing    on the start set, random (failed/seeds): {}\n",
             failing.join(", ")
         ));
     }

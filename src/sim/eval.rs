@@ -236,7 +236,7 @@ impl EvalReport {
                 .into_iter()
                 .collect();
             if !grid.is_empty() {
-                let _ = write!(out, "{:>10}", "rows\\cols");
+                let _ = write!(out, "{:>10}", "rows/cols");
                 for c in &cols {
                     let _ = write!(out, "{c:>6}");
                 }

@@ -41,8 +41,8 @@ pub use grid::{Grid, ModuleId};
 pub use picture::{gait_animation_svg, gait_svg, matrix_svg, GaitPicture};
 pub use scheduler::Scheduler;
 pub use starts::{
-    Rects, Run, RunMatrix, RunMatrixBuilder, Span, Start, StartSet, MAX_BOX_CELLS, MAX_MODULES,
-    MAX_SEEDS, MAX_SET_MODULES,
+    Rects, Run, RunMatrix, RunMatrixBuilder, Span, Start, StartDefaults, StartSet, StartSpec,
+    MAX_BOX_CELLS, MAX_GENERATED, MAX_MODULES, MAX_SEEDS, MAX_SET_MODULES,
 };
 pub use trace::{Trace, TraceMove};
 

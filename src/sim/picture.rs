@@ -265,13 +265,17 @@ pub fn matrix_svg(report: &EvalReport) -> String {
         let rows: BTreeSet<u32> = worlds.iter().filter_map(|(r, _)| r.rows).collect();
         let cols: BTreeSet<u32> = worlds.iter().filter_map(|(r, _)| r.cols).collect();
         let named = worlds.iter().filter(|(r, _)| r.rows.is_none()).count();
-        let w = 40.0 + cols.len().max(6) as f64 * cell + 20.0;
-        let h = 60.0 + rows.len() as f64 * cell + named as f64 * 16.0 + 10.0;
+        // Wide enough for the panel's title (about 7 px a character at 12
+        // px), so two panels' titles never run into each other.
+        let title = panel_title(*scheduler, worlds);
+        let w = (40.0 + cols.len().max(4) as f64 * cell + 20.0)
+            .max(40.0 + 7.0 * title.chars().count() as f64 + 20.0);
+        let h = 76.0 + rows.len() as f64 * cell + named as f64 * 16.0 + 10.0;
         max_h = max_h.max(h);
         panels.push((*scheduler, worlds, rows, cols, w));
     }
-    let total_w: f64 = panels.iter().map(|p| p.4).sum::<f64>().max(200.0);
-    let mut svg = Svg::new(total_w, max_h + 20.0);
+    let total_w: f64 = panels.iter().map(|p| p.4).sum::<f64>().max(LEGEND_WIDTH);
+    let mut svg = Svg::new(total_w, max_h + 20.0 + LEGEND_HEIGHT);
     svg.text(
         4.0,
         14.0,
@@ -281,22 +285,21 @@ pub fn matrix_svg(report: &EvalReport) -> String {
     );
     let mut ox = 0.0;
     for (scheduler, worlds, rows, cols, w) in &panels {
-        let runs: usize = worlds.iter().map(|(_, o)| o.len()).sum();
-        let ok: usize = worlds
-            .iter()
-            .map(|(_, o)| o.iter().filter(|x| x.is_success()).count())
-            .sum();
         svg.text(
             ox + 40.0,
             34.0,
             12.0,
             "start",
-            &format!(
-                "{}: {ok}/{runs} succeed (rows down, columns across)",
-                scheduler.name()
-            ),
+            &panel_title(*scheduler, worlds),
         );
-        let y0 = 60.0;
+        svg.text(
+            ox + 40.0,
+            48.0,
+            10.0,
+            "start",
+            "rows down, columns across",
+        );
+        let y0 = 76.0;
         for (j, c) in cols.iter().enumerate() {
             svg.text(
                 ox + 40.0 + (j as f64 + 0.5) * cell,
@@ -344,5 +347,35 @@ pub fn matrix_svg(report: &EvalReport) -> String {
         }
         ox += w;
     }
+    legend(&mut svg, max_h + 20.0);
     svg.finish()
+}
+
+/// A panel's title: its scheduler and how many of its episodes succeed.
+fn panel_title(scheduler: super::Scheduler, worlds: &[super::eval::WorldOutcomes<'_>]) -> String {
+    let runs: usize = worlds.iter().map(|(_, o)| o.len()).sum();
+    let ok: usize = worlds
+        .iter()
+        .map(|(_, o)| o.iter().filter(|x| x.is_success()).count())
+        .sum();
+    format!("{}: {ok}/{runs} succeed", scheduler.name())
+}
+
+const LEGEND_WIDTH: f64 = 560.0;
+const LEGEND_HEIGHT: f64 = 24.0;
+
+/// The colour legend of [`outcome_colour`], one swatch per colour, at `y`.
+fn legend(svg: &mut Svg, y: f64) {
+    let entries = [
+        ("#59a14f", "every episode succeeds"),
+        ("#e15759", "mostly disconnected"),
+        ("#edc948", "mostly stuck"),
+        ("#b07aa1", "mostly timeout"),
+    ];
+    let mut x = 4.0;
+    for (colour, text) in entries {
+        svg.rect(x, y, 12.0, 12.0, colour, "white");
+        svg.text(x + 16.0, y + 10.0, 10.0, "start", text);
+        x += 140.0;
+    }
 }

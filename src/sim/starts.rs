@@ -455,9 +455,196 @@ impl RunMatrixBuilder {
     }
 }
 
+/// The defaults of one command's start set and episodes: what a person
+/// gets who names no rectangle, scheduler or seed. Each command has one
+/// (`lrc eval`'s is [`StartDefaults::EVAL`]); [`StartSpec`] fills them in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StartDefaults {
+    rows: (u32, u32),
+    cols: (u32, u32),
+    schedulers: &'static [Scheduler],
+    seeds: u64,
+}
+
+impl StartDefaults {
+    /// `lrc eval`, `check` and `diff`: 2..8 × 2..8, the sequential
+    /// scheduler.
+    pub const EVAL: StartDefaults = StartDefaults {
+        rows: (2, 8),
+        cols: (2, 8),
+        schedulers: &[Scheduler::Sequential],
+        seeds: 1,
+    };
+    /// `lrc compile`'s enumeration: 2..8 × 2..8, the sequential scheduler
+    /// and the random one with seeds 0..8.
+    pub const COMPILE: StartDefaults = StartDefaults {
+        rows: (2, 8),
+        cols: (2, 8),
+        schedulers: &[Scheduler::Sequential, Scheduler::Random],
+        seeds: 8,
+    };
+    /// `lrc teach`'s examination: 2..8 × 2..8, both schedulers, random
+    /// seeds 0..10.
+    pub const TEACH: StartDefaults = StartDefaults {
+        rows: (2, 8),
+        cols: (2, 8),
+        schedulers: &[Scheduler::Sequential, Scheduler::Random],
+        seeds: 10,
+    };
+    /// `lrc verify`: 2..4 × 2..4 (it explores every turn order, so it has
+    /// no schedulers or seeds).
+    pub const VERIFY: StartDefaults = StartDefaults {
+        rows: (2, 4),
+        cols: (2, 4),
+        schedulers: &[],
+        seeds: 1,
+    };
+
+    /// The default rectangles.
+    pub fn rects(&self) -> Rects {
+        let span = |(lo, hi): (u32, u32)| Span { lo, hi };
+        Rects::new(span(self.rows), span(self.cols))
+    }
+}
+
+/// A start set and its episodes as a person names them on every command
+/// (`--rect`, `--worlds`, `--generated`, `--scheduler`, `--seeds`,
+/// `--seed`): each part optional, the command's [`StartDefaults`] filling in
+/// the rest. One vocabulary, one set of defaults and checks, here.
+#[derive(Clone, Debug, Default)]
+pub struct StartSpec {
+    /// Rectangles (`--rect`, repeatable). None given: the default
+    /// rectangles, unless start worlds are given.
+    pub rects: Vec<Rects>,
+    /// Start worlds already read from files (`--worlds`; the caller reads
+    /// them, so this module does no I/O).
+    pub worlds: Vec<Start>,
+    /// Random obstacle courses (`--generated N`, `--generated-seed S`).
+    pub generated: Option<(u64, u64)>,
+    /// The schedulers (`--scheduler`). None given: the command's, plus the
+    /// random one when seeds are given.
+    pub schedulers: Vec<Scheduler>,
+    /// How many seeds the random scheduler runs (`--seeds`).
+    pub seeds: Option<u64>,
+    /// The random scheduler's first seed (`--seed`).
+    pub first_seed: Option<u64>,
+    /// The move budget of every episode (`--max-moves`).
+    pub max_moves: Option<u64>,
+}
+
+/// At most this many generated courses in one start set.
+pub const MAX_GENERATED: u64 = 10_000;
+
+impl StartSpec {
+    /// The start worlds: the rectangles given (or the defaults when neither
+    /// rectangles nor worlds nor generated courses are), then the worlds,
+    /// then the generated courses.
+    pub fn starts(&self, defaults: &StartDefaults) -> Result<StartSet> {
+        let mut starts = StartSet::new();
+        if self.rects.is_empty() && self.worlds.is_empty() && self.generated.is_none() {
+            starts.add_rects(defaults.rects())?;
+        }
+        for &rects in &self.rects {
+            starts.add_rects(rects)?;
+        }
+        for start in &self.worlds {
+            starts.push(start.clone());
+        }
+        if let Some((count, seed)) = self.generated {
+            if count == 0 || count > MAX_GENERATED {
+                return Err(Error::usage(format!(
+                    "--generated {count}: from 1 to {MAX_GENERATED} courses"
+                )));
+            }
+            for start in super::generated_courses(seed, count) {
+                starts.push(start);
+            }
+        }
+        Ok(starts)
+    }
+
+    /// The episodes: [`starts`](Self::starts) × schedulers × seeds. Seeds
+    /// belong to the random scheduler, so `--seeds` or `--seed` with
+    /// schedulers that leave it out is refused rather than ignored.
+    pub fn run_matrix(&self, defaults: &StartDefaults) -> Result<RunMatrix> {
+        let starts = self.starts(defaults)?;
+        let seeded = self.seeds.is_some() || self.first_seed.is_some();
+        let schedulers: Vec<Scheduler> = if !self.schedulers.is_empty() {
+            self.schedulers.clone()
+        } else {
+            let mut list = defaults.schedulers.to_vec();
+            if seeded && !list.contains(&Scheduler::Random) {
+                list.push(Scheduler::Random);
+            }
+            list
+        };
+        if seeded && !schedulers.contains(&Scheduler::Random) {
+            return Err(Error::usage(
+                "--seeds and --seed choose the random scheduler's episodes, and --scheduler leaves it out",
+            ));
+        }
+        let mut b = RunMatrix::builder(starts)
+            .schedulers(&schedulers)
+            .seeds(self.seeds.unwrap_or(defaults.seeds))
+            .first_seed(self.first_seed.unwrap_or(0));
+        if let Some(m) = self.max_moves {
+            b = b.max_moves(m);
+        }
+        b.build()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_start_spec_fills_in_the_commands_defaults() {
+        let m = StartSpec::default()
+            .run_matrix(&StartDefaults::EVAL)
+            .unwrap();
+        assert_eq!(m.starts().len(), 49);
+        assert_eq!(m.schedulers(), [Scheduler::Sequential]);
+        let m = StartSpec::default()
+            .run_matrix(&StartDefaults::COMPILE)
+            .unwrap();
+        assert_eq!(m.schedulers(), [Scheduler::Sequential, Scheduler::Random]);
+        assert_eq!(m.seed_range(), 0..8);
+    }
+
+    #[test]
+    fn seeds_bring_the_random_scheduler_unless_schedulers_leave_it_out() {
+        let spec = StartSpec {
+            seeds: Some(3),
+            first_seed: Some(10),
+            ..StartSpec::default()
+        };
+        let m = spec.run_matrix(&StartDefaults::EVAL).unwrap();
+        assert_eq!(m.schedulers(), [Scheduler::Sequential, Scheduler::Random]);
+        assert_eq!(m.seed_range(), 10..13);
+        let refused = StartSpec {
+            schedulers: vec![Scheduler::Sequential],
+            ..spec
+        }
+        .run_matrix(&StartDefaults::EVAL)
+        .unwrap_err()
+        .to_string();
+        assert!(refused.contains("--seeds"), "{refused}");
+    }
+
+    #[test]
+    fn worlds_alone_replace_the_default_rectangles() {
+        let spec = StartSpec {
+            worlds: vec![Start::rectangle(3, 3)],
+            ..StartSpec::default()
+        };
+        assert_eq!(spec.starts(&StartDefaults::VERIFY).unwrap().len(), 1);
+        let spec = StartSpec {
+            rects: vec!["2x2..3".parse().unwrap()],
+            ..spec
+        };
+        assert_eq!(spec.starts(&StartDefaults::VERIFY).unwrap().len(), 3);
+    }
     use crate::lattice::Pos;
 
     #[test]

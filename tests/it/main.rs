@@ -9,6 +9,7 @@ mod compile_cli;
 mod courses;
 mod demo_laws;
 mod demos;
+mod docs;
 mod emit_c;
 mod emit_rust;
 mod learn_cli;

@@ -10,10 +10,8 @@ fn eval_succeeds_on_every_small_start_under_both_schedulers() {
     let (code, stdout, stderr) = lrc(&[
         "eval",
         "builtin:planner",
-        "--rows",
-        "2",
-        "--cols",
-        "2..3",
+        "--rect",
+        "2x2..3",
         "--scheduler",
         "sequential,random",
         "--seeds",
@@ -78,21 +76,14 @@ fn an_unreachable_goal_exits_1_and_writes_nothing() {
 
 #[test]
 fn a_start_beyond_the_bound_exits_2_naming_it() {
-    let (code, stdout, stderr) = lrc(&[
-        "eval",
-        "builtin:planner,states=50",
-        "--rows",
-        "3",
-        "--cols",
-        "3",
-    ]);
+    let (code, stdout, stderr) = lrc(&["eval", "builtin:planner,states=50", "--rect", "3x3"]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stdout.is_empty(), "{stdout}");
     assert!(
         stderr.contains("3x3: the planner's search passed its bound of 50 configurations"),
         "{stderr}"
     );
-    let (code, _, stderr) = lrc(&["eval", "builtin:planner,depth=2", "--rows", "2"]);
+    let (code, _, stderr) = lrc(&["eval", "builtin:planner,depth=2", "--rect", "2x2"]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("not a planner option"), "{stderr}");
 }

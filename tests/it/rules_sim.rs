@@ -5,14 +5,7 @@ use crate::common::lrc;
 
 #[test]
 fn eastward_succeeds_on_every_small_rectangle_under_the_sequential_scheduler() {
-    let (code, stdout, stderr) = lrc(&[
-        "eval",
-        "rules/eastward.lr",
-        "--rows",
-        "2..6",
-        "--cols",
-        "2..6",
-    ]);
+    let (code, stdout, stderr) = lrc(&["eval", "rules/eastward.lr", "--rect", "2..6x2..6"]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     insta::assert_snapshot!("eval_eastward_sequential_2_6", stdout);
 }
@@ -24,10 +17,8 @@ fn eastward_under_the_random_scheduler_is_pinned() {
     let (code, stdout, stderr) = lrc(&[
         "eval",
         "rules/eastward.lr",
-        "--rows",
-        "2..5",
-        "--cols",
-        "2..5",
+        "--rect",
+        "2..5x2..5",
         "--scheduler",
         "random",
         "--seeds",
@@ -130,7 +121,7 @@ fn check_draws_a_disconnection_hazard_and_exits_1() {
         stdout.contains("guard: every rule proved guarded; 0 of 1 move rules by their own pattern, 1 by the runtime's guard"),
         "{stdout}"
     );
-    let (code, stdout, _) = lrc(&["eval", g, "--rows", "1", "--cols", "3..4"]);
+    let (code, stdout, _) = lrc(&["eval", g, "--rect", "1x3..4"]);
     assert!(!stdout.contains("disconnected"), "{stdout}");
     assert_eq!(code, 1, "stuck, not cut: {stdout}");
 }

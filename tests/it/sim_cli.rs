@@ -123,10 +123,8 @@ fn eval_prints_the_matrix_and_totals() {
     let args = [
         "eval",
         "builtin:caterpillar",
-        "--rows",
-        "2..4",
-        "--cols",
-        "5..7",
+        "--rect",
+        "2..4x5..7",
         "--scheduler",
         "sequential,random",
         "--seeds",
@@ -162,7 +160,7 @@ fn eval_prints_the_matrix_and_totals() {
         assert!(keys.iter().any(|x| x == k), "{k} missing from {first}");
     }
     // All successes: exit 0.
-    let (code, stdout, _) = lrc(&["eval", "builtin:roll", "--rows", "1", "--cols", "2"]);
+    let (code, stdout, _) = lrc(&["eval", "builtin:roll", "--rect", "1x2"]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.ends_with("success: 1/1\n"), "{stdout}");
 }
@@ -193,7 +191,7 @@ fn bad_input_is_refused_with_exit_2() {
         "zero_budget",
         &["sim", "builtin:roll", "--rect", "2x2", "--max-moves", "0"],
     );
-    refused("bad_range", &["eval", "builtin:roll", "--rows", "8..2"]);
+    refused("bad_range", &["eval", "builtin:roll", "--rect", "8..2x2"]);
     refused(
         "one_frame",
         &["sim", "builtin:roll", "--rect", "2x2", "--frames", "1"],
@@ -201,14 +199,7 @@ fn bad_input_is_refused_with_exit_2() {
     refused("zero_seeds", &["eval", "builtin:roll", "--seeds", "0"]);
     refused(
         "too_many_rectangles",
-        &[
-            "eval",
-            "builtin:roll",
-            "--rows",
-            "1..1000",
-            "--cols",
-            "1..1000",
-        ],
+        &["eval", "builtin:roll", "--rect", "1..1000x1..1000"],
     );
     refused(
         "missing_worlds",
@@ -229,10 +220,8 @@ fn world_files_are_start_worlds() {
     let (code, stdout, _) = lrc(&[
         "eval",
         "builtin:roll",
-        "--rows",
-        "1",
-        "--cols",
-        "2",
+        "--rect",
+        "1x2",
         "--worlds",
         "tests/worlds",
     ]);
@@ -284,10 +273,8 @@ fn world_files_are_start_worlds() {
         &[
             "eval",
             "builtin:roll",
-            "--rows",
-            "1",
-            "--cols",
-            "2",
+            "--rect",
+            "1x2",
             "--worlds",
             "tests/bad_worlds",
         ],
@@ -313,14 +300,7 @@ fn an_unwritable_output_is_refused() {
 #[test]
 fn a_closed_output_pipe_ends_lrc_quietly() {
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lrc"))
-        .args([
-            "eval",
-            "rules/eastward.lr",
-            "--rows",
-            "2..8",
-            "--cols",
-            "2..8",
-        ])
+        .args(["eval", "rules/eastward.lr", "--rect", "2..8x2..8"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("LRC_NO_PROGRESS", "1")
         .stdout(std::process::Stdio::piped())
@@ -339,10 +319,8 @@ fn eval_runs_the_seeds_from_the_first_seed_on() {
     let (code, stdout, stderr) = lrc(&[
         "eval",
         "rules/eastward.lr",
-        "--rows",
-        "2",
-        "--cols",
-        "2",
+        "--rect",
+        "2x2",
         "--scheduler",
         "random",
         "--seeds",
@@ -424,10 +402,8 @@ fn a_world_folder_with_a_fifo_or_a_link_loop() {
             &[
                 "eval",
                 "builtin:roll",
-                "--rows",
-                "1",
-                "--cols",
-                "2",
+                "--rect",
+                "1x2",
                 "--worlds",
                 "worlds",
                 "--json",
@@ -451,4 +427,65 @@ fn a_world_folder_with_a_fifo_or_a_link_loop() {
         stderr,
         "worlds/pipe.world: not a regular file (a FIFO); lrc reads regular files only\n"
     );
+}
+
+/// One start-set vocabulary: `--seeds` brings the random scheduler to a
+/// command whose default is sequential, `--seed` is the first seed (as
+/// `lrc sim --seed` is the one seed), and seeds with schedulers that leave
+/// the random one out are refused, naming the flags, rather than ignored.
+#[test]
+fn the_start_set_flags_mean_the_same_on_every_command() {
+    let (code, stdout, stderr) = lrc(&[
+        "eval",
+        "builtin:caterpillar",
+        "--rect",
+        "2x2",
+        "--seeds",
+        "2",
+        "--seed",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let runs: Vec<(String, u64)> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["scheduler"].as_str().unwrap().to_string(),
+                r["seed"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        runs,
+        [
+            ("sequential".to_string(), 0),
+            ("random".to_string(), 5),
+            ("random".to_string(), 6)
+        ]
+    );
+    for command in ["eval", "check", "diff"] {
+        let mut args = vec![command];
+        args.extend(match command {
+            "check" => vec!["rules/eastward.lr"],
+            "diff" => vec!["rules/eastward.lr", "rules/eastward.lr"],
+            _ => vec!["builtin:caterpillar"],
+        });
+        args.extend(["--rect", "2x2", "--scheduler", "sequential", "--seeds", "3"]);
+        let (code, _, stderr) = lrc(&args);
+        assert_eq!(code, 2, "{command}: {stderr}");
+        assert!(stderr.contains("--seeds and --seed"), "{command}: {stderr}");
+    }
+    // --worlds alone replaces the default rectangles: one course, one run.
+    let (code, stdout, stderr) = lrc(&[
+        "verify",
+        "rules/eastward.lr",
+        "--worlds",
+        "tests/plan_worlds",
+    ]);
+    assert!(code <= 1, "{stderr}");
+    assert!(!stdout.contains("\n2x2 "), "{stdout}");
 }

@@ -246,7 +246,7 @@ fn a_compiled_table_is_guarded_unless_it_opts_out() {
     );
     let can_cut = !stdout.contains(", 0 can disconnect the robot");
     assert_eq!(code, if can_cut { 1 } else { 0 }, "{stdout}");
-    let (code, _, stderr) = lrc(&["eval", &unguarded, "--rows", "2", "--cols", "2"]);
+    let (code, _, stderr) = lrc(&["eval", &unguarded, "--rect", "2x2"]);
     assert!(stderr.contains("is unguarded (meta unguarded)"), "{stderr}");
     assert!(code == 0 || code == 1, "{stderr}");
 }

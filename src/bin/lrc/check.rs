@@ -4,19 +4,18 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::sim::{Rects, RunMatrix, StartSet};
+use lrc::sim::StartDefaults;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// The rule table (.lr).
     pub rules: PathBuf,
-    /// The rectangles whose episodes give the windows: ROWSxCOLS, each side
-    /// a number or an inclusive range.
-    #[arg(long, default_value = "2..8x2..8")]
-    pub rect: Rects,
-    /// Also the random scheduler with seeds 0..N (0: sequential only).
-    #[arg(long, default_value_t = 0)]
-    pub seeds: u64,
+    /// The start set whose episodes give the windows [default: 2..8x2..8,
+    /// sequential].
+    #[command(flatten)]
+    pub starts: crate::flags::StartArgs,
+    #[command(flatten)]
+    pub episodes: crate::flags::EpisodeArgs,
     /// How many hazard windows to draw per rule.
     #[arg(long, default_value_t = 6)]
     pub show: usize,
@@ -25,9 +24,8 @@ pub struct Args {
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let table = lrc::rules::parse(&lrc::io::read_source(&args.rules)?)?;
     let controller = table.controller();
-    let matrix = RunMatrix::builder(StartSet::rectangles(args.rect)?)
-        .sequential_and_random(args.seeds)
-        .build()?;
+    let matrix =
+        crate::flags::run_matrix(&args.starts, &args.episodes, None, &StartDefaults::EVAL)?;
     let windows =
         lrc::enumerate::episode_windows(&matrix, &[&controller], &crate::bars::Bars::from_env());
     let report = lrc::check::check(&table, &windows);

@@ -6,13 +6,7 @@ use std::process::ExitCode;
 use lrc::compile::{CompileConfig, Select};
 use lrc::enumerate::EnumerateConfig;
 use lrc::learn::{Grid, GridSettings, ModelKind, Spacing, C_RANGE, GAMMA_RANGE, LAMBDA_RANGE};
-use lrc::sim::{Rects, RunMatrix};
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Kind {
-    Svm,
-    Rls,
-}
+use lrc::sim::StartDefaults;
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum SelectArg {
@@ -45,7 +39,7 @@ pub struct Args {
     c_file: Option<Option<PathBuf>>,
     /// The classifier.
     #[arg(long, value_enum, default_value = "svm")]
-    model: Kind,
+    model: crate::flags::Model,
     /// A fixed C (SVM) instead of the LOOCV grid 1000..60000.
     #[arg(long)]
     c: Option<f64>,
@@ -62,18 +56,12 @@ pub struct Args {
     /// ties).
     #[arg(long, value_enum, default_value = "loocv")]
     select: SelectArg,
-    /// Start rectangles, ROWSxCOLS with inclusive ranges allowed
-    /// (`2..8x2..8`, `3x4`); repeatable. Default 2..8x2..8 unless --worlds
-    /// is given alone.
-    #[arg(long, value_name = "ROWSxCOLS")]
-    rect: Vec<Rects>,
-    /// Also every start world (`.world` file) in this folder.
-    #[arg(long)]
-    worlds: Option<PathBuf>,
-    /// Seeds 0..N of the random scheduler's episodes (enumeration and
-    /// evaluation).
-    #[arg(long, default_value_t = 8)]
-    seeds: u64,
+    /// The start set of the enumeration and the evaluation [default:
+    /// 2..8x2..8, sequential and random seeds 0..8].
+    #[command(flatten)]
+    starts: crate::flags::StartArgs,
+    #[command(flatten)]
+    episodes: crate::flags::EpisodeArgs,
     /// States the all-orders search explores per start before it stops.
     #[arg(long, default_value_t = 2_000)]
     state_bound: usize,
@@ -125,10 +113,7 @@ pub(crate) fn fixed(
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
-    let kind = match args.model {
-        Kind::Svm => ModelKind::Svm,
-        Kind::Rls => ModelKind::Rls,
-    };
+    let kind = args.model.kind();
     match kind {
         ModelKind::Svm if args.lambda.is_some() => {
             return Err(lrc::Error::usage("--lambda is for --model rls"))
@@ -148,13 +133,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = fixed(args.lambda, Spacing::Geometric, "lambda", &LAMBDA_RANGE)? {
         grid = grid.lambda(g);
     }
-    let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
     if args.verify {
         crate::check_state_bound("--verify-max-states", args.verify_max_states)?;
     }
-    let matrix = RunMatrix::builder(starts)
-        .sequential_and_random(args.seeds)
-        .build()?;
+    let matrix =
+        crate::flags::run_matrix(&args.starts, &args.episodes, None, &StartDefaults::COMPILE)?;
     let c_file = match &args.c_file {
         None => None,
         Some(Some(p)) => Some(p.clone()),

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use lrc::diff;
-use lrc::sim::{Rects, RunMatrix, StartSet};
+use lrc::sim::StartDefaults;
 
 /// Compare two controllers (rule files, trained models or builtin:NAME) on
 /// the windows met in episodes of either on a matrix of rectangles; for two
@@ -17,13 +17,12 @@ pub struct Args {
     pub a: String,
     /// The second controller (B).
     pub b: String,
-    /// The rectangles whose episodes give the windows: ROWSxCOLS, each side
-    /// a number or an inclusive range.
-    #[arg(long, default_value = "2..8x2..8")]
-    pub rect: Rects,
-    /// Also the random scheduler with seeds 0..N (0: sequential only).
-    #[arg(long, default_value_t = 0)]
-    pub seeds: u64,
+    /// The start set whose episodes give the windows [default: 2..8x2..8,
+    /// sequential].
+    #[command(flatten)]
+    pub starts: crate::flags::StartArgs,
+    #[command(flatten)]
+    pub episodes: crate::flags::EpisodeArgs,
     /// Also the windows of the demonstrations in this folder.
     #[arg(long)]
     pub demos: Option<PathBuf>,
@@ -38,9 +37,8 @@ pub struct Args {
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let a = lrc::controllers::load(&args.a)?;
     let b = lrc::controllers::load(&args.b)?;
-    let matrix = RunMatrix::builder(StartSet::rectangles(args.rect)?)
-        .sequential_and_random(args.seeds)
-        .build()?;
+    let matrix =
+        crate::flags::run_matrix(&args.starts, &args.episodes, None, &StartDefaults::EVAL)?;
     let mut windows =
         lrc::enumerate::episode_windows(&matrix, &[&a, &b], &crate::bars::Bars::from_env());
     if let Some(dir) = &args.demos {

@@ -50,6 +50,7 @@ mod demos;
 mod diff;
 mod emit;
 mod eval;
+mod flags;
 mod fmt;
 mod learn_input;
 mod predict;
@@ -84,7 +85,8 @@ enum Command {
     Fmt(fmt::Args),
     /// How two controllers differ on the windows their episodes reach.
     Diff(diff::Args),
-    /// Generate code from a rule table: `--rust` for a Rust module.
+    /// Generate code from a rule table: `--rust` for a Rust module, `--c`
+    /// for C99.
     Emit(emit::Args),
     /// Run one episode of a controller.
     Sim(sim::Args),
@@ -135,33 +137,6 @@ fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::Start> {
         Some(goal) => start.with_goal_dx(goal),
         None => start,
     })
-}
-
-/// The start set of `compile` and `teach`: the rectangles given, or
-/// 2..8 × 2..8 when neither rectangles nor a world folder are, and every
-/// start world in `worlds` (a folder without any is bad input).
-fn start_set(
-    rects: &[lrc::sim::Rects],
-    worlds: Option<&std::path::Path>,
-) -> lrc::Result<lrc::sim::StartSet> {
-    let mut starts = lrc::sim::StartSet::new();
-    let rects = if rects.is_empty() && worlds.is_none() {
-        vec!["2..8x2..8".parse().expect("a valid rectangle set")]
-    } else {
-        rects.to_vec()
-    };
-    for r in rects {
-        starts.add_rects(r)?;
-    }
-    if let Some(dir) = worlds {
-        if add_world_files(&mut starts, dir)? == 0 {
-            return Err(lrc::Error::usage(format!(
-                "no .world files in {}",
-                dir.display()
-            )));
-        }
-    }
-    Ok(starts)
 }
 
 /// Adds every start world (`.world` file) in `dir` to `starts`, in path

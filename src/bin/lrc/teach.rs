@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use lrc::compile::CompileConfig;
 use lrc::learn::{GridSettings, ModelKind, Spacing, C_RANGE, GAMMA_RANGE};
-use lrc::sim::{Rects, RunMatrix, Scheduler, StartSet};
+use lrc::sim::{Rects, StartDefaults, StartSet, StartSpec};
 use lrc::teach::{self, TeachConfig};
 
 /// Run the table compiled from the demonstrations on the start set (the
@@ -25,20 +25,13 @@ pub struct Args {
     /// wrote (and completed stubs).
     #[arg(required = true)]
     demos: Vec<PathBuf>,
-    /// Start rectangles, ROWSxCOLS with inclusive ranges (`2..8x2..8`);
-    /// repeatable. Default 2..8x2..8 unless --worlds is given alone.
-    #[arg(long, value_name = "ROWSxCOLS")]
-    rect: Vec<Rects>,
-    /// Also every start world (`.world` file) in this folder.
-    #[arg(long)]
-    worlds: Option<PathBuf>,
-    /// How many seeds of the random scheduler the examination runs.
-    #[arg(long, default_value_t = 10)]
-    seeds: u64,
-    /// The examination's first seed: teach on `--first-seed 10 --seeds 20`
-    /// and the seeds 0..10 that `lrc eval --seeds 10` counts stay unseen.
-    #[arg(long, default_value_t = 0)]
-    first_seed: u64,
+    /// The examination's start set [default: 2..8x2..8, sequential and
+    /// random seeds 0..10]: teach on `--seed 10 --seeds 20` and the seeds
+    /// 0..10 that `lrc eval --seeds 10` counts stay unseen.
+    #[command(flatten)]
+    starts: crate::flags::StartArgs,
+    #[command(flatten)]
+    episodes: crate::flags::EpisodeArgs,
     /// A fixed C for the SVM [default: the LOOCV grid].
     #[arg(long)]
     c: Option<f64>,
@@ -164,14 +157,15 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(g) = crate::compile::fixed(args.gamma, Spacing::Linear, "gamma", &GAMMA_RANGE)? {
         grid = grid.gamma(g);
     }
-    let starts = crate::start_set(&args.rect, args.worlds.as_deref())?;
-    // Both schedulers always (the examination reports both shares), so
-    // --seeds 0 is refused as `lrc eval` refuses it.
-    let exam = RunMatrix::builder(starts.clone())
-        .schedulers(&[Scheduler::Sequential, Scheduler::Random])
-        .seeds(args.seeds)
-        .first_seed(args.first_seed)
-        .build()?;
+    let exam = crate::flags::run_matrix(&args.starts, &args.episodes, None, &StartDefaults::TEACH)?;
+    // The examination reports both schedulers' shares, and the target is
+    // met on both.
+    if exam.schedulers().len() != 2 {
+        return Err(lrc::Error::usage(
+            "--scheduler: lrc teach examines both schedulers (sequential,random)",
+        ));
+    }
+    let starts = exam.starts().clone();
     if let Some(dir) = &args.stubs {
         check_empty(dir, "--stubs", args.force)?;
     }
@@ -220,9 +214,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let compile = CompileConfig::builder(ModelKind::Svm)
         .grid(grid.build())
         .matrix(
-            RunMatrix::builder(starts)
-                .sequential_and_random(8)
-                .build()?,
+            StartSpec {
+                worlds: starts.to_vec(),
+                ..StartSpec::default()
+            }
+            .run_matrix(&StartDefaults::COMPILE)?,
         )
         .guarded(!args.unguarded)
         .build()?;

@@ -15,12 +15,6 @@ use lrc::learn::{
     Grid, GridSettings, ModelKind, Spacing, Validation, C_RANGE, GAMMA_RANGE, LAMBDA_RANGE,
 };
 
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Kind {
-    Svm,
-    Rls,
-}
-
 #[derive(clap::Args)]
 pub struct Args {
     /// `.demo` files or folders holding them; `.libsvm` files are read as
@@ -28,8 +22,8 @@ pub struct Args {
     #[arg(required = true)]
     inputs: Vec<PathBuf>,
     /// The classifier.
-    #[arg(long, value_enum)]
-    model: Kind,
+    #[arg(long, value_enum, default_value = "svm")]
+    model: crate::flags::Model,
     /// A fixed C (SVM), instead of --c-grid.
     #[arg(long, conflicts_with = "c_grid")]
     c: Option<f64>,
@@ -92,10 +86,7 @@ fn grid(
 }
 
 pub fn run(args: Args) -> lrc::Result<ExitCode> {
-    let kind = match args.model {
-        Kind::Svm => ModelKind::Svm,
-        Kind::Rls => ModelKind::Rls,
-    };
+    let kind = args.model.kind();
     let misplaced = match kind {
         ModelKind::Svm if args.lambda.is_some() || args.lambda_grid.is_some() => {
             Some("--lambda and --lambda-grid are for --model rls")

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use lrc::sim::{Rects, StartSet};
+use lrc::sim::StartDefaults;
 use lrc::verify::{self, VerifySettings};
 
 #[derive(clap::Args)]
@@ -13,13 +13,9 @@ pub struct Args {
     /// The controller: a trained model (.json), a rule table (.lr) or
     /// builtin:NAME.
     pub controller: String,
-    /// Rectangles on a floor, ROWSxCOLS with each side a number or an
-    /// inclusive range; repeat for more (e.g. --rect 2..4x2..4 --rect 2x5..8).
-    #[arg(long, default_value = "2..4x2..4")]
-    pub rect: Vec<Rects>,
-    /// Also every start world (`.world` file) in this folder.
-    #[arg(long)]
-    pub worlds: Option<PathBuf>,
+    /// The start worlds [default: 2..4x2..4].
+    #[command(flatten)]
+    pub starts: crate::flags::StartArgs,
     /// States stored per start before the search stops (reported as
     /// incomplete).
     #[arg(long, default_value_t = 2_000_000)]
@@ -43,13 +39,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if args.max_states == 0 {
         return Err(lrc::Error::usage("--max-states must be at least 1"));
     }
-    let mut starts = StartSet::new();
-    for &rects in &args.rect {
-        starts.add_rects(rects)?;
-    }
-    if let Some(dir) = &args.worlds {
-        crate::add_world_files(&mut starts, dir)?;
-    }
+    let starts = args.starts.starts(&StartDefaults::VERIFY)?;
     crate::check_state_bound("--max-states", args.max_states)?;
     let settings = VerifySettings::builder()
         .max_states(args.max_states)
