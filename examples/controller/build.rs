@@ -1,17 +1,33 @@
 // Turns the rule tables into Rust under OUT_DIR: the hand-written gait and
 // the table compiled from demos/ (committed as rules/demos.lr, so nothing
 // is trained here), plus the small tables the tests pin, all in the default
-// shape (the chain), and decision-tree twins of the two gaits (unbounded,
-// and three cells deep) for the tests and the benchmark's shape figures.
+// shape (the chain), decision-tree twins of the two gaits (unbounded, and
+// three cells deep) and lookup twins of every table (`*_lookup.rs`) for
+// the tests and the benchmark's shape figures.
 use lrc::emit::rust::{RustSettings, Shape};
 
 fn main() {
     lrc::build::Rules::new()
         .file("../../rules/eastward.lr")
         .file("../../rules/demos.lr")
+        .file("../../rules/eastward-obstacles.lr")
         .file("tests/tables/no_rules.lr")
         .file("tests/tables/one_rule.lr")
         .file("tests/tables/overlapping.lr")
+        .compile_or_exit();
+    let lookup = RustSettings::builder()
+        .shape(Shape::Lookup)
+        .build()
+        .expect("valid settings");
+    lrc::build::Rules::new()
+        .file("../../rules/eastward.lr")
+        .file("../../rules/demos.lr")
+        .file("../../rules/eastward-obstacles.lr")
+        .file("tests/tables/no_rules.lr")
+        .file("tests/tables/one_rule.lr")
+        .file("tests/tables/overlapping.lr")
+        .settings(lookup)
+        .suffix("_lookup")
         .compile_or_exit();
     let tree = RustSettings::builder()
         .shape(Shape::Tree)

@@ -4,21 +4,35 @@
 //!
 //! The header declares `lrc_label lrc_decide(uint64_t window)`: the window
 //! key of `MODEL.md` in, a label out as `MODEL.md`'s number (`LRC_STAY` 0,
-//! `LRC_N` 1, … `LRC_NW` 8, clockwise from north). The source tests the
-//! rules in table order (first match wins, no match STAY) and, for a
-//! guarded table, passes a move through the guard of the runtime
-//! (`lrc_runtime::guard`): a flood fill over the window's 25 module bits,
-//! the same criterion written in C, so `lrc_decide(key)` is
-//! `table.controller().decide(key)` for every valid key (bits 50..63 are
-//! ignored). An unguarded table (`meta unguarded`) gets no guard.
+//! `LRC_N` 1, … `LRC_NW` 8, clockwise from north). The source decides by
+//! the rules in table order (first match wins, no match STAY) and, for a
+//! guarded table, passes the move of a rule whose pattern does not prove
+//! it safe through the guard of the runtime (`lrc_runtime::guard`): a
+//! flood fill over the window's 25 module bits, the same criterion written
+//! in C, so `lrc_decide(key)` is `table.controller().decide(key)` for every
+//! valid key (bits 50..63 are ignored). An unguarded table (`meta
+//! unguarded`), and one whose patterns prove every move, gets no guard.
 //!
 //! What firmware may rely on: C99, only `<stdint.h>`, no allocation, no
-//! global state (no tables either: the rules are code), no library call,
-//! 32-bit arithmetic in the guard (a Cortex-M0 has no 64-bit shifts), and
+//! global state (the lookup's tables are `static const`), no library call,
+//! 32-bit arithmetic in the guard and the lookup (a Cortex-M0 has no
+//! 64-bit shifts by a variable, nor a 64-bit multiply), and
 //! nothing that needs `int` wider than 16 bits. It compiles without a
 //! warning under `-std=c99 -Wall -Wextra -Werror -pedantic`
 //! (`tests/emit_c.rs` compiles it, and checks its decisions against the
 //! interpreter).
+//!
+//! Two shapes ([`CShape`]): the chain (default), one `if` per rule in table
+//! order, the smallest code (what a Cortex-M0 gets: `.ci/run` holds
+//! `rules/demos.lr`'s within 2 KB); and the lookup, the rules as bit sets
+//! in `const` tables, one table per 8-bit chunk of the key a rule
+//! constrains, ANDed, the first match found by a de Bruijn multiply (the
+//! layout of `lrc_runtime::lookup`, on 32-bit words): a fixed number of
+//! loads and no branch on the rules, the fastest shape, and 1 KB per chunk
+//! for up to 32 rules. A prefix ([`CSettings`], `lrc emit --c
+//! --prefix NAME`) renames every name the files define (`NAME_decide`,
+//! `NAME_label`, `NAME_STAY`, the include guard), so two tables link into
+//! one firmware.
 //!
 //! A key design decision is that the text is pure printable ASCII: the
 //! table's own text (comments, name, meta values, the origin path) goes
@@ -44,6 +58,137 @@ pub struct CCode {
     pub header: String,
     /// The source (`rules.c`), which includes the header by its name.
     pub source: String,
+}
+
+/// The shape of the generated `lrc_decide` (module doc).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum CShape {
+    /// One test per rule, in table order: the smallest code.
+    #[default]
+    Chain,
+    /// Bit sets of rules from one `const` table per 8-bit chunk of the key:
+    /// the fastest, and larger.
+    Lookup,
+}
+
+/// How to generate C: the shape and the prefix of the names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CSettings {
+    shape: CShape,
+    prefix: String,
+}
+
+impl Default for CSettings {
+    fn default() -> Self {
+        CSettings {
+            shape: CShape::Chain,
+            prefix: "lrc".to_string(),
+        }
+    }
+}
+
+impl CSettings {
+    /// Default: the chain, names prefixed `lrc` (`lrc_decide`).
+    pub fn builder() -> CSettingsBuilder {
+        CSettingsBuilder(CSettings::default())
+    }
+
+    pub fn shape(&self) -> CShape {
+        self.shape
+    }
+
+    pub fn prefix(&self) -> &str {
+        &self.prefix
+    }
+}
+
+/// Builds [`CSettings`]; [`CSettingsBuilder::build`] checks them.
+#[derive(Clone, Debug)]
+pub struct CSettingsBuilder(CSettings);
+
+/// The longest prefix: the external name `PREFIX_decide` stays within the
+/// 31 significant characters C99 promises for external names (internal
+/// ones get 63, `PREFIX_proves_connected` included).
+pub const MAX_PREFIX: usize = 24;
+
+impl CSettingsBuilder {
+    /// Default [`CShape::Chain`].
+    pub fn shape(mut self, shape: CShape) -> Self {
+        self.0.shape = shape;
+        self
+    }
+
+    /// The prefix of every name the files define: `PREFIX_decide`,
+    /// `PREFIX_label`, and upper-cased `PREFIX_STAY`, `PREFIX_RULES_NAME`,
+    /// `PREFIX_RULES_H`. Default `lrc`. An ASCII letter, then letters,
+    /// digits and `_`, at most [`MAX_PREFIX`] characters.
+    pub fn prefix(mut self, prefix: impl Into<String>) -> Self {
+        self.0.prefix = prefix.into();
+        self
+    }
+
+    pub fn build(self) -> Result<CSettings> {
+        let p = &self.0.prefix;
+        let identifier = p.starts_with(|c: char| c.is_ascii_alphabetic())
+            && p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !identifier || p.len() > MAX_PREFIX {
+            return Err(Error::usage(format!(
+                "the C prefix {p:?} is not a name: use an ASCII letter, then letters, digits and `_`, at most {MAX_PREFIX} characters"
+            )));
+        }
+        Ok(self.0)
+    }
+}
+
+/// The names a prefix gives: `lower` for functions and types, `upper` for
+/// macros.
+struct Names {
+    lower: String,
+    upper: String,
+}
+
+impl Names {
+    fn of(settings: &CSettings) -> Names {
+        Names {
+            lower: settings.prefix.clone(),
+            upper: settings.prefix.to_ascii_uppercase(),
+        }
+    }
+
+    /// `text` with `lrc_` and `LRC_` replaced by the prefix (the fixed texts
+    /// below are written with the default names), but for the lines that
+    /// begin with [`RAW`]: they hold the table's own text (names, comments,
+    /// paths), which is kept as it is, the marker dropped.
+    fn apply(&self, text: &str) -> String {
+        let mut out = String::with_capacity(text.len());
+        for line in text.split_inclusive('\n') {
+            match line.strip_prefix(RAW) {
+                Some(raw) => out.push_str(raw),
+                None => out.push_str(
+                    &line
+                        .replace("lrc_", &format!("{}_", self.lower))
+                        .replace("LRC_", &format!("{}_", self.upper)),
+                ),
+            }
+        }
+        out
+    }
+}
+
+/// The mark of a line that carries the table's own text (see
+/// [`Names::apply`]); never in the output, since [`comment_text`] and
+/// [`string_literal`] write every control character escaped.
+const RAW: char = '\u{0}';
+
+impl Names {
+    /// A line naming the table, with its macro's name already prefixed.
+    fn name_define(&self, table: &Table) -> String {
+        format!(
+            "{RAW}#define {}_RULES_NAME {}\n",
+            self.upper,
+            string_literal(&table.header().name)
+        )
+    }
 }
 
 /// Where the header of the C file `path` goes (`rules.c` → `rules.h`), and
@@ -78,9 +223,20 @@ pub fn header_path(path: &Path) -> Result<(PathBuf, String)> {
 /// shown in a comment); the source includes the header as `header_name`
 /// (see [`header_path`]).
 pub fn generate(table: &Table, origin: &str, header_name: &str) -> CCode {
+    generate_with(table, origin, header_name, &CSettings::default())
+}
+
+/// [`generate`] in the shape and with the prefix of `settings`.
+pub fn generate_with(
+    table: &Table,
+    origin: &str,
+    header_name: &str,
+    settings: &CSettings,
+) -> CCode {
+    let names = Names::of(settings);
     CCode {
-        header: header(table, origin),
-        source: source(table, origin, header_name),
+        header: names.apply(&header(table, origin, &names)),
+        source: names.apply(&source(table, origin, header_name, settings.shape)),
     }
 }
 
@@ -91,11 +247,11 @@ fn banner(out: &mut String, origin: &str, what: &str) {
         "// {what}, generated by lrc {} from",
         env!("CARGO_PKG_VERSION")
     );
-    let _ = writeln!(out, "// {}", comment_text(origin));
+    let _ = writeln!(out, "{RAW}// {}", comment_text(origin));
     out.push_str("// Do not edit: change the .lr file and generate again.\n");
 }
 
-fn header(table: &Table, origin: &str) -> String {
+fn header(table: &Table, origin: &str, names: &Names) -> String {
     let mut out = String::new();
     banner(&mut out, origin, "The rule table as C99");
     let guarded = table.header().guarded();
@@ -136,11 +292,8 @@ fn header(table: &Table, origin: &str) -> String {
             label.index()
         );
     }
-    let _ = writeln!(
-        out,
-        "\n// The table's name (UTF-8).\n#define LRC_RULES_NAME {}",
-        string_literal(&table.header().name)
-    );
+    out.push_str("\n// The table's name (UTF-8).\n");
+    out.push_str(&names.name_define(table));
     let _ = writeln!(
         out,
         "// 1 when lrc_decide guards its moves, 0 for an unguarded table.\n#define LRC_RULES_GUARDED {}",
@@ -155,7 +308,7 @@ fn header(table: &Table, origin: &str) -> String {
     out
 }
 
-fn source(table: &Table, origin: &str, header_name: &str) -> String {
+fn source(table: &Table, origin: &str, header_name: &str, shape: CShape) -> String {
     let mut out = String::new();
     banner(&mut out, origin, "The rule table as C99");
     out.push_str("//\n");
@@ -165,62 +318,58 @@ fn source(table: &Table, origin: &str, header_name: &str) -> String {
         if line.is_empty() {
             out.push_str("//\n");
         } else {
-            let _ = writeln!(out, "// {}", comment_text(line));
+            let _ = writeln!(out, "{RAW}// {}", comment_text(line));
         }
     }
     out.push('\n');
     // The header name was checked by `header_path`; a caller that did not
     // check it still gets a file that cannot break out of the directive.
-    let _ = writeln!(out, "#include {}", string_literal(header_name));
+    let _ = writeln!(out, "{RAW}#include {}", string_literal(header_name));
     out.push('\n');
-    let guarded = table.header().guarded();
-    if guarded {
+    let needs_guard = super::rust::needs_guard(table);
+    if needs_guard.iter().any(|&g| g) {
         out.push_str(GUARD);
+        out.push('\n');
+    }
+    let guarded = table.header().guarded();
+    out.push_str(
+        "// What a module that sees `window` does: the action of the first rule\n\
+         // whose pattern matches, STAY when none does",
+    );
+    if guarded {
         out.push_str(
-            "\n\
-             // The action of the first rule whose pattern matches, STAY when none\n\
-             // does, before the guard.\n\
-             static lrc_label lrc_first_match(uint64_t window)\n",
+            ", and STAY for a move the\n\
+             // window cannot prove keeps the robot connected (the guard, called for\n\
+             // the rules whose pattern does not prove it).\n",
         );
     } else {
-        out.push_str(
-            "// What a module that sees `window` does: the action of the first rule\n\
-             // whose pattern matches, STAY when none does. The table is unguarded.\n\
-             lrc_label lrc_decide(uint64_t window)\n",
-        );
+        out.push_str(".\n// The table is unguarded: a move may disconnect the robot.\n");
     }
-    out.push_str("{\n");
-    chain(&mut out, table);
-    out.push_str("}\n");
-    if guarded {
-        out.push_str(
-            "\n\
-             // What a module that sees `window` does: the first matching rule's\n\
-             // action, STAY when none matches, and STAY for a move the window\n\
-             // cannot prove keeps the robot connected.\n\
-             lrc_label lrc_decide(uint64_t window)\n\
-             {\n\
-             \x20   lrc_label label = lrc_first_match(window);\n\
-             \x20   if (label == LRC_STAY || lrc_proves_connected(window)) {\n\
-             \x20       return label;\n\
-             \x20   }\n\
-             \x20   return LRC_STAY;\n\
-             }\n",
-        );
+    match shape {
+        CShape::Chain => {
+            out.push_str("lrc_label lrc_decide(uint64_t window)\n{\n");
+            chain(&mut out, table, &needs_guard);
+            out.push_str("}\n");
+        }
+        CShape::Lookup => lookup(&mut out, table, &needs_guard),
     }
     out
 }
 
 /// The body of the first-match function: one test per rule in table
 /// order, up to the first rule that tests nothing (it always matches).
-fn chain(out: &mut String, table: &Table) {
+fn chain(out: &mut String, table: &Table, needs_guard: &[bool]) {
     let compiled = table.compile();
     let mut tested = false;
-    for (rule, c) in table.rules().iter().zip(compiled.iter()) {
-        let action = format!("LRC_{}", rule.action.name());
-        let _ = writeln!(out, "    // {}", comment_text(&rule.name));
+    for ((rule, c), &guard) in table.rules().iter().zip(compiled.iter()).zip(needs_guard) {
+        let action = if guard {
+            format!("lrc_guarded(window, LRC_{})", rule.action.name())
+        } else {
+            format!("LRC_{}", rule.action.name())
+        };
+        let _ = writeln!(out, "{RAW}    // {}", comment_text(&rule.name));
         if c.mask == 0 {
-            if !tested {
+            if !tested && !guard {
                 out.push_str("    (void)window;\n");
             }
             let _ = writeln!(out, "    return {action};");
@@ -237,6 +386,133 @@ fn chain(out: &mut String, table: &Table) {
         out.push_str("    (void)window;\n");
     }
     out.push_str("    return LRC_STAY;\n");
+}
+
+/// The multiplier of the de Bruijn sequence B(2, 5): `(x * DE_BRUIJN) >> 27`
+/// is distinct for each of the 32 one-bit words x, so it finds the lowest
+/// set bit of a word portably (C99 has no count of trailing zeros).
+const DE_BRUIJN: u32 = 0x077c_b531;
+
+/// The body of the lookup shape: the chunk tables, the answers by de
+/// Bruijn index, `lrc_decide`.
+fn lookup(out: &mut String, table: &Table, needs_guard: &[bool]) {
+    let compiled = table.compile();
+    let words = compiled.len().div_ceil(32);
+    let shifts: Vec<u32> = {
+        let mut left = crate::runtime::lookup::constrained_bits(&compiled);
+        let mut shifts = Vec::new();
+        while left != 0 {
+            let start = left.trailing_zeros();
+            shifts.push(start);
+            left &= !(0xff << start);
+        }
+        shifts
+    };
+    if compiled.is_empty() {
+        out.push_str("lrc_label lrc_decide(uint64_t window)\n{\n    (void)window;\n    return LRC_STAY;\n}\n");
+        return;
+    }
+    // admits[w][c][v]: bit i when rule 32w + i admits value v of chunk c.
+    let mut admits = vec![vec![[0u32; 256]; shifts.len()]; words];
+    let mut answers = vec![[0u8; 32]; words];
+    for (i, (rule, &guard)) in compiled.iter().zip(needs_guard).enumerate() {
+        let (w, bit) = (i / 32, i % 32);
+        for (c, &shift) in shifts.iter().enumerate() {
+            let (mask, value) = ((rule.mask >> shift) & 0xff, (rule.value >> shift) & 0xff);
+            for v in 0..256u64 {
+                if v & mask == value {
+                    admits[w][c][v as usize] |= 1 << bit;
+                }
+            }
+        }
+        let slot = ((1u32 << bit).wrapping_mul(DE_BRUIJN) >> 27) as usize;
+        answers[w][slot] = rule.action.index() | if guard { 0x80 } else { 0 };
+    }
+    out.push_str("// The rules in table order, bit i of word w being rule 32w + i:\n");
+    for (i, rule) in table.rules().iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{RAW}//   word {}, bit {:2}: {}",
+            i / 32,
+            i % 32,
+            comment_text(&rule.name)
+        );
+    }
+    out.push_str("// For each 8-bit chunk of the window that a rule constrains (the window\n// shifted right by ");
+    let shown: Vec<String> = shifts.iter().map(u32::to_string).collect();
+    let _ = write!(out, "{}", shown.join(", "));
+    out.push_str("), the rules\n// each of its 256 values admits.\n");
+    let _ = writeln!(
+        out,
+        "static const uint32_t lrc_admits[{words}][{}][256] = {{",
+        shifts.len().max(1)
+    );
+    for word in &admits {
+        out.push_str("    {\n");
+        if word.is_empty() {
+            // No rule constrains a bit: a never-read row keeps the array valid C.
+            out.push_str("        {0u}\n");
+        }
+        for chunk in word {
+            out.push_str("        {\n");
+            for row in chunk.chunks(8) {
+                let cells: Vec<String> = row.iter().map(|x| format!("0x{x:08x}u")).collect();
+                let _ = writeln!(out, "            {},", cells.join(", "));
+            }
+            out.push_str("        },\n");
+        }
+        out.push_str("    },\n");
+    }
+    out.push_str("};\n\n");
+    out.push_str(
+        "// The answer of the rule of each bit, at the bit's de Bruijn index: the\n\
+         // label, plus 128 when its move passes the guard.\n",
+    );
+    let _ = writeln!(out, "static const uint8_t lrc_answers[{words}][32] = {{");
+    for word in &answers {
+        let cells: Vec<String> = word.iter().map(u8::to_string).collect();
+        let _ = writeln!(out, "    {{{}}},", cells.join(", "));
+    }
+    out.push_str("};\n\n");
+    out.push_str("lrc_label lrc_decide(uint64_t window)\n{\n");
+    for (c, shift) in shifts.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "    uint32_t chunk{c} = (uint32_t)(window >> {shift}) & 0xffu;"
+        );
+    }
+    out.push_str("    uint32_t alive;\n    uint8_t answer;\n");
+    let any_guard = needs_guard.iter().any(|&g| g);
+    for w in 0..words {
+        let present = if (w + 1) * 32 <= compiled.len() {
+            u32::MAX
+        } else {
+            (1u32 << (compiled.len() - 32 * w)) - 1
+        };
+        let terms: Vec<String> = (0..shifts.len())
+            .map(|c| format!("lrc_admits[{w}][{c}][chunk{c}]"))
+            .collect();
+        if terms.is_empty() {
+            let _ = writeln!(out, "    alive = UINT32_C(0x{present:08x});");
+            out.push_str("    (void)window;\n");
+        } else {
+            let _ = writeln!(out, "    alive = {};", terms.join("\n        & "));
+        }
+        out.push_str("    if (alive != 0u) {\n");
+        let _ = writeln!(
+            out,
+            "        answer = lrc_answers[{w}][((alive & (0u - alive)) * UINT32_C(0x{DE_BRUIJN:08x})) >> 27];"
+        );
+        if any_guard {
+            out.push_str(
+                "        if (answer >= 128u) {\n\
+                 \x20           return lrc_guarded(window, (lrc_label)(answer - 128u));\n\
+                 \x20       }\n",
+            );
+        }
+        out.push_str("        return answer;\n    }\n");
+    }
+    out.push_str("    return LRC_STAY;\n}\n");
 }
 
 /// `lrc_runtime::guard::proves_connected` in C, on 32-bit words.
@@ -289,6 +565,13 @@ static int lrc_proves_connected(uint64_t window)
         }
         reach = next;
     }
+}
+
+// `label`, or STAY when the window cannot prove the move keeps the robot
+// connected: the answer of a rule whose pattern does not prove it.
+static lrc_label lrc_guarded(uint64_t window, lrc_label label)
+{
+    return lrc_proves_connected(window) ? label : LRC_STAY;
 }
 ";
 

@@ -15,6 +15,14 @@
 //!   arm. A node budget bounds the code: past it a node tests its
 //!   remaining rules in order, like the chain.
 //!
+//! - [`Shape::Lookup`]: the rules as `CompiledRule`s and a `static`
+//!   `lrc_runtime::lookup::Lookup` the compiler builds from them: one table
+//!   load per 8-bit chunk of the key that a rule constrains, ANDed into the
+//!   set of matching rules, the first of them its lowest bit. A fixed number
+//!   of loads and no branch on the rules: the fastest shape measured
+//!   (`docs/guide/emit.md`), and the largest (a 2 KB table per chunk of up
+//!   to 64 rules).
+//!
 //! A depth limit (`max_depth`) makes the tree test at most that many cells
 //! before a chain of the rules left.
 //!
@@ -48,6 +56,8 @@ pub enum Shape {
     /// One `match` with a guard per rule, in table order (module doc).
     #[default]
     Chain,
+    /// Chunk tables of rule sets, `lrc_runtime::lookup` (module doc).
+    Lookup,
 }
 
 /// How to generate: the shape and, for trees, the node budget.
@@ -143,6 +153,10 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
     let names: Vec<&str> = table.rules().iter().map(|r| r.name.as_str()).collect();
     let actions: Vec<Label> = table.rules().iter().map(|r| r.action).collect();
     let body = match settings.shape {
+        Shape::Lookup => {
+            lookup(&mut out, table);
+            return out;
+        }
         Shape::Chain => Node::Chain(rules),
         Shape::Tree => {
             let mut budget = settings.max_nodes;
@@ -153,11 +167,7 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
     // A guarded table guards only the rules whose pattern does not prove
     // their move safe (`Table::self_guarded`): elsewhere the guard could
     // never change the answer, so it costs nothing there.
-    let guarded: Vec<bool> = if table.header().guarded() {
-        table.self_guarded().iter().map(|proved| !proved).collect()
-    } else {
-        vec![false; actions.len()]
-    };
+    let guarded = needs_guard(table);
     let uses_guard = guarded
         .iter()
         .zip(&actions)
@@ -175,33 +185,8 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
     }
     let _ = writeln!(out, "use lrc_runtime::{{Controller, Label, WindowKey}};");
     out.push('\n');
-    out.push_str(
-        "/// The table as a controller: [`decide`] behind the runtime's `Controller`.\n\
-         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]\n\
-         pub struct Rules;\n\
-         \n\
-         impl Controller for Rules {\n\
-         \x20   #[inline]\n\
-         \x20   fn decide(&self, key: WindowKey) -> Label {\n\
-         \x20       decide(key)\n\
-         \x20   }\n\
-         }\n\
-         \n",
-    );
-    if table.header().guarded() {
-        out.push_str(
-            "/// What a module that sees `key` does: the action of the first rule\n\
-             /// whose pattern matches, STAY when none does, and STAY for a move\n\
-             /// the window cannot prove keeps the robot connected (the runtime's\n\
-             /// guard, called for the rules whose pattern does not prove it).\n",
-        );
-    } else {
-        out.push_str(
-            "/// What a module that sees `key` does: the action of the first rule\n\
-             /// whose pattern matches, STAY when none does. The table is\n\
-             /// unguarded (`meta unguarded`): a move may disconnect the robot.\n",
-        );
-    }
+    controller_impl(&mut out);
+    decide_doc(&mut out, table);
     let _ = writeln!(out, "pub fn decide({key}: WindowKey) -> Label {{");
     // `decide`, then each deferred subtree as a function, in the order
     // they are called (numbered from 1), until none is left.
@@ -249,6 +234,9 @@ fn preamble(out: &mut String, table: &Table, origin: &str, settings: &RustSettin
         ),
         Shape::Tree => "a decision tree over the cells the rules test".to_string(),
         Shape::Chain => "one match arm per rule, in table order".to_string(),
+        Shape::Lookup => {
+            "the set of matching rules from one table per 8-bit chunk of the key".to_string()
+        }
     };
     let _ = writeln!(out, "// Shape of `decide`: {shape_text}.");
     out.push_str("//\n");
@@ -267,6 +255,115 @@ fn preamble(out: &mut String, table: &Table, origin: &str, settings: &RustSettin
          // south) is `key.cell_bits(k)`: bit 0 a module, bit 1 an obstacle.\n\
          \n",
     );
+}
+
+/// Per rule, whether its answer must pass the runtime's guard: a guarded
+/// table guards only the rules whose pattern does not prove their move
+/// safe (`Table::self_guarded`); elsewhere the guard could never change the
+/// answer, so it costs nothing there. Shared with the C emitter.
+pub(crate) fn needs_guard(table: &Table) -> Vec<bool> {
+    if table.header().guarded() {
+        table
+            .self_guarded()
+            .iter()
+            .zip(table.rules())
+            .map(|(proved, rule)| !proved && rule.action != Label::Stay)
+            .collect()
+    } else {
+        vec![false; table.rules().len()]
+    }
+}
+
+/// The header, the `Rules` controller and `decide` of the lookup shape.
+fn lookup(out: &mut String, table: &Table) {
+    let compiled = table.compile();
+    let guarded = needs_guard(table);
+    let words = compiled.len().div_ceil(64);
+    let chunks = crate::runtime::lookup::chunk_count(&compiled);
+    out.push_str(
+        "use lrc_runtime::lookup::Lookup;\n\
+         use lrc_runtime::{CompiledRule, Controller, Label, WindowKey};\n\
+         \n",
+    );
+    controller_impl(out);
+    out.push_str(
+        "/// The rules in table order: the bits each constrains (`mask`), what\n\
+         /// they must be (`value`) and its action.\n",
+    );
+    if compiled.is_empty() {
+        out.push_str("const RULES: [CompiledRule; 0] = [];\n\n");
+    } else {
+        let _ = writeln!(out, "const RULES: [CompiledRule; {}] = [", compiled.len());
+    }
+    for (rule, c) in table.rules().iter().zip(&compiled) {
+        let _ = writeln!(out, "    // {}", comment_text(&rule.name));
+        let _ = writeln!(
+            out,
+            "    CompiledRule {{\n        mask: {},\n        value: {},\n        action: Label::{},\n    }},",
+            hex(c.mask),
+            hex(c.value),
+            label_variant(c.action)
+        );
+    }
+    if !compiled.is_empty() {
+        out.push_str("];\n\n");
+    }
+    let mut guard_words = vec![0u64; words];
+    for (i, _) in guarded.iter().enumerate().filter(|(_, &g)| g) {
+        guard_words[i / 64] |= 1 << (i % 64);
+    }
+    let guard_words: Vec<String> = guard_words.iter().map(|&w| hex(w)).collect();
+    out.push_str(
+        "/// For each 8-bit chunk of the key a rule constrains, the set of rules\n\
+         /// each of its values admits, built by the compiler from `RULES`; bit i\n\
+         /// of the last argument: rule i's move passes the runtime's guard.\n",
+    );
+    let _ = writeln!(
+        out,
+        "static LOOKUP: Lookup<{words}, {chunks}> = Lookup::new(&RULES, [{}]);",
+        guard_words.join(", ")
+    );
+    out.push('\n');
+    decide_doc(out, table);
+    let _ = writeln!(
+        out,
+        "pub fn decide(key: WindowKey) -> Label {{\n    LOOKUP.decide(key)\n}}"
+    );
+}
+
+/// `Rules`, the table as the runtime's `Controller`.
+fn controller_impl(out: &mut String) {
+    out.push_str(
+        "/// The table as a controller: [`decide`] behind the runtime's `Controller`.\n\
+         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]\n\
+         pub struct Rules;\n\
+         \n\
+         impl Controller for Rules {\n\
+         \x20   #[inline]\n\
+         \x20   fn decide(&self, key: WindowKey) -> Label {\n\
+         \x20       decide(key)\n\
+         \x20   }\n\
+         }\n\
+         \n",
+    );
+}
+
+/// The doc comment of `decide`.
+fn decide_doc(out: &mut String, table: &Table) {
+    if table.header().guarded() {
+        out.push_str(
+            "/// What a module that sees `key` does: the action of the first rule\n\
+             /// whose pattern matches, STAY when none does, and STAY for a move\n\
+             /// the window cannot prove keeps the robot connected (the runtime's\n\
+             /// guard, called for the rules whose pattern does not prove it).\n",
+        );
+    } else {
+        out.push_str(
+            "/// What a module that sees `key` does: the action of the first rule\n\
+             /// whose pattern matches, STAY when none does. The table is\n\
+             /// unguarded (`meta unguarded`): a move may disconnect the robot.\n",
+        );
+    }
 }
 
 /// `text` as it may stand in a `//` comment: every character that would

@@ -13,14 +13,19 @@
 //! built with `make` for both gaits and its episodes' traces are lrc's
 //! simulator's.
 //!
+//! Every check runs on both shapes, the chain and the lookup; a prefix
+//! (`--prefix`) renames what the files define, and two tables so renamed
+//! link into one program that decides as both interpreters.
+//!
 //! Without a C compiler (`cc`, or `$CC`) or `make` the tests that need them
 //! say so loudly on stderr and pass; everything else still runs.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use lrc::emit::c::{CSettings, CShape};
 use lrc::rules::Table;
-use lrc::runtime::{Cell, Controller, WindowKey};
+use lrc::runtime::{Cell, Controller, Label, WindowKey};
 
 use crate::common::{lrc, lrc_in};
 
@@ -246,10 +251,16 @@ fn compile_and_compare(cc: &str, dir: &Path, table: &Table, code: &lrc::emit::c:
 
 /// `nm rules.o`: `lrc_decide` is the only external symbol, nothing is
 /// undefined (no library call, not even `memcpy`), and no symbol is data
-/// or bss (no globals; read-only data would be allowed). Skipped without
-/// `nm`.
+/// or bss (no globals; read-only data, the lookup's tables, is allowed).
+/// Skipped without `nm`.
 fn no_data_and_no_calls(dir: &Path) {
-    let Ok(out) = Command::new("nm").current_dir(dir).arg("rules.o").output() else {
+    defines_alone(dir, "rules.o", &["lrc_decide"]);
+}
+
+/// `nm object`: `external` are its only external symbols, nothing is
+/// undefined, nothing is data or bss.
+fn defines_alone(dir: &Path, object: &str, external_names: &[&str]) {
+    let Ok(out) = Command::new("nm").current_dir(dir).arg(object).output() else {
         eprintln!("!!! nm not found: the object's symbols are NOT checked");
         return;
     };
@@ -270,7 +281,27 @@ fn no_data_and_no_calls(dir: &Path) {
             external.push(name);
         }
     }
-    assert_eq!(external, ["lrc_decide"], "{text}");
+    external.sort();
+    let mut want = external_names.to_vec();
+    want.sort();
+    assert_eq!(external, want, "{text}");
+}
+
+/// The shapes every table's C is checked in.
+fn shapes() -> [(CShape, CSettings); 2] {
+    [CShape::Chain, CShape::Lookup]
+        .map(|shape| (shape, CSettings::builder().shape(shape).build().unwrap()))
+}
+
+/// Whether some rule of `table` must pass the guard: a guarded table's
+/// move rule whose pattern does not prove it (`Table::self_guarded`).
+fn calls_the_guard(table: &Table) -> bool {
+    table.header().guarded()
+        && table
+            .self_guarded()
+            .iter()
+            .zip(table.rules())
+            .any(|(&proved, rule)| !proved && rule.action != Label::Stay)
 }
 
 /// The header line `meta unguarded "..."` added to a table's text.
@@ -382,21 +413,27 @@ fn the_c_decides_as_the_interpreter_on_every_probe() {
     };
     let mut checked = 0;
     for (name, table) in tables() {
-        let dir = tempfile::tempdir().unwrap();
-        let code = lrc::emit::c::generate(&table, &name, "rules.h");
-        let moves = compile_and_compare(&cc, dir.path(), &table, &code);
-        if !name.contains("no_rules") {
-            assert!(moves > 0, "{name}: the probe never moves");
+        for (shape, settings) in shapes() {
+            let dir = tempfile::tempdir().unwrap();
+            let code = lrc::emit::c::generate_with(&table, &name, "rules.h", &settings);
+            let moves = compile_and_compare(&cc, dir.path(), &table, &code);
+            if !name.contains("no_rules") {
+                assert!(moves > 0, "{name} {shape:?}: the probe never moves");
+            }
+            checked += 1;
         }
-        checked += 1;
     }
-    assert_eq!(checked, 9);
+    assert_eq!(checked, 18);
 }
 
 #[test]
 fn the_text_is_printable_ascii_and_includes_stdint_alone() {
-    for (name, table) in tables() {
-        let code = lrc::emit::c::generate(&table, &name, "rules.h");
+    for ((name, table), (shape, settings)) in tables()
+        .into_iter()
+        .flat_map(|t| shapes().map(|s| (t.clone(), s)))
+    {
+        let name = format!("{name} {shape:?}");
+        let code = lrc::emit::c::generate_with(&table, &name, "rules.h", &settings);
         for (file, text) in [("rules.h", &code.header), ("rules.c", &code.source)] {
             for (n, line) in text.lines().enumerate() {
                 assert!(
@@ -421,18 +458,27 @@ fn the_text_is_printable_ascii_and_includes_stdint_alone() {
                 ["#include \"rules.h\""]
             };
             assert_eq!(includes, want, "{name} {file}");
-            // No variable at file scope: every `static` is a function.
+            // No variable at file scope: every `static` is a function or
+            // a `const` table.
             for line in text.lines().filter(|l| l.starts_with("static")) {
-                assert!(line.ends_with(')'), "{name} {file}: {line}");
+                assert!(
+                    line.ends_with(')') || line.starts_with("static const "),
+                    "{name} {file}: {line}"
+                );
             }
         }
-        // Guarded tables carry the guard, unguarded ones do not.
+        // The guard is there when a rule needs it, and only then (the
+        // compiler would refuse an unused static function).
         assert_eq!(
             code.source.contains("lrc_proves_connected"),
-            table.header().guarded(),
+            calls_the_guard(&table),
             "{name}"
         );
     }
+    // The hand tables prove their moves in their patterns; the compiled
+    // one does not always.
+    assert!(!calls_the_guard(&table("rules/eastward.lr")));
+    assert!(calls_the_guard(&table("rules/demos.lr")));
     // The hostile text survives, escaped, in the comments.
     let code = lrc::emit::c::generate(&parse(&hostile_text()), "hostile.lr", "rules.h");
     assert!(code
@@ -516,7 +562,7 @@ fn emit_c_refuses_bad_input_and_writes_nothing() {
     // A missing folder, a name that is not NAME.c, a name #include cannot
     // carry, no -o, a Rust shape.
     let missing = dir.path().join("no-such-folder/rules.c");
-    let cases: [(Vec<String>, &str); 6] = [
+    let cases: [(Vec<String>, &str); 9] = [
         (
             vec!["-o".into(), missing.to_str().unwrap().into()],
             "does not exist",
@@ -541,7 +587,34 @@ fn emit_c_refuses_bad_input_and_writes_nothing() {
                 "--shape".into(),
                 "tree".into(),
             ],
-            "--shape and --max-depth are for --rust",
+            "--shape tree and --max-depth are for --rust",
+        ),
+        (
+            vec![
+                "-o".into(),
+                in_dir("rules.c"),
+                "--prefix".into(),
+                "9lives".into(),
+            ],
+            "--prefix",
+        ),
+        (
+            vec![
+                "-o".into(),
+                in_dir("rules.c"),
+                "--prefix".into(),
+                "a-b".into(),
+            ],
+            "--prefix",
+        ),
+        (
+            vec![
+                "-o".into(),
+                in_dir("rules.c"),
+                "--prefix".into(),
+                "a".repeat(25),
+            ],
+            "at most 24 characters",
         ),
     ];
     for (extra, message) in cases {
@@ -551,6 +624,9 @@ fn emit_c_refuses_bad_input_and_writes_nothing() {
         assert_eq!(code, 2, "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
+    // A prefix is for C.
+    let (code, _, stderr) = lrc(&["emit", "rules/eastward.lr", "--rust", "--prefix", "x"]);
+    assert_eq!(code, 2, "{stderr}");
     // --rust and --c together: one target at a time.
     let (code, _, _) = lrc(&[
         "emit",
@@ -624,5 +700,218 @@ fn the_c_controller_example_builds_with_make_and_walks_as_the_simulator() {
             }
             assert!(!c_moves.is_empty(), "{rules} {rect}: no move");
         }
+    }
+}
+
+/// A driver that decides every key (8 bytes little-endian each) of
+/// `argv[1]` with both tables, one byte each per decision to `argv[2]`.
+const TWO_TABLES: &str = r#"#include <stdio.h>
+#include <stdint.h>
+#include "east.h"
+#include "demos.h"
+
+int main(int argc, char **argv)
+{
+    FILE *in;
+    FILE *out;
+    unsigned char b[8];
+    east_label e;
+    demos_label d;
+    if (argc != 3) {
+        return 2;
+    }
+    in = fopen(argv[1], "rb");
+    out = fopen(argv[2], "wb");
+    if (in == NULL || out == NULL) {
+        return 2;
+    }
+    while (fread(b, 1, 8, in) == 8) {
+        uint64_t key = 0;
+        int i;
+        for (i = 7; i >= 0; i--) {
+            key = (key << 8) | b[i];
+        }
+        e = east_decide(key);
+        d = demos_decide(key);
+        fputc(e, out);
+        fputc(d, out);
+    }
+    fclose(in);
+    if (fclose(out) != 0) {
+        return 2;
+    }
+    printf("%s %d %s %d %d %d\n", EAST_RULES_NAME, EAST_RULES_GUARDED, DEMOS_RULES_NAME,
+        DEMOS_RULES_GUARDED, EAST_NE, DEMOS_STAY);
+    return 0;
+}
+"#;
+
+/// `lrc emit --c --prefix`: two tables, one a chain and one a lookup, each
+/// with its own prefix, compile into one program (both headers included in
+/// one file, both objects linked), and each decides as its interpreter on
+/// the other's probe and its own.
+#[test]
+fn two_prefixed_tables_link_into_one_program() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let east = path("east.c");
+    let demos = path("demos.c");
+    for args in [
+        vec![
+            "emit",
+            "rules/eastward.lr",
+            "--c",
+            "--prefix",
+            "east",
+            "-o",
+            &east,
+        ],
+        vec![
+            "emit",
+            "rules/demos.lr",
+            "--c",
+            "--shape",
+            "lookup",
+            "--prefix",
+            "demos",
+            "-o",
+            &demos,
+        ],
+    ] {
+        let (code, _, stderr) = lrc(&args);
+        assert_eq!(code, 0, "{stderr}");
+    }
+    let header = std::fs::read_to_string(dir.path().join("demos.h")).unwrap();
+    for name in [
+        "#ifndef DEMOS_RULES_H",
+        "typedef uint8_t demos_label;",
+        "#define DEMOS_STAY ((demos_label)0)",
+        "#define DEMOS_RULES_NAME \"compiled\"",
+        "demos_label demos_decide(uint64_t window);",
+    ] {
+        assert!(header.contains(name), "{name}\n{header}");
+    }
+    assert!(
+        !header.contains("lrc_") && !header.contains("LRC_"),
+        "{header}"
+    );
+    let source = std::fs::read_to_string(&demos).unwrap();
+    assert!(!source.contains("lrc_") && !source.contains("LRC_"));
+    let Some(cc) = cc("two_prefixed_tables_link_into_one_program") else {
+        return;
+    };
+    std::fs::write(dir.path().join("driver.c"), TWO_TABLES).unwrap();
+    for file in ["east", "demos"] {
+        run(Command::new(&cc)
+            .current_dir(dir.path())
+            .args(STRICT)
+            .args([
+                "-O2",
+                "-c",
+                &format!("{file}.c"),
+                "-o",
+                &format!("{file}.o"),
+            ]));
+        defines_alone(
+            dir.path(),
+            &format!("{file}.o"),
+            &[&format!("{file}_decide")],
+        );
+    }
+    run(Command::new(&cc).current_dir(dir.path()).args([
+        "-std=c99",
+        "-Wall",
+        "-Wextra",
+        "-Werror",
+        "-pedantic",
+        "-O2",
+        "driver.c",
+        "east.o",
+        "demos.o",
+        "-o",
+        "both",
+    ]));
+    let (east_table, demos_table) = (table("rules/eastward.lr"), table("rules/demos.lr"));
+    let mut keys = probe(&east_table);
+    keys.extend(probe(&demos_table));
+    let bytes: Vec<u8> = keys.iter().flat_map(|k| k.bits().to_le_bytes()).collect();
+    std::fs::write(dir.path().join("keys.bin"), bytes).unwrap();
+    let out = run(Command::new(dir.path().join("both"))
+        .current_dir(dir.path())
+        .args(["keys.bin", "labels.bin"]));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        "eastward 1 compiled 1 2 0\n"
+    );
+    let labels = std::fs::read(dir.path().join("labels.bin")).unwrap();
+    assert_eq!(labels.len(), 2 * keys.len());
+    let (east_c, demos_c) = (east_table.controller(), demos_table.controller());
+    let mut moves = [0, 0];
+    for (key, got) in keys.iter().zip(labels.chunks(2)) {
+        assert_eq!(got[0], east_c.decide(*key).index(), "eastward on\n{key}");
+        assert_eq!(got[1], demos_c.decide(*key).index(), "demos on\n{key}");
+        moves[0] += usize::from(got[0] != 0);
+        moves[1] += usize::from(got[1] != 0);
+    }
+    assert!(moves[0] > 0 && moves[1] > 0, "{moves:?}");
+}
+
+/// Line breaks: a table can never hold one in its name, a rule's name or
+/// a comment (the model refuses it, so neither a `.lr` file nor a program
+/// can make one; a line break in the input path is
+/// `a_hostile_input_path_still_gives_c_that_compiles`). The line and
+/// paragraph separators and NEL it does accept, with bidi controls, `*/`,
+/// `??/` and a final backslash, in a name and a comment made through the
+/// API, give printable ASCII C that compiles, in both shapes and with a
+/// prefix.
+#[test]
+fn line_breaks_are_refused_and_line_separators_give_c_that_compiles() {
+    use lrc::rules::{Header, Pattern, Rule};
+    let pattern = Pattern::from_picture([
+        "? ? ? ? ?",
+        "? ? ? ? ?",
+        "? ? @ . ?",
+        "? ? o o ?",
+        "? ? ? ? ?",
+    ])
+    .unwrap();
+    let east = |comment: &str| Rule::new("east", pattern, Label::E).with_comment([comment]);
+    for broken in ["line\nbreak", "carriage\rreturn"] {
+        assert!(Table::new(Header::new(broken), vec![east("fine")]).is_err());
+        assert!(Table::new(Header::new("fine"), vec![east(broken)]).is_err());
+        let named = Rule::new(broken, pattern, Label::E);
+        assert!(Table::new(Header::new("fine"), vec![named]).is_err());
+    }
+    let evil = "line\u{2028}sep\u{85}nel\u{2029} */ /* ??/ \u{202e}\u{2066} end\\";
+    let built = Table::new(Header::new(evil), vec![east(evil)]).unwrap();
+    let cc = cc("line_breaks_are_refused_and_line_separators_give_c_that_compiles");
+    for (shape, _) in shapes() {
+        let settings = CSettings::builder()
+            .shape(shape)
+            .prefix("evil")
+            .build()
+            .unwrap();
+        let code = lrc::emit::c::generate_with(&built, evil, "evil.h", &settings);
+        for text in [&code.header, &code.source] {
+            for line in text.lines() {
+                assert!(line.bytes().all(|b| (b' '..=b'~').contains(&b)), "{line:?}");
+                assert!(!line.ends_with('\\') && !line.contains("??"), "{line:?}");
+            }
+        }
+        assert!(code
+            .source
+            .contains("// // line<U+2028>sep<U+0085>nel<U+2029> *<U+002F>"));
+        assert!(code
+            .header
+            .contains("#define EVIL_RULES_NAME \"line\\342\\200\\250sep"));
+        let Some(cc) = &cc else { continue };
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("evil.h"), &code.header).unwrap();
+        std::fs::write(dir.path().join("evil.c"), &code.source).unwrap();
+        run(Command::new(cc)
+            .current_dir(dir.path())
+            .args(STRICT)
+            .args(["-c", "evil.c", "-o", "evil.o"]));
+        defines_alone(dir.path(), "evil.o", &["evil_decide"]);
     }
 }

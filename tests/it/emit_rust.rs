@@ -29,6 +29,13 @@ fn tree() -> RustSettings {
     RustSettings::builder().shape(Shape::Tree).build().unwrap()
 }
 
+fn lookup() -> RustSettings {
+    RustSettings::builder()
+        .shape(Shape::Lookup)
+        .build()
+        .unwrap()
+}
+
 fn tree3() -> RustSettings {
     RustSettings::builder()
         .shape(Shape::Tree)
@@ -50,6 +57,10 @@ fn the_generated_modules_are_pinned() {
         "eastward_chain",
         generate(&eastward, "rules/eastward.lr", &chain())
     );
+    insta::assert_snapshot!(
+        "eastward_lookup",
+        generate(&eastward, "rules/eastward.lr", &lookup())
+    );
     let demos = table("rules/demos.lr");
     insta::assert_snapshot!("demos_chain", generate(&demos, "rules/demos.lr", &chain()));
     // The compiled table's tree is too long to read as a snapshot; pin
@@ -66,7 +77,7 @@ fn the_generated_modules_are_pinned() {
 fn generation_is_deterministic() {
     for path in ["rules/eastward.lr", "rules/demos.lr"] {
         let t = table(path);
-        for settings in [tree(), tree3(), chain()] {
+        for settings in [tree(), tree3(), chain(), lookup()] {
             assert_eq!(generate(&t, path, &settings), generate(&t, path, &settings));
         }
     }
@@ -106,6 +117,13 @@ fn generation_is_deterministic() {
     assert!(t3.contains(
         "// Shape of `decide`: a decision tree over the cells the rules test, at most 3 deep."
     ));
+    let args = ["emit", "rules/demos.lr", "--rust", "--shape", "lookup"];
+    let (code, l, _) = lrc(&args);
+    assert_eq!(code, 0);
+    assert_eq!(
+        l,
+        generate(&table("rules/demos.lr"), "rules/demos.lr", &lookup())
+    );
 }
 
 /// rustfmt's layout of `code`, or `None` when rustfmt is not installed.
@@ -140,10 +158,14 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
     for (t, path) in [
         (table("rules/eastward.lr"), "rules/eastward.lr"),
         (table("rules/demos.lr"), "rules/demos.lr"),
+        (
+            table("rules/eastward-obstacles.lr"),
+            "rules/eastward-obstacles.lr",
+        ),
         (small[0].clone(), "one.lr"),
         (small[1].clone(), "none.lr"),
     ] {
-        for settings in [tree(), tree3(), chain()] {
+        for settings in [tree(), tree3(), chain(), lookup()] {
             let code = generate(&t, path, &settings);
             let Some(formatted) = rustfmt(&code) else {
                 eprintln!("rustfmt is not installed; layout not checked");
@@ -163,7 +185,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 12);
+    assert_eq!(checked, 20);
 }
 
 #[test]
@@ -325,7 +347,7 @@ fn hostile_tables_and_paths_give_modules_that_compile() {
     let mut modules = 0;
     for name in names {
         std::fs::write(tables.join(name), &text).unwrap();
-        for shape in ["chain", "tree"] {
+        for shape in ["chain", "tree", "lookup"] {
             let out = krate.join("src").join(format!("m{modules}.rs"));
             let (code, stdout, stderr) = common::lrc_in(
                 &tables,

@@ -29,6 +29,7 @@ extern crate std;
 
 pub mod guard;
 mod label;
+pub mod lookup;
 mod motion;
 mod rules;
 mod window;

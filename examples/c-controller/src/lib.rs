@@ -1,10 +1,11 @@
-//! The C that `lrc emit --c` generates for `rules/eastward.lr` and
-//! `rules/demos.lr`, compiled by `build.rs` (the cc crate, C99, warnings
-//! as errors) and linked into Rust, so that the controller benchmark
-//! (`examples/controller/benches/decide.rs`) measures C beside the
-//! generated Rust and the interpreter. `tests/emit_c.rs` checks the same C
-//! against the interpreter through the host's `cc`; here each table's
-//! `lrc_decide` keeps its own name (`lrc_decide_eastward`, …).
+//! The C that `lrc emit --c` generates for every table in `rules/`, in
+//! both shapes (the chain and the lookup), compiled by `build.rs` (the cc
+//! crate, C99, warnings as errors) and linked into Rust, so that the
+//! controller benchmark (`examples/controller/benches/decide.rs`) measures
+//! C beside the generated Rust and the interpreter. `tests/emit_c.rs`
+//! checks the same C against the interpreter through the host's `cc`; here
+//! each file was generated with its own prefix (`lrc emit --c --prefix`),
+//! so all six `*_decide` functions link into one binary.
 //!
 //! The step function and the Makefile of a C firmware are the `.c` files
 //! beside this crate (`make`); this crate is only how Rust calls the C.
@@ -13,26 +14,34 @@
 
 use lrc_runtime::{Label, WindowKey};
 
-extern "C" {
-    fn lrc_decide_eastward(window: u64) -> u8;
-    fn lrc_decide_demos(window: u64) -> u8;
-}
-
 fn label(n: u8) -> Label {
-    Label::from_index(n).expect("lrc_decide returns MODEL.md's labels 0..=8")
+    Label::from_index(n).expect("the generated decide returns MODEL.md's labels 0..=8")
 }
 
-/// `rules/eastward.lr`'s C `lrc_decide`.
-#[inline]
-pub fn eastward(key: WindowKey) -> Label {
-    // SAFETY: the generated function reads only its argument: no pointer,
-    // no global state, any 64-bit value.
-    label(unsafe { lrc_decide_eastward(key.bits()) })
+/// Declares each generated C function and its safe wrapper.
+macro_rules! linked {
+    ($($symbol:ident => $name:ident: $doc:literal,)*) => {
+        extern "C" {
+            $(fn $symbol(window: u64) -> u8;)*
+        }
+        $(
+            #[doc = $doc]
+            #[inline]
+            pub fn $name(key: WindowKey) -> Label {
+                // SAFETY: the generated function reads only its argument and
+                // `static const` tables: no pointer, no mutable state, any
+                // 64-bit value.
+                label(unsafe { $symbol(key.bits()) })
+            }
+        )*
+    };
 }
 
-/// `rules/demos.lr`'s C `lrc_decide`.
-#[inline]
-pub fn demos(key: WindowKey) -> Label {
-    // SAFETY: as for `eastward`.
-    label(unsafe { lrc_decide_demos(key.bits()) })
+linked! {
+    eastward_chain_decide => eastward: "`rules/eastward.lr`, the chain.",
+    eastward_lookup_decide => eastward_lookup: "`rules/eastward.lr`, the lookup.",
+    demos_chain_decide => demos: "`rules/demos.lr`, the chain.",
+    demos_lookup_decide => demos_lookup: "`rules/demos.lr`, the lookup.",
+    obstacles_chain_decide => obstacles: "`rules/eastward-obstacles.lr`, the chain.",
+    obstacles_lookup_decide => obstacles_lookup: "`rules/eastward-obstacles.lr`, the lookup.",
 }

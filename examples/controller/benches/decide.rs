@@ -1,32 +1,59 @@
-//! Decisions per second on the windows the episodes of 2..8 × 2..8 meet
-//! (both schedulers, every decision in the order the episodes make it),
-//! and on 100,000 uniform random valid keys: the generated code (the chain,
-//! the decision tree, and the tree at most three cells deep), the C of
-//! `lrc emit --c` (compiled by the cc crate in `examples/c-controller`'s
-//! build script, called through FFI), lrc's interpreter (`TableController` over the parsed `.lr` file) and,
-//! for the compiled table, the SVM it was compiled from (C and gamma from
-//! the table's provenance, fitted on `demos/`). Run with
-//! `cargo bench -p lrc-example-controller`.
+//! Decisions per second, for every table in `rules/`, on the windows the
+//! episodes of 2..8 × 2..8 meet (both schedulers, every decision in the
+//! order the episodes make it) and on 100,000 uniform random valid keys:
+//! the generated Rust (the chain, the lookup, and for the two gaits the
+//! tree at most three cells deep), the C of `lrc emit --c` in both shapes
+//! (compiled by the cc crate in `examples/c-controller`'s build script,
+//! called through FFI), lrc's interpreter (`TableController` over the
+//! parsed `.lr` file) and, for the compiled table, the SVM it was compiled
+//! from (C and gamma from the table's provenance, fitted on `demos/`).
+//!
+//! Before measuring it prints the machine's load (`/proc/loadavg`) and the
+//! code sizes: the generated Rust lookup's tables, and the C of each shape
+//! compiled with the host's `cc -O2` and, when installed,
+//! `arm-none-eabi-gcc -mcpu=cortex-m0 -mthumb -Os` (text: code and
+//! `const` tables). After each group it prints decisions per second of
+//! every subject from its own timed passes over the same windows, and how
+//! many times the interpreter and the SVM the fastest generated shape is.
+//! Run with `cargo bench -p lrc-example-controller`.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use std::hint::black_box;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use lrc::emit::c::{CSettings, CShape};
 use lrc::runtime::{Cell, Controller, Label, WindowKey};
-use lrc_example_controller::{demos, eastward};
+use lrc_example_c_controller as c;
 
 #[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
-mod eastward_tree {
-    include!(concat!(env!("OUT_DIR"), "/eastward_tree.rs"));
+mod eastward {
+    include!(concat!(env!("OUT_DIR"), "/eastward.rs"));
 }
 #[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
-mod demos_tree {
-    include!(concat!(env!("OUT_DIR"), "/demos_tree.rs"));
+mod demos {
+    include!(concat!(env!("OUT_DIR"), "/demos.rs"));
 }
-
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod obstacles {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles.rs"));
+}
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod eastward_lookup {
+    include!(concat!(env!("OUT_DIR"), "/eastward_lookup.rs"));
+}
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod demos_lookup {
+    include!(concat!(env!("OUT_DIR"), "/demos_lookup.rs"));
+}
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod obstacles_lookup {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_lookup.rs"));
+}
 #[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
 mod eastward_tree3 {
     include!(concat!(env!("OUT_DIR"), "/eastward_tree3.rs"));
@@ -36,16 +63,18 @@ mod demos_tree3 {
     include!(concat!(env!("OUT_DIR"), "/demos_tree3.rs"));
 }
 
-/// A linked table in both shapes, with the `.lr` file it was made from.
+type Decide = fn(WindowKey) -> Label;
+
+/// A table's generated forms, with the `.lr` file they were made from.
 struct Subject {
     name: &'static str,
     path: &'static str,
-    tree: fn(WindowKey) -> Label,
-    chain: fn(WindowKey) -> Label,
-    /// The tree at most three cells deep, then chains.
-    tree3: fn(WindowKey) -> Label,
-    /// The generated C's `lrc_decide`.
-    c: fn(WindowKey) -> Label,
+    chain: Decide,
+    lookup: Decide,
+    /// The tree at most three cells deep, then chains (the two gaits).
+    tree3: Option<Decide>,
+    c_chain: Decide,
+    c_lookup: Decide,
 }
 
 /// `n` valid keys, every cell uniform over empty, module and obstacle
@@ -73,6 +102,21 @@ fn run(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> u64 {
         .sum()
 }
 
+/// Decisions per second of `decide` on `windows`: the best of timed passes
+/// (at least three, and at least 0.2 s in all).
+fn rate(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> f64 {
+    let (mut best, mut spent, mut passes) = (Duration::MAX, Duration::ZERO, 0);
+    while passes < 3 || spent < Duration::from_millis(200) {
+        let start = Instant::now();
+        black_box(run(&decide, windows));
+        let took = start.elapsed();
+        best = best.min(took);
+        spent += took;
+        passes += 1;
+    }
+    windows.len() as f64 / best.as_secs_f64()
+}
+
 fn svm_of(table: &lrc::rules::Table) -> lrc::learn::SvmModel {
     let param = |k: &str| -> f64 {
         table
@@ -96,53 +140,131 @@ fn svm_of(table: &lrc::rules::Table) -> lrc::learn::SvmModel {
     lrc::learn::fit_svm(&data, &params).expect("the SVM fits")
 }
 
+/// The text size (code and `const` tables) of `source` compiled by
+/// `compiler` with `flags`, from the `size` tool `size`; `None` when
+/// either is missing.
+fn object_text(dir: &Path, compiler: &str, size: &str, flags: &[&str]) -> Option<u64> {
+    let ok = Command::new(compiler)
+        .current_dir(dir)
+        .args(["-std=c99", "-c", "rules.c", "-o", "rules.o"])
+        .args(flags)
+        .status()
+        .ok()?
+        .success();
+    if !ok {
+        return None;
+    }
+    let out = Command::new(size)
+        .current_dir(dir)
+        .arg("rules.o")
+        .output()
+        .ok()?;
+    let text = String::from_utf8(out.stdout).ok()?;
+    text.lines().nth(1)?.split_whitespace().next()?.parse().ok()
+}
+
+/// Prints the machine's load and every table's code sizes.
+fn sizes(subjects: &[Subject]) {
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_else(|_| "unknown".into());
+    println!("load average (1, 5, 15 min): {}", load.trim());
+    let dir = std::env::temp_dir().join(format!("lrc-bench-sizes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("the temporary folder is writable");
+    for s in subjects {
+        let (table, _) = common::interpreted(s.path);
+        let rules = table.compile();
+        let chunks = lrc::runtime::lookup::chunk_count(&rules);
+        let words = rules.len().div_ceil(64);
+        println!(
+            "{}: {} rules, {} constrained key bits in {chunks} chunks; Rust lookup tables {} bytes",
+            s.name,
+            rules.len(),
+            lrc::runtime::lookup::constrained_bits(&rules).count_ones(),
+            chunks * 256 * words * 8 + words * 80 + chunks * 4
+        );
+        for (shape, shape_name) in [(CShape::Chain, "chain"), (CShape::Lookup, "lookup")] {
+            let settings = CSettings::builder().shape(shape).build().expect("valid");
+            let code = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings);
+            std::fs::write(dir.join("rules.h"), &code.header).expect("writable");
+            std::fs::write(dir.join("rules.c"), &code.source).expect("writable");
+            let show = |n: Option<u64>| n.map_or("-".to_string(), |n| format!("{n} bytes"));
+            let host = object_text(&dir, "cc", "size", &["-O2"]);
+            let m0 = object_text(
+                &dir,
+                "arm-none-eabi-gcc",
+                "arm-none-eabi-size",
+                &["-mcpu=cortex-m0", "-mthumb", "-Os"],
+            );
+            println!(
+                "  C {shape_name:6}: text {} (cc -O2), {} (Cortex-M0 -Os)",
+                show(host),
+                show(m0)
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn decisions(c: &mut Criterion) {
     let subjects = [
         Subject {
             name: "eastward",
             path: "rules/eastward.lr",
-            tree: eastward_tree::decide,
             chain: eastward::decide,
-            tree3: eastward_tree3::decide,
-            c: lrc_example_c_controller::eastward,
+            lookup: eastward_lookup::decide,
+            tree3: Some(eastward_tree3::decide),
+            c_chain: c::eastward,
+            c_lookup: c::eastward_lookup,
         },
         Subject {
             name: "demos",
             path: "rules/demos.lr",
-            tree: demos_tree::decide,
             chain: demos::decide,
-            tree3: demos_tree3::decide,
-            c: lrc_example_c_controller::demos,
+            lookup: demos_lookup::decide,
+            tree3: Some(demos_tree3::decide),
+            c_chain: c::demos,
+            c_lookup: c::demos_lookup,
+        },
+        Subject {
+            name: "eastward-obstacles",
+            path: "rules/eastward-obstacles.lr",
+            chain: obstacles::decide,
+            lookup: obstacles_lookup::decide,
+            tree3: None,
+            c_chain: c::obstacles,
+            c_lookup: c::obstacles_lookup,
         },
     ];
-    for Subject {
-        name,
-        path,
-        tree,
-        chain,
-        tree3,
-        c: c_decide,
-    } in subjects
-    {
-        let (table, interpreted) = common::interpreted(path);
+    sizes(&subjects);
+    for s in &subjects {
+        let (table, interpreted) = common::interpreted(s.path);
         let svm = (table.header().meta("model") == Some("svm")).then(|| svm_of(&table));
         let inputs = [
             ("episodes", common::episode_stream(&interpreted)),
             ("uniform", uniform_keys(100_000)),
         ];
         for (input, windows) in inputs {
-            // Like with like: the C decides every window as the chain.
-            for &k in &windows {
-                assert_eq!(c_decide(k), chain(k), "{name}: C and Rust differ on\n{k}");
+            let mut generated: Vec<(&str, Decide)> = vec![
+                ("generated chain", s.chain),
+                ("generated lookup", s.lookup),
+                ("generated C chain", s.c_chain),
+                ("generated C lookup", s.c_lookup),
+            ];
+            if let Some(tree3) = s.tree3 {
+                generated.push(("generated tree depth 3", tree3));
             }
-            let mut group = c.benchmark_group(format!("decide/{name}/{input}"));
+            // Like with like: every generated form decides every window as
+            // the interpreter.
+            for &k in &windows {
+                let want = interpreted.decide(k);
+                for (what, decide) in &generated {
+                    assert_eq!(decide(k), want, "{}: {what} differs on\n{k}", s.name);
+                }
+            }
+            let mut group = c.benchmark_group(format!("decide/{}/{input}", s.name));
             group.throughput(Throughput::Elements(windows.len() as u64));
-            group.bench_function("generated tree", |b| b.iter(|| run(tree, &windows)));
-            group.bench_function("generated chain", |b| b.iter(|| run(chain, &windows)));
-            group.bench_function("generated tree depth 3", |b| {
-                b.iter(|| run(tree3, &windows))
-            });
-            group.bench_function("generated C", |b| b.iter(|| run(c_decide, &windows)));
+            for &(what, decide) in &generated {
+                group.bench_function(what, |b| b.iter(|| run(decide, &windows)));
+            }
             group.bench_function("interpreted", |b| {
                 b.iter(|| run(|k| interpreted.decide(k), &windows))
             });
@@ -151,6 +273,33 @@ fn decisions(c: &mut Criterion) {
                 group.bench_function("svm", |b| b.iter(|| run(|k| svm.decide(k), &windows)));
             }
             group.finish();
+            // The summary: every subject timed again on the same windows,
+            // in this run, so the ratios compare like with like.
+            println!(
+                "summary decide/{}/{input} ({} windows), decisions/s:",
+                s.name,
+                windows.len()
+            );
+            let mut fastest = ("", 0.0f64);
+            for &(what, decide) in &generated {
+                let r = rate(decide, &windows);
+                println!("  {what:24} {:8.1} M/s", r / 1e6);
+                if r > fastest.1 {
+                    fastest = (what, r);
+                }
+            }
+            let interpreter = rate(|k| interpreted.decide(k), &windows);
+            println!("  {:24} {:8.1} M/s", "interpreted", interpreter / 1e6);
+            print!(
+                "  fastest, {}: {:.2}x the interpreter",
+                fastest.0,
+                fastest.1 / interpreter
+            );
+            if let Some(svm) = &svm {
+                let r = rate(|k| svm.decide(k), &windows);
+                print!(", {:.0}x the svm ({:.3} M/s)", fastest.1 / r, r / 1e6);
+            }
+            println!();
         }
     }
 }

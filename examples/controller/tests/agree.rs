@@ -6,7 +6,9 @@
 //! for both linked tables, both shapes, and the tables with no rule, one
 //! rule and overlapping rules; the small tables in the default shape (the
 //! chain) and the two gaits in both shapes (the tree unbounded and at most
-//! three cells deep).
+//! three cells deep), and every table in `rules/` and the small tables in
+//! the lookup shape; the generated C (the chain and the lookup of every
+//! table in `rules/`) on the episode windows.
 
 mod common;
 
@@ -28,6 +30,27 @@ mod eastward_tree3 {
 }
 mod demos_tree3 {
     include!(concat!(env!("OUT_DIR"), "/demos_tree3.rs"));
+}
+mod obstacles {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles.rs"));
+}
+mod eastward_lookup {
+    include!(concat!(env!("OUT_DIR"), "/eastward_lookup.rs"));
+}
+mod demos_lookup {
+    include!(concat!(env!("OUT_DIR"), "/demos_lookup.rs"));
+}
+mod obstacles_lookup {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_lookup.rs"));
+}
+mod no_rules_lookup {
+    include!(concat!(env!("OUT_DIR"), "/no_rules_lookup.rs"));
+}
+mod one_rule_lookup {
+    include!(concat!(env!("OUT_DIR"), "/one_rule_lookup.rs"));
+}
+mod overlapping_lookup {
+    include!(concat!(env!("OUT_DIR"), "/overlapping_lookup.rs"));
 }
 mod no_rules {
     include!(concat!(env!("OUT_DIR"), "/no_rules.rs"));
@@ -77,6 +100,37 @@ fn linked() -> Vec<Linked> {
             "examples/controller/tests/tables/overlapping.lr",
             overlapping::decide,
             &overlapping::Rules,
+        ),
+        (
+            "rules/eastward-obstacles.lr",
+            obstacles::decide,
+            &obstacles::Rules,
+        ),
+        (
+            "rules/eastward.lr",
+            eastward_lookup::decide,
+            &eastward_lookup::Rules,
+        ),
+        ("rules/demos.lr", demos_lookup::decide, &demos_lookup::Rules),
+        (
+            "rules/eastward-obstacles.lr",
+            obstacles_lookup::decide,
+            &obstacles_lookup::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/no_rules.lr",
+            no_rules_lookup::decide,
+            &no_rules_lookup::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/one_rule.lr",
+            one_rule_lookup::decide,
+            &one_rule_lookup::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/overlapping.lr",
+            overlapping_lookup::decide,
+            &overlapping_lookup::Rules,
         ),
     ]
 }
@@ -213,9 +267,16 @@ fn the_small_tables_decide_as_written() {
 fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
     // `examples/c-controller`'s C (the cc crate); tests/emit_c.rs checks
     // the same C through the host's cc on 100,000-window probes.
-    let eastward: fn(WindowKey) -> Label = lrc_example_c_controller::eastward;
-    let demos: fn(WindowKey) -> Label = lrc_example_c_controller::demos;
-    for (path, decide) in [("rules/eastward.lr", eastward), ("rules/demos.lr", demos)] {
+    use lrc_example_c_controller as c;
+    let linked: [(&str, fn(WindowKey) -> Label); 6] = [
+        ("rules/eastward.lr", c::eastward),
+        ("rules/eastward.lr", c::eastward_lookup),
+        ("rules/demos.lr", c::demos),
+        ("rules/demos.lr", c::demos_lookup),
+        ("rules/eastward-obstacles.lr", c::obstacles),
+        ("rules/eastward-obstacles.lr", c::obstacles_lookup),
+    ];
+    for (path, decide) in linked {
         let (_, interpreted) = common::interpreted(path);
         let windows = common::episode_windows(&interpreted);
         assert!(!windows.is_empty());

@@ -5,12 +5,14 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use lrc::emit::c::{CSettings, CShape};
 use lrc::emit::rust::{RustSettings, Shape};
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum ShapeArg {
     Tree,
     Chain,
+    Lookup,
 }
 
 /// Generate code from a rule file (.lr): with --rust, a self-contained
@@ -33,11 +35,17 @@ pub struct Args {
     /// The file to write (its folder must exist).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// With --rust, the shape of `decide`: one match arm per rule in table
-    /// order (the default, the faster one measured), or a decision tree
-    /// over the tested cells.
+    /// The shape of `decide`: `chain`, one test per rule in table order
+    /// (the default, the smallest); `lookup`, the rules as bit sets from
+    /// one table per 8-bit chunk of the key (the fastest, larger); with
+    /// --rust also `tree`, a decision tree over the tested cells.
     #[arg(long, value_enum)]
     shape: Option<ShapeArg>,
+    /// With --c, the prefix of every name the files define
+    /// (`NAME_decide`, `NAME_label`, `NAME_STAY`, …), so that two tables
+    /// link into one program (default `lrc`).
+    #[arg(long, value_name = "NAME", requires = "c")]
+    prefix: Option<String>,
     /// With --shape tree: the most cells tested on the way to a node
     /// before it tests its remaining rules in order (default: no limit).
     #[arg(long, value_name = "N")]
@@ -50,6 +58,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let shape = match args.shape {
         Some(ShapeArg::Tree) => Shape::Tree,
+        Some(ShapeArg::Lookup) => Shape::Lookup,
         Some(ShapeArg::Chain) | None => Shape::Chain,
     };
     let mut settings = RustSettings::builder().shape(shape);
@@ -78,11 +87,22 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
 /// `--c`: both files checked before anything is read, written after
 /// everything is generated.
 fn run_c(args: &Args) -> lrc::Result<ExitCode> {
-    if args.shape.is_some() || args.max_depth.is_some() {
+    if args.max_depth.is_some() || args.shape == Some(ShapeArg::Tree) {
         return Err(lrc::Error::usage(
-            "--shape and --max-depth are for --rust; the C is one test per rule",
+            "--shape tree and --max-depth are for --rust; the C shapes are chain and lookup",
         ));
     }
+    let shape = match args.shape {
+        Some(ShapeArg::Lookup) => CShape::Lookup,
+        _ => CShape::Chain,
+    };
+    let mut settings = CSettings::builder().shape(shape);
+    if let Some(prefix) = &args.prefix {
+        settings = settings.prefix(prefix.as_str());
+    }
+    let settings = settings
+        .build()
+        .map_err(|e| lrc::Error::usage(format!("--prefix: {e}")))?;
     let out = args
         .output
         .as_ref()
@@ -91,15 +111,24 @@ fn run_c(args: &Args) -> lrc::Result<ExitCode> {
     lrc::io::check_output_folder(out)?;
     let source = lrc::io::read_source(&args.file)?;
     let table = lrc::rules::parse(&source)?;
-    write_c(&table, &source.path, out)?;
+    write_c_with(&table, &source.path, out, &settings)?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// Writes `table` as C to `out` (NAME.c) and its header beside it, the
 /// header first (the source includes it). Shared with `lrc compile`.
 pub fn write_c(table: &lrc::rules::Table, origin: &str, out: &std::path::Path) -> lrc::Result<()> {
+    write_c_with(table, origin, out, &CSettings::default())
+}
+
+fn write_c_with(
+    table: &lrc::rules::Table,
+    origin: &str,
+    out: &std::path::Path,
+    settings: &CSettings,
+) -> lrc::Result<()> {
     let (header_path, header_name) = lrc::emit::c::header_path(out)?;
-    let code = lrc::emit::c::generate(table, origin, &header_name);
+    let code = lrc::emit::c::generate_with(table, origin, &header_name, settings);
     lrc::io::write_atomic(&header_path, code.header.as_bytes())?;
     lrc::io::write_atomic(out, code.source.as_bytes())
 }
