@@ -63,19 +63,17 @@ mod demos_tree3 {
     include!(concat!(env!("OUT_DIR"), "/demos_tree3.rs"));
 }
 
-type Decide = fn(WindowKey) -> Label;
-
-/// A table's generated forms, with the `.lr` file they were made from.
+/// A table, with the `.lr` file its generated forms were made from.
 struct Subject {
     name: &'static str,
     path: &'static str,
-    chain: Decide,
-    lookup: Decide,
-    /// The tree at most three cells deep, then chains (the two gaits).
-    tree3: Option<Decide>,
-    c_chain: Decide,
-    c_lookup: Decide,
 }
+
+/// A generated `decide`, passed as its function item (not a pointer, so the
+/// compiler may inline it into the loop as it inlines the interpreter) or,
+/// for the C, called through FFI.
+trait Decide: Fn(WindowKey) -> Label + Copy {}
+impl<F: Fn(WindowKey) -> Label + Copy> Decide for F {}
 
 /// `n` valid keys, every cell uniform over empty, module and obstacle
 /// (the centre a module), from a fixed seed (splitmix64).
@@ -103,10 +101,14 @@ fn run(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> u64 {
 }
 
 /// Decisions per second of `decide` on `windows`: the best of timed passes
-/// (at least three, and at least 0.2 s in all).
+/// (at least 0.2 s in all, and three passes unless they take 2 s: the
+/// SVM's take seconds each).
 fn rate(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> f64 {
     let (mut best, mut spent, mut passes) = (Duration::MAX, Duration::ZERO, 0);
-    while passes < 3 || spent < Duration::from_millis(200) {
+    while passes == 0
+        || spent < Duration::from_millis(200)
+        || (passes < 3 && spent < Duration::from_secs(2))
+    {
         let start = Instant::now();
         black_box(run(&decide, windows));
         let took = start.elapsed();
@@ -204,103 +206,141 @@ fn sizes(subjects: &[Subject]) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+const SUBJECTS: [Subject; 3] = [
+    Subject {
+        name: "eastward",
+        path: "rules/eastward.lr",
+    },
+    Subject {
+        name: "demos",
+        path: "rules/demos.lr",
+    },
+    Subject {
+        name: "eastward-obstacles",
+        path: "rules/eastward-obstacles.lr",
+    },
+];
+
 fn decisions(c: &mut Criterion) {
-    let subjects = [
-        Subject {
-            name: "eastward",
-            path: "rules/eastward.lr",
-            chain: eastward::decide,
-            lookup: eastward_lookup::decide,
-            tree3: Some(eastward_tree3::decide),
-            c_chain: c::eastward,
-            c_lookup: c::eastward_lookup,
-        },
-        Subject {
-            name: "demos",
-            path: "rules/demos.lr",
-            chain: demos::decide,
-            lookup: demos_lookup::decide,
-            tree3: Some(demos_tree3::decide),
-            c_chain: c::demos,
-            c_lookup: c::demos_lookup,
-        },
-        Subject {
-            name: "eastward-obstacles",
-            path: "rules/eastward-obstacles.lr",
-            chain: obstacles::decide,
-            lookup: obstacles_lookup::decide,
-            tree3: None,
-            c_chain: c::obstacles,
-            c_lookup: c::obstacles_lookup,
-        },
+    sizes(&SUBJECTS);
+    let [east, demo, obst] = &SUBJECTS;
+    table(
+        c,
+        east,
+        eastward::decide,
+        eastward_lookup::decide,
+        Some(eastward_tree3::decide),
+        c::eastward,
+        c::eastward_lookup,
+    );
+    table(
+        c,
+        demo,
+        demos::decide,
+        demos_lookup::decide,
+        Some(demos_tree3::decide),
+        c::demos,
+        c::demos_lookup,
+    );
+    table(
+        c,
+        obst,
+        obstacles::decide,
+        obstacles_lookup::decide,
+        None::<fn(WindowKey) -> Label>,
+        c::obstacles,
+        c::obstacles_lookup,
+    );
+}
+
+/// One table's groups (episodes, uniform) and their summaries.
+fn table(
+    c: &mut Criterion,
+    s: &Subject,
+    chain: impl Decide,
+    lookup: impl Decide,
+    tree3: Option<impl Decide>,
+    c_chain: impl Decide,
+    c_lookup: impl Decide,
+) {
+    let (table, interpreted) = common::interpreted(s.path);
+    let svm = (table.header().meta("model") == Some("svm")).then(|| svm_of(&table));
+    let inputs = [
+        ("episodes", common::episode_stream(&interpreted)),
+        ("uniform", uniform_keys(100_000)),
     ];
-    sizes(&subjects);
-    for s in &subjects {
-        let (table, interpreted) = common::interpreted(s.path);
-        let svm = (table.header().meta("model") == Some("svm")).then(|| svm_of(&table));
-        let inputs = [
-            ("episodes", common::episode_stream(&interpreted)),
-            ("uniform", uniform_keys(100_000)),
+    for (input, windows) in inputs {
+        let mut generated: Vec<(&str, &dyn Fn(WindowKey) -> Label)> = vec![
+            ("generated chain", &chain),
+            ("generated lookup", &lookup),
+            ("generated C chain", &c_chain),
+            ("generated C lookup", &c_lookup),
         ];
-        for (input, windows) in inputs {
-            let mut generated: Vec<(&str, Decide)> = vec![
-                ("generated chain", s.chain),
-                ("generated lookup", s.lookup),
-                ("generated C chain", s.c_chain),
-                ("generated C lookup", s.c_lookup),
-            ];
-            if let Some(tree3) = s.tree3 {
-                generated.push(("generated tree depth 3", tree3));
-            }
-            // Like with like: every generated form decides every window as
-            // the interpreter.
-            for &k in &windows {
-                let want = interpreted.decide(k);
-                for (what, decide) in &generated {
-                    assert_eq!(decide(k), want, "{}: {what} differs on\n{k}", s.name);
-                }
-            }
-            let mut group = c.benchmark_group(format!("decide/{}/{input}", s.name));
-            group.throughput(Throughput::Elements(windows.len() as u64));
-            for &(what, decide) in &generated {
-                group.bench_function(what, |b| b.iter(|| run(decide, &windows)));
-            }
-            group.bench_function("interpreted", |b| {
-                b.iter(|| run(|k| interpreted.decide(k), &windows))
-            });
-            if let Some(svm) = &svm {
-                group.sample_size(10);
-                group.bench_function("svm", |b| b.iter(|| run(|k| svm.decide(k), &windows)));
-            }
-            group.finish();
-            // The summary: every subject timed again on the same windows,
-            // in this run, so the ratios compare like with like.
-            println!(
-                "summary decide/{}/{input} ({} windows), decisions/s:",
-                s.name,
-                windows.len()
-            );
-            let mut fastest = ("", 0.0f64);
-            for &(what, decide) in &generated {
-                let r = rate(decide, &windows);
-                println!("  {what:24} {:8.1} M/s", r / 1e6);
-                if r > fastest.1 {
-                    fastest = (what, r);
-                }
-            }
-            let interpreter = rate(|k| interpreted.decide(k), &windows);
-            println!("  {:24} {:8.1} M/s", "interpreted", interpreter / 1e6);
-            print!(
-                "  fastest, {}: {:.2}x the interpreter",
-                fastest.0,
-                fastest.1 / interpreter
-            );
-            if let Some(svm) = &svm {
-                let r = rate(|k| svm.decide(k), &windows);
-                print!(", {:.0}x the svm ({:.3} M/s)", fastest.1 / r, r / 1e6);
-            }
-            println!();
+        if let Some(tree3) = &tree3 {
+            generated.push(("generated tree depth 3", tree3));
         }
+        // Like with like: every generated form decides every window as
+        // the interpreter.
+        for &k in &windows {
+            let want = interpreted.decide(k);
+            for (what, decide) in &generated {
+                assert_eq!(decide(k), want, "{}: {what} differs on\n{k}", s.name);
+            }
+        }
+        let mut group = c.benchmark_group(format!("decide/{}/{input}", s.name));
+        group.throughput(Throughput::Elements(windows.len() as u64));
+        group.bench_function("generated chain", |b| b.iter(|| run(chain, &windows)));
+        group.bench_function("generated lookup", |b| b.iter(|| run(lookup, &windows)));
+        group.bench_function("generated C chain", |b| b.iter(|| run(c_chain, &windows)));
+        group.bench_function("generated C lookup", |b| b.iter(|| run(c_lookup, &windows)));
+        if let Some(tree3) = tree3 {
+            group.bench_function("generated tree depth 3", |b| {
+                b.iter(|| run(tree3, &windows))
+            });
+        }
+        group.bench_function("interpreted", |b| {
+            b.iter(|| run(|k| interpreted.decide(k), &windows))
+        });
+        if let Some(svm) = &svm {
+            group.sample_size(10);
+            group.bench_function("svm", |b| b.iter(|| run(|k| svm.decide(k), &windows)));
+        }
+        group.finish();
+        // The summary: every subject timed again on the same windows, in
+        // this run, so the ratios compare like with like.
+        println!(
+            "summary decide/{}/{input} ({} windows), decisions/s:",
+            s.name,
+            windows.len()
+        );
+        let mut rates = vec![
+            ("generated chain", rate(chain, &windows)),
+            ("generated lookup", rate(lookup, &windows)),
+            ("generated C chain", rate(c_chain, &windows)),
+            ("generated C lookup", rate(c_lookup, &windows)),
+        ];
+        if let Some(tree3) = tree3 {
+            rates.push(("generated tree depth 3", rate(tree3, &windows)));
+        }
+        let mut fastest = ("", 0.0f64);
+        for &(what, r) in &rates {
+            println!("  {what:24} {:8.1} M/s", r / 1e6);
+            if r > fastest.1 {
+                fastest = (what, r);
+            }
+        }
+        let interpreter = rate(|k| interpreted.decide(k), &windows);
+        println!("  {:24} {:8.1} M/s", "interpreted", interpreter / 1e6);
+        print!(
+            "  fastest, {}: {:.2}x the interpreter",
+            fastest.0,
+            fastest.1 / interpreter
+        );
+        if let Some(svm) = &svm {
+            let r = rate(|k| svm.decide(k), &windows);
+            print!(", {:.0}x the svm ({:.3} M/s)", fastest.1 / r, r / 1e6);
+        }
+        println!();
     }
 }
 

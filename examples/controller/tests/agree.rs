@@ -268,7 +268,8 @@ fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
     // `examples/c-controller`'s C (the cc crate); tests/emit_c.rs checks
     // the same C through the host's cc on 100,000-window probes.
     use lrc_example_c_controller as c;
-    let linked: [(&str, fn(WindowKey) -> Label); 6] = [
+    type Decide = fn(WindowKey) -> Label;
+    let linked: [(&str, Decide); 6] = [
         ("rules/eastward.lr", c::eastward),
         ("rules/eastward.lr", c::eastward_lookup),
         ("rules/demos.lr", c::demos),
