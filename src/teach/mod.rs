@@ -380,7 +380,7 @@ pub fn verify_lessons(
             let (mut cuts, mut silent) = (0, 0);
             let mut asked = BTreeSet::new();
             for &i in &wrong {
-                let config = ex.states[i as usize];
+                let config = ex.config(i);
                 let world = config.world(&ex.space);
                 let grid = Grid::new(&world);
                 for at in config.positions() {

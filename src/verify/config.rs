@@ -31,6 +31,14 @@ pub struct Config {
     w: u8,
 }
 
+/// A configuration as stored by the search: [`Config::key`], 16 bytes.
+pub type Key = u128;
+
+/// Bits of a [`Key`] before its cells: x0, y0 (16 each) and the width (5).
+const KEY_HEADER_BITS: u32 = 37;
+/// Bits of a [`Key`] left for the cells.
+const KEY_CELL_BITS: u32 = 128 - KEY_HEADER_BITS;
+
 /// Why a set of positions is not an encodable configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TooWide;
@@ -182,6 +190,58 @@ impl Config {
             row << -dx
         };
         bits & 31
+    }
+
+    /// The configuration as a fixed-width [`Key`]: the corner (16 bits
+    /// each), the width (5 bits), then the cells row by row *without* the
+    /// guard column, so that the widest connected robot of [`MAX_MODULES`]
+    /// (w·h ≤ 90 cells, since w + h ≤ 19) fits 128 bits. `None` for a
+    /// configuration whose box does not fit (never a connected one).
+    pub fn key(self) -> Option<Key> {
+        let (w, stride) = (self.w as u32, self.stride() as u32);
+        if w > 31 {
+            return None;
+        }
+        let mut rest = self.cells();
+        let mut packed = 0u128;
+        let mut at = 0u32;
+        let row_mask = (1u128 << w) - 1;
+        while rest != 0 {
+            let row = rest & row_mask;
+            if row != 0 {
+                if at + w > KEY_CELL_BITS {
+                    return None;
+                }
+                packed |= row << at;
+            }
+            at += w;
+            rest = if stride >= 128 { 0 } else { rest >> stride };
+        }
+        Some(
+            (self.x0 as u16 as u128)
+                | (self.y0 as u16 as u128) << 16
+                | (w as u128) << 32
+                | packed << KEY_HEADER_BITS,
+        )
+    }
+
+    /// The configuration a [`Config::key`] stands for.
+    pub fn from_key(key: Key) -> Config {
+        let x0 = key as u16 as i16;
+        let y0 = (key >> 16) as u16 as i16;
+        let w = (key >> 32) as u32 & 31;
+        let mut packed = key >> KEY_HEADER_BITS;
+        let mut cells = 0u128;
+        let mut at = 0u32;
+        if w > 0 {
+            let row_mask = (1u128 << w) - 1;
+            while packed != 0 {
+                cells |= (packed & row_mask) << at;
+                packed >>= w;
+                at += w + 1;
+            }
+        }
+        Config::from_cells(cells, x0, y0, w as u8)
     }
 
     /// The configuration as a world over `space`'s floor and obstacles.
@@ -398,6 +458,19 @@ mod tests {
             assert_eq!(space.window(c, p), w.window(p), "{p}");
         }
         assert_eq!(c.world(&space), w);
+    }
+
+    #[test]
+    fn keys_round_trip_up_to_the_widest_robots() {
+        let mut l: Vec<Pos> = (0..10).map(|x| Pos::new(x, 0)).collect();
+        l.extend((1..9).map(|y| Pos::new(0, y)));
+        let row: Vec<Pos> = (-3..15).map(|x| Pos::new(x, -7)).collect();
+        let column: Vec<Pos> = (0..18).map(|y| Pos::new(5, y)).collect();
+        for modules in [l, row, column, vec![Pos::new(-32768, 32767)]] {
+            let c = Config::encode(&modules).unwrap();
+            let key = c.key().expect("a connected robot of at most 18 modules has a key");
+            assert_eq!(Config::from_key(key), c);
+        }
     }
 
     proptest! {

@@ -12,6 +12,8 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
+
+use hashbrown::hash_table::{Entry, HashTable};
 use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::RwLock;
@@ -21,7 +23,7 @@ use rayon::prelude::*;
 use crate::lattice::{check_local, Pos, World};
 use crate::runtime::{Cell, Controller, Label, WindowKey};
 
-use super::config::{turns, Config, Space, TooWide, Turn};
+use super::config::{turns, Config, Key, Space, TooWide, Turn, MAX_MODULES};
 
 /// States expanded per parallel block: large enough that rayon's overhead
 /// is small, small enough that the state bound is not overshot by much.
@@ -173,12 +175,52 @@ pub struct BeyondLimit {
     pub dir: Label,
 }
 
+/// What stopped a search before its frontier was empty.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// The state bound ([`Bounds::max_states`]).
+    States,
+    /// The memory bound ([`Bounds::max_memory`]): the next block could have
+    /// taken the store and its analysis past it.
+    Memory,
+}
+
+/// How far one search may go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Bounds {
+    /// States stored before the search stops (the states found while
+    /// expanding the last block are kept, so the count may pass the bound
+    /// by one block's successors).
+    pub max_states: usize,
+    /// Bytes the store and its analysis may take ([`ANALYSIS_BYTES_PER_STATE`]
+    /// per state counted for the analysis); the search stops before a block
+    /// that could pass it.
+    pub max_memory: u64,
+}
+
+impl Bounds {
+    /// A state bound alone.
+    pub fn states(max_states: usize) -> Bounds {
+        Bounds {
+            max_states,
+            max_memory: u64::MAX,
+        }
+    }
+}
+
+/// What the analysis of the graph ([`super::properties`]) adds per state
+/// at most: Tarjan's number, low link and component (4 each), its two
+/// stacks (4 and 8 at the deepest), and the per-state flags (open,
+/// can-succeed, a component's answer: 1 each).
+pub const ANALYSIS_BYTES_PER_STATE: u64 = 4 + 4 + 4 + 4 + 8 + 3;
+
 /// The explored graph of one start.
 #[derive(Clone, Debug)]
 pub struct Explored {
     pub space: Space,
-    /// States in the order found; state 0 is the start.
-    pub states: Vec<Config>,
+    /// States in the order found, as fixed-width keys ([`Config::key`]);
+    /// state 0 is the start.
+    pub states: Vec<Key>,
     /// The state each was first reached from (`u32::MAX` for the start).
     pub parent: Vec<u32>,
     /// Whether the state is a success (expanded no further).
@@ -196,6 +238,16 @@ pub struct Explored {
     pub goal_sum: i64,
     /// The goal distance it comes from.
     pub goal_dx: u32,
+    /// `levels[d]` is the first state at depth d (states are numbered
+    /// breadth first, so depth d is `levels[d]..levels[d + 1]`).
+    pub levels: Vec<u32>,
+    /// Why the search stopped with states left open, if a bound did.
+    pub stop: Option<Stop>,
+    /// The bytes the store held at its end: the capacity of its lists
+    /// and of the hash table (dropped when the search returns).
+    pub store_bytes: u64,
+    /// The same without the hash table: what stays for the analysis.
+    pub graph_bytes: u64,
 }
 
 impl Explored {
@@ -204,9 +256,20 @@ impl Explored {
         !self.bound_hit() && self.beyond_limit.is_empty()
     }
 
-    /// Whether the state bound stopped the search (states are left open).
+    /// Whether a bound stopped the search (states are left open).
     pub fn bound_hit(&self) -> bool {
         self.expanded < self.states.len()
+    }
+
+    /// The depth the search proved: the deepest d such that every state
+    /// at most d moves from the start was expanded (so every decision taken
+    /// in a configuration reachable in d moves or fewer was examined).
+    /// `None` when not even the start was expanded; the last level when
+    /// the search is complete.
+    pub fn proved_depth(&self) -> Option<usize> {
+        (0..self.levels.len())
+            .rev()
+            .find(|&d| self.levels.get(d + 1).map_or(self.states.len(), |&l| l as usize) <= self.expanded)
     }
 
     /// Per state, whether what follows it is unknown: not expanded, or a
@@ -227,14 +290,9 @@ impl Explored {
         &self.targets[self.offsets[i] as usize..self.offsets[i + 1] as usize]
     }
 
-    /// Number of moves from the start to `i` along the search tree.
-    pub fn depth(&self, mut i: u32) -> usize {
-        let mut d = 0;
-        while self.parent[i as usize] != u32::MAX {
-            i = self.parent[i as usize];
-            d += 1;
-        }
-        d
+    /// Number of moves from the start to `i`.
+    pub fn depth(&self, i: u32) -> usize {
+        self.levels.partition_point(|&l| l <= i) - 1
     }
 
     /// The states from the start to `i`, the start first.
@@ -248,29 +306,84 @@ impl Explored {
         path
     }
 
+    /// The configuration of state `i`.
+    pub fn config(&self, i: u32) -> Config {
+        Config::from_key(self.states[i as usize])
+    }
+
     pub fn world(&self, i: u32) -> World {
-        self.states[i as usize].world(&self.space)
+        self.config(i).world(&self.space)
     }
 }
 
-/// Explores `start` up to `max_states` stored states (the states found while
-/// expanding the last block are kept, so the count may pass the bound by
-/// one block's successors). `goal_dx`: the advance of the centre of mass
-/// that counts as success. `on_block(states)` is called after each block.
+/// The hash of a key: splitmix64's finaliser over both halves (see
+/// [`QuickHasher`]).
+fn hash_key(key: Key) -> u64 {
+    let mut h = QuickHasher::default();
+    h.write_u128(key);
+    h.finish()
+}
+
+/// States per parallel task inside a block.
+const CHUNK: usize = 256;
+
+/// One successor found by a parallel task, resolved against the table as
+/// it stood before the block (`known`), so the sequential merge only
+/// inserts what is new.
+#[derive(Clone, Copy)]
+enum Found {
+    Move {
+        key: Key,
+        hash: u64,
+        known: u32,
+        success: bool,
+    },
+    Disconnects {
+        from: Pos,
+        dir: Label,
+    },
+    BeyondLimit {
+        from: Pos,
+        dir: Label,
+    },
+}
+
+/// Explores `start` up to `max_states` stored states; see [`explore_within`].
 pub fn explore(
     start: &World,
     decisions: &Decisions,
     goal_dx: u32,
     max_states: usize,
+    on_block: impl FnMut(usize),
+) -> Result<Explored, TooWide> {
+    explore_within(start, decisions, goal_dx, Bounds::states(max_states), on_block)
+}
+
+/// Explores `start` breadth first within `bounds`. `goal_dx`: the advance
+/// of the centre of mass that counts as success. `on_block(states)` is
+/// called after each block.
+///
+/// Blocks of the queue are expanded in parallel (rayon, chunks of
+/// [`CHUNK`] states), each successor looked up in the table as it stood
+/// before the block by the task that found it; the merge then walks the
+/// block in queue order, inserting the successors not found, so states are
+/// numbered exactly as a sequential search numbers them whatever the
+/// number of threads.
+pub fn explore_within(
+    start: &World,
+    decisions: &Decisions,
+    goal_dx: u32,
+    bounds: Bounds,
     mut on_block: impl FnMut(usize),
 ) -> Result<Explored, TooWide> {
     let space = Space::of(start);
     let modules: Vec<Pos> = start.modules().iter().copied().collect();
     let first = Config::encode(&modules)?;
+    let first_key = first.key().ok_or(TooWide)?;
     let goal_sum = first.sum_x() + goal_dx as i64 * modules.len() as i64;
     let mut ex = Explored {
         space,
-        states: vec![first],
+        states: vec![first_key],
         parent: vec![u32::MAX],
         success: vec![false],
         expanded: 0,
@@ -280,61 +393,181 @@ pub fn explore(
         beyond_limit: Vec::new(),
         goal_sum,
         goal_dx,
+        levels: vec![0],
+        stop: None,
+        store_bytes: 0,
+        graph_bytes: 0,
     };
-    let mut index: QuickMap<Config, u32> = QuickMap::default();
-    index.insert(first, 0);
-    while ex.expanded < ex.states.len() && ex.states.len() < max_states {
+    let mut table: HashTable<u32> = HashTable::new();
+    table.insert_unique(hash_key(first_key), 0, |_| hash_key(first_key));
+    // The depth of the state being merged, and where the next level begins.
+    let mut depth = 0usize;
+    while ex.expanded < ex.states.len() {
+        if ex.states.len() >= bounds.max_states {
+            ex.stop = Some(Stop::States);
+            break;
+        }
         let lo = ex.expanded;
         // A small block while the search is small, so a tiny bound is not
         // overshot by a whole block.
-        let room = max_states - ex.states.len();
+        let room = bounds.max_states - ex.states.len();
         let hi = ex.states.len().min(lo + BLOCK.min(room.max(1)));
-        let block: Vec<(usize, Config, bool)> =
-            (lo..hi).map(|i| (i, ex.states[i], ex.success[i])).collect();
-        let expand = |&(_, c, success): &(usize, Config, bool)| {
-            let mut out = Vec::new();
-            if !success {
-                turns(&ex.space, c, |k| decisions.legal_move(k), &mut out);
-            }
-            out
-        };
-        let results: Vec<Vec<Turn>> = if block.len() > 64 {
-            block.par_iter().map(expand).collect()
-        } else {
-            block.iter().map(expand).collect()
-        };
-        for ((i, _, _), result) in block.iter().zip(results) {
-            let i = *i as u32;
-            for turn in result {
-                match turn {
-                    Turn::BeyondLimit { from, dir } => ex.beyond_limit.push(BeyondLimit {
-                        state: i,
-                        from,
-                        dir,
-                    }),
-                    Turn::Disconnects { from, dir } => ex.disconnections.push(Disconnection {
-                        state: i,
-                        from,
-                        dir,
-                    }),
-                    Turn::Move { to, .. } => {
-                        let next = ex.states.len() as u32;
-                        let j = *index.entry(to).or_insert(next);
-                        if j == next {
-                            ex.states.push(to);
-                            ex.parent.push(i);
-                            ex.success.push(to.sum_x() >= goal_sum);
-                        }
-                        ex.targets.push(j);
+        if peak_after_block(&ex, &table, hi - lo) > bounds.max_memory {
+            ex.stop = Some(Stop::Memory);
+            break;
+        }
+        let expand = |range: std::ops::Range<usize>| {
+            let mut found = Vec::new();
+            let mut ends = Vec::with_capacity(range.len());
+            let mut turns_here = Vec::new();
+            for i in range {
+                if !ex.success[i] {
+                    let c = Config::from_key(ex.states[i]);
+                    let sum = c.sum_x();
+                    turns_here.clear();
+                    turns(&ex.space, c, |k| decisions.legal_move(k), &mut turns_here);
+                    for turn in &turns_here {
+                        found.push(match *turn {
+                            Turn::Move { from, dir, to } => match to.key() {
+                                Some(key) => {
+                                    let hash = hash_key(key);
+                                    let known = table
+                                        .find(hash, |&id| ex.states[id as usize] == key)
+                                        .copied()
+                                        .unwrap_or(u32::MAX);
+                                    let dx = from.step(dir).x - from.x;
+                                    Found::Move {
+                                        key,
+                                        hash,
+                                        known,
+                                        success: sum + dx as i64 >= goal_sum,
+                                    }
+                                }
+                                None => Found::BeyondLimit { from, dir },
+                            },
+                            Turn::Disconnects { from, dir } => Found::Disconnects { from, dir },
+                            Turn::BeyondLimit { from, dir } => Found::BeyondLimit { from, dir },
+                        });
                     }
                 }
+                ends.push(found.len());
             }
-            ex.offsets.push(ex.targets.len() as u32);
+            (found, ends)
+        };
+        let results: Vec<(Vec<Found>, Vec<usize>)> = if hi - lo > 64 {
+            (lo..hi)
+                .step_by(CHUNK)
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .map(|a| expand(a..(a + CHUNK).min(hi)))
+                .collect()
+        } else {
+            vec![expand(lo..hi)]
+        };
+        let mut i = lo as u32;
+        for (found, ends) in results {
+            let mut at = 0;
+            for end in ends {
+                while (depth + 1) < ex.levels.len() && ex.levels[depth + 1] <= i {
+                    depth += 1;
+                }
+                for f in &found[at..end] {
+                    match *f {
+                        Found::BeyondLimit { from, dir } => ex.beyond_limit.push(BeyondLimit {
+                            state: i,
+                            from,
+                            dir,
+                        }),
+                        Found::Disconnects { from, dir } => {
+                            ex.disconnections.push(Disconnection { state: i, from, dir })
+                        }
+                        Found::Move {
+                            key,
+                            hash,
+                            known,
+                            success,
+                        } => {
+                            let j = if known != u32::MAX {
+                                known
+                            } else {
+                                let next = ex.states.len() as u32;
+                                let states = &ex.states;
+                                match table.entry(
+                                    hash,
+                                    |&id| states[id as usize] == key,
+                                    |&id| hash_key(states[id as usize]),
+                                ) {
+                                    Entry::Occupied(o) => *o.get(),
+                                    Entry::Vacant(v) => {
+                                        v.insert(next);
+                                        if ex.levels.len() == depth + 1 {
+                                            ex.levels.push(next);
+                                        }
+                                        ex.states.push(key);
+                                        ex.parent.push(i);
+                                        ex.success.push(success);
+                                        next
+                                    }
+                                }
+                            };
+                            ex.targets.push(j);
+                        }
+                    }
+                }
+                at = end;
+                ex.offsets.push(ex.targets.len() as u32);
+                i += 1;
+            }
         }
         ex.expanded = hi;
         on_block(ex.states.len());
     }
+    ex.graph_bytes = graph_bytes(&ex);
+    ex.store_bytes = ex.graph_bytes + table.allocation_size() as u64;
     Ok(ex)
+}
+
+/// The bytes of the explored graph's lists (their capacity).
+fn graph_bytes(ex: &Explored) -> u64 {
+    use std::mem::size_of;
+    (ex.states.capacity() * size_of::<Key>()
+        + ex.parent.capacity() * 4
+        + ex.success.capacity()
+        + ex.offsets.capacity() * 4
+        + ex.targets.capacity() * 4
+        + ex.levels.capacity() * 4
+        + ex.disconnections.capacity() * size_of::<Disconnection>()
+        + ex.beyond_limit.capacity() * size_of::<BeyondLimit>()) as u64
+}
+
+/// A bound, counted high, on the bytes the store and its analysis may hold
+/// once a block of `block` states is merged: each list that may have to
+/// grow counted at its old and its doubled capacity at once (the moment of
+/// the copy), the hash table likewise, and the analysis of every state.
+fn peak_after_block(ex: &Explored, table: &HashTable<u32>, block: usize) -> u64 {
+    // Successors per state: at most one turn per module.
+    let most = block * MAX_MODULES;
+    let list = |len: usize, cap: usize, add: usize, size: usize| -> u64 {
+        let bytes = (cap * size) as u64;
+        if len + add > cap {
+            bytes + (((len + add).max(2 * cap)) * size) as u64
+        } else {
+            bytes
+        }
+    };
+    let states = ex.states.len() + most;
+    let lists = list(ex.states.len(), ex.states.capacity(), most, 16)
+        + list(ex.parent.len(), ex.parent.capacity(), most, 4)
+        + list(ex.success.len(), ex.success.capacity(), most, 1)
+        + list(ex.offsets.len(), ex.offsets.capacity(), block, 4)
+        + list(ex.targets.len(), ex.targets.capacity(), most, 4);
+    let table_bytes = table.allocation_size() as u64;
+    let table_peak = if table.len() + most > table.capacity() {
+        3 * table_bytes.max(5 * (table.len() + most) as u64)
+    } else {
+        table_bytes
+    };
+    lists + table_peak + ANALYSIS_BYTES_PER_STATE * states as u64
 }
 
 #[cfg(test)]

@@ -27,7 +27,7 @@
 //!
 //! Passes: [`explore`] (breadth first, the queue is the state list, blocks
 //! of it expanded in parallel, decisions memoised per window), [`properties`]
-//! (strongly connected components with petgraph), [`counterexample`]
+//! (strongly connected components, Tarjan over the compressed rows), [`counterexample`]
 //! (traces, pictures, demonstration stubs). [`verify`] runs them on a start
 //! set; the verdicts are exact when a search completes, and a search that hit
 //! the state bound is never reported safe.
@@ -40,8 +40,6 @@ mod report;
 
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use crate::diag::{Diagnostic, Error, Result};
 use crate::progress::Progress;
 use crate::runtime::Controller;
@@ -49,7 +47,11 @@ use crate::sim::Start;
 
 pub use config::{Config, Space, MAX_MODULES};
 pub use counterexample::{Counterexample, Kind};
-pub use explore::{explore, BeyondLimit, Decisions, Disconnection, Explored, QuickHasher};
+pub use config::Key;
+pub use explore::{
+    explore, explore_within, BeyondLimit, Bounds, Decisions, Disconnection, Explored, QuickHasher,
+    Stop, ANALYSIS_BYTES_PER_STATE,
+};
 pub use properties::{properties, Properties, Trap, TrapKind};
 
 /// The largest state bound: states are numbered in 32 bits, and a search
@@ -57,13 +59,13 @@ pub use properties::{properties, Properties, Trap, TrapKind};
 pub const MAX_STATE_BOUND: usize = 1 << 31;
 
 /// What one stored state may cost at the peak of a search and its analysis,
-/// in bytes, counted high: the configuration (24), its parent, flag and
-/// edge offset (9), its edges (4 each), its entry in the index (about 40,
-/// twice that while the table grows), spare capacity of the growing lists,
-/// then the graph and the components of the analysis. (Measured: 200 MB
-/// at the peak of `lrc verify rules/eastward.lr --rect 2x7`, 1 048 492
-/// states.)
-pub const BYTES_PER_STATE: u64 = 200;
+/// in bytes, counted high: its key (16), parent (4), success flag (1),
+/// edge offset (4) and edges (4 each, about 4 of them), its slot in the hash
+/// table (5 bytes a slot, tables between 7/16 and 7/8 full, twice that
+/// while the table grows), the spare capacity of the growing lists, then
+/// the analysis ([`ANALYSIS_BYTES_PER_STATE`]). What a search really took
+/// is in its report (`StartReport::peak_bytes`).
+pub const BYTES_PER_STATE: u64 = 120;
 
 /// The memory one search of at most `max_states` states may take:
 /// [`BYTES_PER_STATE`] per state.
@@ -75,6 +77,7 @@ pub fn memory_estimate(max_states: usize) -> u64 {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct VerifySettings {
     max_states: usize,
+    max_memory: u64,
     counterexamples: usize,
 }
 
@@ -82,6 +85,7 @@ impl VerifySettings {
     pub fn builder() -> VerifySettingsBuilder {
         VerifySettingsBuilder(VerifySettings {
             max_states: 2_000_000,
+            max_memory: DEFAULT_MAX_MEMORY,
             counterexamples: 3,
         })
     }
@@ -90,10 +94,18 @@ impl VerifySettings {
         self.max_states
     }
 
+    pub fn max_memory(&self) -> u64 {
+        self.max_memory
+    }
+
     pub fn counterexamples(&self) -> usize {
         self.counterexamples
     }
 }
+
+/// The memory bound of a search unless set: 4 GiB (the binary sets it from
+/// the memory the machine has available).
+pub const DEFAULT_MAX_MEMORY: u64 = 4 << 30;
 
 impl Default for VerifySettings {
     fn default() -> Self {
@@ -113,6 +125,16 @@ impl VerifySettingsBuilder {
     /// index and edges).
     pub fn max_states(mut self, n: usize) -> Self {
         self.0.max_states = n;
+        self
+    }
+
+    /// Bytes one start's search and its analysis may take (the store's
+    /// lists and hash table and the analysis's arrays, counted high); the
+    /// search stops before a block that could pass it and says so, like at
+    /// the state bound. Starts are searched one after another, so this is
+    /// the verification's bound too. Default [`DEFAULT_MAX_MEMORY`].
+    pub fn max_memory(mut self, bytes: u64) -> Self {
+        self.0.max_memory = bytes;
         self
     }
 
@@ -182,8 +204,19 @@ pub struct StartReport {
     /// Whether every reachable configuration was expanded (the state bound
     /// was not hit and no move passed the coordinate limit).
     pub complete: bool,
-    /// Whether the state bound stopped the search.
+    /// Whether a bound (states or memory) stopped the search.
     pub bound_hit: bool,
+    /// Whether it was the memory bound.
+    pub memory_hit: bool,
+    /// The deepest d such that every configuration reachable in d moves or
+    /// fewer was expanded: no disconnecting decision and no deadlock there
+    /// (for an incomplete search, what it proved). `None` when not even
+    /// the start was expanded.
+    pub proved_depth: Option<usize>,
+    /// The bytes the store and the analysis held at their peak (list and
+    /// table capacities; the shared decision memo and allocator overhead
+    /// not counted).
+    pub peak_bytes: u64,
     /// Legal moves not followed because they pass lrc's 16-bit
     /// coordinates (a robot without a floor walking away).
     pub beyond_limit: usize,
@@ -212,6 +245,11 @@ pub struct StartReport {
 }
 
 impl StartReport {
+    /// Bytes per state stored at the peak ([`StartReport::peak_bytes`]).
+    pub fn bytes_per_state(&self) -> f64 {
+        self.peak_bytes as f64 / self.states.max(1) as f64
+    }
+
     /// Both properties proved.
     pub fn is_clean(&self) -> bool {
         self.safety == Verdict::Holds && self.progress == Verdict::Holds
@@ -293,8 +331,11 @@ pub fn verify(
     check_starts(starts)?;
     let clock = Instant::now();
     let decisions = Decisions::new(controller);
+    // One start after another, each search parallel inside: the memory
+    // bound is then the whole verification's, and the biggest start (which
+    // dominates) still uses every core.
     let reports: Vec<StartReport> = starts
-        .par_iter()
+        .iter()
         .map(|s| {
             let r = verify_start(&decisions, s, settings);
             bar.inc(1);
@@ -309,18 +350,26 @@ pub fn verify(
     })
 }
 
+/// The analysis's arrays for `states` states ([`properties`]), without its
+/// stacks (which are as deep as the search tree's paths, rarely all).
+fn analysis_bytes(states: usize) -> u64 {
+    // Number, low link, component; open, can-succeed, component answer.
+    states as u64 * (4 + 4 + 4 + 3)
+}
+
 /// The search, the properties and the counterexamples of one start.
 fn verify_start(decisions: &Decisions, start: &Start, settings: &VerifySettings) -> StartReport {
     let clock = Instant::now();
-    let ex = explore(
-        &start.world,
-        decisions,
-        start.goal_dx,
-        settings.max_states,
-        |_| {},
-    )
-    .expect("check_starts refused starts that do not encode");
+    let bounds = Bounds {
+        max_states: settings.max_states,
+        max_memory: settings.max_memory,
+    };
+    let ex = explore_within(&start.world, decisions, start.goal_dx, bounds, |_| {})
+        .expect("check_starts refused starts that do not encode");
     let props = properties(&ex);
+    let peak_bytes = ex
+        .store_bytes
+        .max(ex.graph_bytes + analysis_bytes(ex.states.len()));
     let complete = ex.complete();
     let keep = settings.counterexamples;
     let mut examples = Vec::new();
@@ -404,6 +453,9 @@ fn verify_start(decisions: &Decisions, start: &Start, settings: &VerifySettings)
         success_states: ex.success.iter().filter(|&&s| s).count(),
         complete,
         bound_hit: ex.bound_hit(),
+        memory_hit: ex.stop == Some(Stop::Memory),
+        proved_depth: ex.proved_depth(),
+        peak_bytes,
         beyond_limit: ex.beyond_limit.len(),
         safety: verdict(!ex.disconnections.is_empty()),
         progress: verdict(props.doomed() > 0),

@@ -3,19 +3,19 @@
 //! is unreachable) and the cycles an unfair order could keep the robot in.
 //!
 //! A key design decision is to read everything off the strongly connected
-//! components (petgraph's `kosaraju_scc`, iterative, so a long chain of
-//! states cannot overflow the stack). A component is *bottom* when no edge
-//! leaves it: a bottom component without success is a certain failure, a
-//! deadlock when it is one configuration where nothing can move, a livelock
-//! when modules move in it for ever. A component with a cycle that an edge
-//! does leave, and from which success is still reachable, is a cycle only an
-//! unfair order keeps the robot in. When the search is incomplete the open
-//! states (found, not expanded, or with a move past the coordinate limit)
-//! count as "success may be reachable": every
+//! components, found by an iterative Tarjan search straight over the
+//! explored graph's compressed rows (no second copy of the graph, no stack
+//! overflow on a long chain of states). Tarjan closes a component only after
+//! every component it reaches, so "success is reachable" is settled in the
+//! same pass, component by component, without reversed edges. A component
+//! is *bottom* when no edge leaves it: a bottom component without success is
+//! a certain failure, a deadlock when it is one configuration where nothing
+//! can move, a livelock when modules move in it for ever. A component with a
+//! cycle that an edge does leave, and from which success is still
+//! reachable, is a cycle only an unfair order keeps the robot in. When the
+//! search is incomplete the open states (found, not expanded, or with a move
+//! past the coordinate limit) count as "success may be reachable": every
 //! trap reported is then still certain, but its absence proves nothing.
-
-use petgraph::algo::kosaraju_scc;
-use petgraph::graph::{DiGraph, NodeIndex};
 
 use super::explore::Explored;
 
@@ -61,85 +61,111 @@ impl Properties {
 
 /// Computes the properties of `ex`.
 pub fn properties(ex: &Explored) -> Properties {
+    const NONE: u32 = u32::MAX;
     let n = ex.states.len();
-    let mut graph: DiGraph<(), (), u32> = DiGraph::with_capacity(n, ex.targets.len());
-    for _ in 0..n {
-        graph.add_node(());
-    }
-    for i in 0..ex.expanded {
-        for &j in ex.edges(i) {
-            graph.add_edge(NodeIndex::new(i), NodeIndex::new(j as usize), ());
-        }
-    }
-    // Open states: not expanded, or with a move past the coordinate limit.
-    let open_states = ex.open();
-    let can_succeed = co_reachable(ex, &graph, &open_states);
-    let mut component = vec![0u32; n];
-    let mut sccs: Vec<Vec<u32>> = kosaraju_scc(&graph)
-        .into_iter()
-        .map(|c| {
-            let mut c: Vec<u32> = c.into_iter().map(|v| v.index() as u32).collect();
-            c.sort_unstable();
-            c
-        })
-        .collect();
-    sccs.sort_unstable_by_key(|c| c[0]);
-    for (k, c) in sccs.iter().enumerate() {
-        for &s in c {
-            component[s as usize] = k as u32;
-        }
-    }
-    let disconnecting: std::collections::BTreeSet<u32> =
-        ex.disconnections.iter().map(|d| d.state).collect();
+    let open = ex.open();
+    // Tarjan's depth-first number and low link; the component of a closed
+    // state (NONE while it is still on Tarjan's stack or unvisited).
+    let mut number = vec![NONE; n];
+    let mut low = vec![0u32; n];
+    let mut component = vec![NONE; n];
+    // Per component, in the order closed: success or an open state is
+    // reachable from it.
+    let mut component_can = Vec::new();
+    let mut stack: Vec<u32> = Vec::new();
+    let mut calls: Vec<(u32, u32)> = Vec::new();
+    let mut counter = 0u32;
     let mut traps = Vec::new();
     let mut unfair_cycles = Vec::new();
-    for (k, c) in sccs.into_iter().enumerate() {
-        let open = c.iter().any(|&s| open_states[s as usize]);
-        let success = c.iter().any(|&s| ex.success[s as usize]);
-        let leaves = c.iter().any(|&s| {
-            ex.edges(s as usize)
+    for root in 0..n as u32 {
+        if number[root as usize] != NONE {
+            continue;
+        }
+        number[root as usize] = counter;
+        low[root as usize] = counter;
+        counter += 1;
+        stack.push(root);
+        calls.push((root, 0));
+        while let Some(&mut (v, ref mut next)) = calls.last_mut() {
+            let edges = ex.edges(v as usize);
+            if (*next as usize) < edges.len() {
+                let w = edges[*next as usize];
+                *next += 1;
+                if number[w as usize] == NONE {
+                    number[w as usize] = counter;
+                    low[w as usize] = counter;
+                    counter += 1;
+                    stack.push(w);
+                    calls.push((w, 0));
+                } else if component[w as usize] == NONE {
+                    low[v as usize] = low[v as usize].min(number[w as usize]);
+                }
+                continue;
+            }
+            calls.pop();
+            if let Some(&(u, _)) = calls.last() {
+                low[u as usize] = low[u as usize].min(low[v as usize]);
+            }
+            if low[v as usize] != number[v as usize] {
+                continue;
+            }
+            // v roots a component: the stack down to v.
+            let k = component_can.len() as u32;
+            let at = stack.iter().rposition(|&s| s == v).expect("v is on the stack");
+            let members = &stack[at..];
+            for &s in members {
+                component[s as usize] = k;
+            }
+            let (mut leaves, mut can) = (false, false);
+            for &s in members {
+                can |= ex.success[s as usize] || open[s as usize];
+                for &t in ex.edges(s as usize) {
+                    let c = component[t as usize];
+                    if c != k {
+                        leaves = true;
+                        can |= component_can[c as usize];
+                    }
+                }
+            }
+            component_can.push(can);
+            let reached_goal_or_open = members
                 .iter()
-                .any(|&t| component[t as usize] != k as u32)
-        });
-        let cyclic = c.len() > 1;
-        if !leaves && !open && !success {
-            let kind = if cyclic {
-                TrapKind::Livelock
-            } else if disconnecting.contains(&c[0]) {
-                TrapKind::DisconnectOnly
-            } else {
-                TrapKind::Deadlock
-            };
-            traps.push(Trap { states: c, kind });
-        } else if cyclic && leaves && can_succeed[c[0] as usize] {
-            unfair_cycles.push(c);
+                .any(|&s| ex.success[s as usize] || open[s as usize]);
+            let cyclic = members.len() > 1;
+            if !leaves && !reached_goal_or_open {
+                let mut states = members.to_vec();
+                states.sort_unstable();
+                let kind = if cyclic {
+                    TrapKind::Livelock
+                } else if ex
+                    .disconnections
+                    .binary_search_by_key(&states[0], |d| d.state)
+                    .is_ok()
+                {
+                    TrapKind::DisconnectOnly
+                } else {
+                    TrapKind::Deadlock
+                };
+                traps.push(Trap { states, kind });
+            } else if cyclic && leaves && can {
+                let mut states = members.to_vec();
+                states.sort_unstable();
+                unfair_cycles.push(states);
+            }
+            stack.truncate(at);
         }
     }
+    traps.sort_unstable_by_key(|t| t.states[0]);
+    unfair_cycles.sort_unstable_by_key(|c| c[0]);
+    let can_succeed = component
+        .iter()
+        .map(|&c| component_can[c as usize])
+        .collect();
     Properties {
         can_succeed,
         traps,
         unfair_cycles,
     }
-}
-
-/// Per state, whether a success state or an open state is reachable:
-/// a breadth-first search backwards from them.
-fn co_reachable(ex: &Explored, graph: &DiGraph<(), (), u32>, open: &[bool]) -> Vec<bool> {
-    let n = ex.states.len();
-    let mut reach = vec![false; n];
-    let mut queue: Vec<usize> = (0..n).filter(|&i| ex.success[i] || open[i]).collect();
-    for &i in &queue {
-        reach[i] = true;
-    }
-    while let Some(i) = queue.pop() {
-        for j in graph.neighbors_directed(NodeIndex::new(i), petgraph::Direction::Incoming) {
-            if !reach[j.index()] {
-                reach[j.index()] = true;
-                queue.push(j.index());
-            }
-        }
-    }
-    reach
 }
 
 /// The shortest cycle through `entry` inside the component `states`

@@ -59,7 +59,10 @@ impl StartReport {
             "edges": self.edges,
             "success_states": self.success_states,
             "complete": self.complete,
-            "state_bound_hit": self.bound_hit,
+            "state_bound_hit": self.bound_hit && !self.memory_hit,
+            "memory_bound_hit": self.memory_hit,
+            "proved_depth": self.proved_depth,
+            "peak_bytes": self.peak_bytes,
             "beyond_coordinate_limit": self.beyond_limit,
             "safety": self.safety.name(),
             "progress": self.progress.name(),
@@ -170,17 +173,22 @@ impl Report {
             .filter(|s| !s.complete)
             .map(|s| s.name.as_str())
             .collect();
-        let bound_hit: Vec<&str> = self
-            .starts
-            .iter()
-            .filter(|s| s.bound_hit)
-            .map(|s| s.name.as_str())
-            .collect();
-        if !bound_hit.is_empty() {
-            out.push_str(&format!(
-                "incomplete (state bound hit; verdicts cover the states explored, nothing is proved): {}\n",
-                bound_hit.join(", ")
-            ));
+        for (memory, why) in [(false, "state bound hit"), (true, "memory bound hit")] {
+            let hit: Vec<String> = self
+                .starts
+                .iter()
+                .filter(|s| s.bound_hit && s.memory_hit == memory)
+                .map(|s| match s.proved_depth {
+                    Some(d) => format!("{} (proved to depth {d})", s.name),
+                    None => format!("{} (nothing proved)", s.name),
+                })
+                .collect();
+            if !hit.is_empty() {
+                out.push_str(&format!(
+                    "incomplete ({why}; proved to depth d: no configuration reachable in d moves or fewer has a disconnecting decision or is a deadlock; livelocks and the goal's reachability are not proved): {}\n",
+                    hit.join(", ")
+                ));
+            }
         }
         let beyond: Vec<String> = self
             .starts
@@ -195,12 +203,20 @@ impl Report {
             ));
         }
         let states = self.states();
+        let peak = self.starts.iter().map(|s| s.peak_bytes).max().unwrap_or(0);
+        let per_state = self
+            .starts
+            .iter()
+            .max_by_key(|s| s.peak_bytes)
+            .map_or(0.0, StartReport::bytes_per_state);
         out.push_str(&format!(
-            "total: {} states in {:.2} s ({:.0} states/s), {} windows decided\n",
+            "total: {} states in {:.2} s ({:.0} states/s), {} windows decided; memory at the peak {:.1} MiB ({:.0} bytes per state)\n",
             states,
             self.seconds,
             states as f64 / self.seconds.max(1e-9),
-            self.windows
+            self.windows,
+            peak as f64 / (1u64 << 20) as f64,
+            per_state
         ));
         let failed = self
             .starts

@@ -42,6 +42,28 @@ fn decide(c: &dyn Controller, w: &Plain, p: P) -> usize {
     c.decide(WindowKey::from_bits(w.key(p)).unwrap()).index() as usize
 }
 
+/// Per module of `w` whose decision passes the local rules, in position
+/// order: the world after its move, or `None` when the move disconnects.
+fn plain_turns(c: &dyn Controller, w: &Plain) -> Vec<Option<Plain>> {
+    let mut out = Vec::new();
+    for &p in &w.modules {
+        let dir = decide(c, w, p);
+        if dir == 0 || !w.legal_local(p, dir) {
+            continue;
+        }
+        if !w.connected_without(p) {
+            out.push(None);
+            continue;
+        }
+        let mut next = w.clone();
+        next.modules.remove(&p);
+        next.modules
+            .insert((p.0 + DELTAS[dir].0, p.1 + DELTAS[dir].1));
+        out.push(Some(next));
+    }
+    out
+}
+
 /// The least depth, by a plain breadth-first search, of a configuration
 /// with a disconnecting decision and of a deadlock (no decided move legal,
 /// none disconnecting, goal not reached).
@@ -56,27 +78,18 @@ fn plain_depths(c: &dyn Controller, start: &Plain) -> (Option<usize>, Option<usi
         if w.sum_x() >= goal {
             continue;
         }
-        let mut moved = false;
-        for &p in &w.modules {
-            let dir = decide(c, &w, p);
-            if dir == 0 || !w.legal_local(p, dir) {
-                continue;
-            }
-            moved = true;
-            if !w.connected_without(p) {
+        let turns = plain_turns(c, &w);
+        for next in &turns {
+            let Some(next) = next else {
                 disconnection = disconnection.or(Some(depth));
                 continue;
-            }
-            let mut next = w.clone();
-            next.modules.remove(&p);
-            next.modules
-                .insert((p.0 + DELTAS[dir].0, p.1 + DELTAS[dir].1));
+            };
             if !seen.contains_key(&next.modules) {
                 seen.insert(next.modules.clone(), depth + 1);
-                queue.push_back(next);
+                queue.push_back(next.clone());
             }
         }
-        if !moved {
+        if turns.is_empty() {
             deadlock = deadlock.or(Some(depth));
         }
     }
@@ -156,6 +169,20 @@ fn run(c: &dyn Controller, starts: &[Start]) -> verify::Report {
         &lrc::progress::Silent,
     )
     .expect("verifies")
+}
+
+/// The complete search of `start` (asserted complete).
+fn explore_all(c: &dyn Controller, start: &Start) -> verify::Explored {
+    let ex = verify::explore(
+        &start.world,
+        &verify::Decisions::new(c),
+        5,
+        usize::MAX,
+        |_| {},
+    )
+    .unwrap();
+    assert!(ex.complete(), "{}", start.name);
+    ex
 }
 
 fn first(report: &verify::Report, kind: Kind) -> &Counterexample {
@@ -339,14 +366,14 @@ fn verify_on_the_command_line() {
 
 #[test]
 fn bad_input_exits_2() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 10] = [
         (&["verify", "builtin:roll", "--rect", "4x5"], "20 modules"),
         // A bound no machine holds is refused before any search grows
-        // memory: above the 32-bit state numbers, or above the memory
-        // available (2^31 states of 200 bytes is 400 GiB).
+        // memory, naming the memory it would need (10^12 states of 120
+        // bytes is 109 TiB; 2^31 states 240 GiB).
         (
             &["verify", "builtin:roll", "--max-states", "1000000000000"],
-            "--max-states must be from 1 to 2147483648 states per start, not 1000000000000",
+            "--max-states 1000000000000: a search of that many states may need 109.1 TiB (120 bytes per state), more than the",
         ),
         (
             &["verify", "builtin:roll", "--max-states", "2147483648"],
@@ -362,6 +389,12 @@ fn bad_input_exits_2() {
             "--max-states",
         ),
         (&["verify", "builtin:roll", "--rect", "2..x"], "rectangle"),
+        (
+            &["verify", "builtin:roll", "--max-memory", "1000T"],
+            "--max-memory 1000.0 TiB: more than the",
+        ),
+        (&["verify", "builtin:roll", "--max-memory", "8X"], "unknown unit"),
+        (&["verify", "builtin:roll", "--threads", "0"], "--threads"),
     ];
     for (args, want) in cases {
         let (code, stdout, stderr) = common::lrc(args);
@@ -382,15 +415,7 @@ fn the_compiled_tables_disconnections_include_every_episodes() {
     let mut seen_in_episodes = 0;
     for (rows, cols) in [(2, 4), (3, 4), (4, 3)] {
         let start = Start::rectangle(rows, cols);
-        let ex = verify::explore(
-            &start.world,
-            &verify::Decisions::new(&c),
-            5,
-            usize::MAX,
-            |_| {},
-        )
-        .unwrap();
-        assert!(ex.complete());
+        let ex = explore_all(&c, &start);
         let found: BTreeSet<(Vec<Pos>, Pos, lrc::runtime::Label)> = ex
             .disconnections
             .iter()
@@ -531,4 +556,194 @@ fn a_move_past_the_coordinate_limit_is_its_own_reason_and_keeps_the_other_moves(
         n => format!("{n} moves"),
     };
     assert!(text.contains(&format!("edge ({moves})")), "{text}");
+}
+
+/// The configurations a plain breadth-first search over `tests/plain`'s
+/// model reaches from `start`, per depth (success a sink, as the verifier
+/// has it), at most `levels` levels.
+fn plain_levels(c: &dyn Controller, start: &Plain, levels: usize) -> Vec<usize> {
+    let n = start.modules.len() as i64;
+    let goal = start.sum_x() + 5 * n;
+    let mut seen: BTreeSet<BTreeSet<P>> = BTreeSet::from([start.modules.clone()]);
+    let mut level = vec![start.clone()];
+    let mut counts = Vec::new();
+    while !level.is_empty() && counts.len() < levels {
+        counts.push(level.len());
+        let mut next_level = Vec::new();
+        for w in &level {
+            if w.sum_x() >= goal {
+                continue;
+            }
+            for next in plain_turns(c, w).into_iter().flatten() {
+                if seen.insert(next.modules.clone()) {
+                    next_level.push(next);
+                }
+            }
+        }
+        level = next_level;
+    }
+    counts
+}
+
+/// The compact store (16-byte keys, a table of state numbers) finds the
+/// very states of the plain model, level by level, and the counts of
+/// `rules/eastward.lr` stay what they were before it (README's table).
+#[test]
+fn the_compact_store_counts_what_a_plain_search_counts() {
+    let c = table("rules/eastward.lr");
+    for (rows, cols, states) in [
+        (2, 2, 55),
+        (2, 3, 407),
+        (3, 2, 421),
+        (2, 4, 3016),
+        (3, 3, 8827),
+    ] {
+        let start = Start::rectangle(rows, cols);
+        let ex = explore_all(&c, &start);
+        assert_eq!(ex.states.len(), states, "{rows}x{cols}");
+        let plain = plain_levels(&c, &plain_of(&start.world), usize::MAX);
+        let ours: Vec<usize> = ex
+            .levels
+            .iter()
+            .zip(
+                ex.levels
+                    .iter()
+                    .skip(1)
+                    .map(|&l| l as usize)
+                    .chain([ex.states.len()]),
+            )
+            .map(|(&a, b)| b - a as usize)
+            .collect();
+        assert_eq!(ours, plain, "{rows}x{cols}: states per depth");
+        for i in 0..ex.states.len() as u32 {
+            assert_eq!(
+                verify::Config::from_key(ex.states[i as usize]),
+                ex.config(i)
+            );
+        }
+    }
+    let report = run(&c, &[Start::rectangle(3, 4)]);
+    assert_eq!(report.starts[0].states, 171_329);
+    let s = &report.starts[0];
+    assert!(
+        s.bytes_per_state() < 100.0,
+        "{} bytes per state",
+        s.bytes_per_state()
+    );
+}
+
+/// A search stopped by its bound says how deep it proved: every level up
+/// to that depth expanded, which a plain search's level sizes confirm.
+#[test]
+fn an_incomplete_search_reports_the_depth_it_proved() {
+    let c = table("rules/eastward.lr");
+    let start = Start::rectangle(3, 4);
+    let d = verify::Decisions::new(&c);
+    let ex = verify::explore(&start.world, &d, 5, 5000, |_| {}).unwrap();
+    assert_eq!(ex.stop, Some(verify::Stop::States));
+    let proved = ex.proved_depth().expect("the start was expanded");
+    let plain = plain_levels(&c, &plain_of(&start.world), proved + 2);
+    let within = |k: usize| plain[..=k].iter().sum::<usize>();
+    assert!(within(proved) <= ex.expanded, "depth {proved} expanded");
+    assert!(within(proved + 1) > ex.expanded, "depth {} not", proved + 1);
+    let tiny = VerifySettings::builder().max_states(5000).build().unwrap();
+    let report = verify::verify(&c, &[start], &tiny, &lrc::progress::Silent).unwrap();
+    let s = &report.starts[0];
+    assert_eq!(s.proved_depth, Some(proved));
+    assert_eq!((s.safety, s.progress), (Verdict::Unknown, Verdict::Unknown));
+    let text = report.to_text(0);
+    assert!(
+        text.contains(&format!("3x4 (proved to depth {proved})")),
+        "{text}"
+    );
+    // Stopped after the start's one move (to the planted deadlock, not yet
+    // expanded): the start alone is proved.
+    let c = table("tests/verify/deadlock.lr");
+    let ex = verify::explore(
+        &World::rectangle(2, 2),
+        &verify::Decisions::new(&c),
+        5,
+        2,
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!((ex.expanded, ex.proved_depth()), (1, Some(0)));
+}
+
+/// The memory bound stops a search before its store and analysis could
+/// pass it, and the report says which bound it was.
+#[test]
+fn the_memory_bound_stops_the_search_and_says_so() {
+    let c = table("rules/eastward.lr");
+    let bound = 4 << 20;
+    let settings = VerifySettings::builder().max_memory(bound).build().unwrap();
+    let report = verify::verify(
+        &c,
+        &[Start::rectangle(3, 4)],
+        &settings,
+        &lrc::progress::Silent,
+    )
+    .unwrap();
+    let s = &report.starts[0];
+    assert!(s.memory_hit && s.bound_hit && !s.complete);
+    assert!(s.states > 1000 && s.states < 171_329, "{}", s.states);
+    assert!(s.peak_bytes <= bound, "{} > {bound}", s.peak_bytes);
+    assert!(
+        report.to_text(0).contains("incomplete (memory bound hit"),
+        "{}",
+        report.to_text(0)
+    );
+    let args = [
+        "verify",
+        "rules/eastward.lr",
+        "--rect",
+        "3x4",
+        "--max-memory",
+        "4M",
+    ];
+    let (code, stdout, stderr) = common::lrc(&args);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stdout.contains("memory bound hit"), "{stdout}");
+}
+
+/// The search runs on every core, and the report, counterexamples
+/// included, is the same byte for byte on one thread and on two.
+#[test]
+fn the_report_does_not_depend_on_the_thread_count() {
+    let cases = [
+        (
+            "rules/eastward.lr",
+            vec![Start::rectangle(3, 3), Start::rectangle(2, 4)],
+        ),
+        (
+            "tests/fixtures/compile/baseline-rules.lr",
+            vec![Start::rectangle(3, 3)],
+        ),
+        ("tests/verify/livelock.lr", vec![Start::rectangle(2, 3)]),
+    ];
+    for (path, starts) in cases {
+        let c = table(path);
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run(&c, &starts).to_json())
+        };
+        assert_eq!(on(1), on(2), "{path}");
+    }
+    let args = |threads: &'static str| {
+        common::lrc(&[
+            "verify",
+            "rules/eastward.lr",
+            "--rect",
+            "3x3",
+            "--json",
+            "--threads",
+            threads,
+        ])
+    };
+    let (one, two) = (args("1"), args("2"));
+    assert_eq!(one.0, 1);
+    assert_eq!(one, two);
 }

@@ -195,29 +195,77 @@ fn command_line() -> String {
 }
 
 /// Refuses a verifier's state bound (`flag`) that the machine cannot hold,
-/// before any search runs: above `lrc::verify::MAX_STATE_BOUND`, or one
-/// search of that many states needing more memory than is available
-/// (`lrc::verify::memory_estimate` against `MemAvailable`).
+/// before any search runs, naming the memory it would need: one search of
+/// that many states needing more memory than is available
+/// (`lrc::verify::memory_estimate` against `MemAvailable`), or a bound past
+/// the 32-bit state numbers (`lrc::verify::MAX_STATE_BOUND`).
 fn check_state_bound(flag: &str, max_states: usize) -> lrc::Result<()> {
     let max = lrc::verify::MAX_STATE_BOUND;
-    if max_states == 0 || max_states > max {
+    if max_states == 0 {
         return Err(lrc::Error::usage(format!(
-            "{flag} must be from 1 to {max} states per start, not {max_states}"
+            "{flag} must be from 1 to {max} states per start, not 0"
         )));
     }
     let need = lrc::verify::memory_estimate(max_states);
+    let per_state = lrc::verify::BYTES_PER_STATE;
     if let Some(available) = lrc::io::available_memory() {
         if need > available {
-            let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
             return Err(lrc::Error::usage(format!(
-                "{flag} {max_states}: a search of that many states may need {:.1} GiB ({} bytes per state), more than the {:.1} GiB of memory available; give a smaller bound",
-                gib(need),
-                lrc::verify::BYTES_PER_STATE,
-                gib(available)
+                "{flag} {max_states}: a search of that many states may need {} ({per_state} bytes per state), more than the {} of memory available; give a smaller bound (or --max-memory, which stops the search when memory runs out)",
+                human_bytes(need),
+                human_bytes(available)
             )));
         }
     }
+    if max_states > max {
+        return Err(lrc::Error::usage(format!(
+            "{flag} {max_states}: at most {max} states per start (states are numbered in 32 bits; that many may need {} at {per_state} bytes per state)",
+            human_bytes(need)
+        )));
+    }
     Ok(())
+}
+
+/// `1.5 GiB`, `120.0 TiB`.
+fn human_bytes(bytes: u64) -> String {
+    let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    let mut value = bytes as f64;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < units.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    if unit == 0 {
+        format!("{bytes} B")
+    } else {
+        format!("{value:.1} {}", units[unit])
+    }
+}
+
+/// A memory size on the command line: bytes, or a number with K, M, G or
+/// T (binary units, an optional `iB` or `B` after them): `8G`, `512MiB`.
+fn parse_bytes(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let digits = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(digits);
+    let shift = match unit.trim().to_ascii_uppercase().as_str() {
+        "" | "B" => 0,
+        "K" | "KB" | "KIB" => 10,
+        "M" | "MB" | "MIB" => 20,
+        "G" | "GB" | "GIB" => 30,
+        "T" | "TB" | "TIB" => 40,
+        other => return Err(format!("unknown unit `{other}` (use K, M, G or T)")),
+    };
+    let value: f64 = number
+        .parse()
+        .map_err(|_| format!("`{text}` is not a size such as 8G or 512M"))?;
+    let bytes = value * (1u64 << shift) as f64;
+    if !(bytes >= 1.0 && bytes < u64::MAX as f64) {
+        return Err(format!("`{text}` is not a size from 1 byte up"));
+    }
+    Ok(bytes as u64)
 }
 
 fn main() -> ExitCode {

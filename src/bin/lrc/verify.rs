@@ -24,6 +24,15 @@ pub struct Args {
     /// incomplete).
     #[arg(long, default_value_t = 2_000_000)]
     pub max_states: usize,
+    /// Memory one start's search and analysis may take (e.g. 8G, 512M);
+    /// the search stops before passing it and says so. Default: half the
+    /// memory available when the command starts (4G if it cannot tell).
+    #[arg(long, value_parser = crate::parse_bytes)]
+    pub max_memory: Option<u64>,
+    /// Worker threads of the search (default: one per core). Verdicts,
+    /// counts and counterexamples do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
     /// Counterexamples kept per kind and start, shortest first.
     #[arg(long, default_value_t = 3)]
     pub keep: usize,
@@ -51,8 +60,25 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         crate::add_world_files(&mut starts, dir)?;
     }
     crate::check_state_bound("--max-states", args.max_states)?;
+    let available = lrc::io::available_memory();
+    let max_memory = match (args.max_memory, available) {
+        (Some(m), Some(a)) if m > a => {
+            return Err(lrc::Error::usage(format!(
+                "--max-memory {}: more than the {} of memory available",
+                crate::human_bytes(m),
+                crate::human_bytes(a)
+            )))
+        }
+        (Some(m), _) => m,
+        (None, Some(a)) => a / 2,
+        (None, None) => verify::DEFAULT_MAX_MEMORY,
+    };
+    if args.threads == Some(0) {
+        return Err(lrc::Error::usage("--threads must be at least 1"));
+    }
     let settings = VerifySettings::builder()
         .max_states(args.max_states)
+        .max_memory(max_memory)
         .counterexamples(args.keep)
         .build()?;
     verify::check_starts(&starts)?;
@@ -64,12 +90,22 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(dir) = &args.counterexamples {
         lrc::io::create_folder(dir)?;
     }
-    let report = verify::verify(
-        &controller,
-        &starts,
-        &settings,
-        &crate::bars::Bars::from_env(),
-    )?;
+    let run = || {
+        verify::verify(
+            &controller,
+            &starts,
+            &settings,
+            &crate::bars::Bars::from_env(),
+        )
+    };
+    let report = match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| lrc::Error::usage(format!("--threads {n}: {e}")))?
+            .install(run)?,
+        None => run()?,
+    };
     if let Some(dir) = &args.counterexamples {
         for c in report.counterexamples() {
             let stem = dir.join(c.stem());
