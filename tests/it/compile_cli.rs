@@ -104,7 +104,7 @@ fn bad_input_exits_2_and_writes_nothing() {
         &out,
     );
     assert!(
-        err.contains("--verify-max-states must be from 1 to"),
+        err.contains("--verify-max-states 1000000000000: a search of that many states may need"),
         "{err}"
     );
     let rust = dir.path().join("no-such-folder/rules.rs");

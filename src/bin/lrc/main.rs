@@ -211,7 +211,7 @@ fn check_state_bound(flag: &str, max_states: usize) -> lrc::Result<()> {
     if let Some(available) = lrc::io::available_memory() {
         if need > available {
             return Err(lrc::Error::usage(format!(
-                "{flag} {max_states}: a search of that many states may need {} ({per_state} bytes per state), more than the {} of memory available; give a smaller bound (or --max-memory, which stops the search when memory runs out)",
+                "{flag} {max_states}: a search of that many states may need {} ({per_state} bytes per state), more than the {} of memory available; give a smaller bound",
                 human_bytes(need),
                 human_bytes(available)
             )));
