@@ -37,6 +37,7 @@
 //! passes that need a window controller (compile, verify, diff) refuse the
 //! planner with a message.
 
+pub mod cover;
 mod search;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -48,6 +49,7 @@ use crate::runtime::{Controller, Label, WindowKey};
 use crate::sim::{Decider, Grid, Turns};
 use crate::verify::Config;
 
+pub use cover::{consistent_labels, CoverReport, Covered, Labelling, Witness};
 pub use search::{legal_directions, Bounds, Plan, FAR};
 
 /// The bound on configurations searched per start by default.

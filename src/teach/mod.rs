@@ -108,6 +108,20 @@ pub struct Lesson {
     pub moves: u64,
 }
 
+/// A label the teaching proposes every round wherever the table decides
+/// otherwise, whatever its episodes visit: the consistent labels of a
+/// covering run (`plan::consistent_labels`, `lrc teach --cover`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Standing {
+    pub key: WindowKey,
+    /// A configuration where the module at `at` sees `key`.
+    pub world: World,
+    pub at: Pos,
+    pub label: Label,
+    /// Where it was seen, for the taught file's comment.
+    pub source: String,
+}
+
 /// The examination of a table on a start set.
 #[derive(Clone, Debug, Default)]
 pub struct Examination {
@@ -726,6 +740,7 @@ pub struct TeachConfig {
     verify: Vec<crate::sim::Start>,
     verify_max_states: usize,
     base: Vec<crate::sim::Start>,
+    standing: Vec<Standing>,
     taught_dir: String,
     command: Option<String>,
 }
@@ -746,6 +761,7 @@ impl TeachConfig {
             verify: Vec::new(),
             verify_max_states: 200_000,
             base: Vec::new(),
+            standing: Vec::new(),
             taught_dir: "demos/taught".to_string(),
             command: None,
         })
@@ -787,6 +803,10 @@ impl TeachConfig {
 
     pub fn taught_dir(&self) -> &str {
         &self.taught_dir
+    }
+
+    pub fn standing(&self) -> &[Standing] {
+        &self.standing
     }
 }
 
@@ -852,6 +872,14 @@ impl TeachConfigBuilder {
         self
     }
 
+    /// Labels proposed every round where the table decides otherwise,
+    /// before the episodes' lessons (windows people labelled excepted).
+    /// Default none.
+    pub fn standing(mut self, standing: Vec<Standing>) -> Self {
+        self.0.standing = standing;
+        self
+    }
+
     /// Where the taught files are written (their provenance in the table).
     /// Default `demos/taught`.
     pub fn taught_dir(mut self, dir: impl Into<String>) -> Self {
@@ -892,6 +920,9 @@ pub struct Round {
     /// Labels people gave that yield to the teacher's decisions (inferred
     /// STAY samples, see `TrainingSet::from_demos`).
     pub yielded: usize,
+    /// Standing labels ([`TeachConfig::standing`]) this round's table
+    /// decides otherwise.
+    pub standing_missed: usize,
     /// Lessons recorded after this round's examination.
     pub added: usize,
     /// The round's taught files `(name, text)`: round 0's base recordings,
@@ -992,7 +1023,10 @@ pub fn teach(
         // The verifier only finds lessons: the target is the episodes'
         // (a teacher such as rules/eastward.lr is not clean under every
         // turn order itself).
-        let done = share(exam.sequential) >= cfg.target && share(exam.random) >= cfg.target;
+        let standing = standing_lessons(&cfg.standing, &compiled.table, &human_keys);
+        let done = share(exam.sequential) >= cfg.target
+            && share(exam.random) >= cfg.target
+            && standing.is_empty();
         let mut r = Round {
             round,
             human_labels,
@@ -1000,10 +1034,13 @@ pub fn teach(
             exam,
             verified,
             yielded,
+            standing_missed: standing.len(),
             added: 0,
             taught: std::mem::take(&mut base_files),
         };
-        let mut all: Vec<Lesson> = r.exam.lessons.clone();
+        let mut all: Vec<Lesson> = standing;
+        let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
+        all.extend(r.exam.lessons.iter().filter(|l| !seen.contains(&l.key)).cloned());
         if let Some(v) = &r.verified {
             let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
             all.extend(v.lessons.iter().filter(|l| !seen.contains(&l.key)).cloned());
@@ -1023,6 +1060,39 @@ pub fn teach(
         rounds.push(r);
         round += 1;
     }
+}
+
+/// The standing labels `table` decides otherwise (its effective decision:
+/// a blocked move is STAY), as lessons; windows in `human` are skipped.
+fn standing_lessons(
+    standing: &[Standing],
+    table: &crate::rules::Table,
+    human: &BTreeSet<WindowKey>,
+) -> Vec<Lesson> {
+    let controller = table.controller();
+    standing
+        .iter()
+        .filter(|s| !human.contains(&s.key))
+        .filter_map(|s| {
+            let mine = effective(s.key, controller.decide(s.key));
+            (mine != s.label).then(|| Lesson {
+                key: s.key,
+                world: s.world.clone(),
+                at: s.at,
+                table: mine,
+                teacher: if s.label == Label::Stay {
+                    Step::Stay { at: s.at }
+                } else {
+                    Step::Decide {
+                        at: s.at,
+                        dir: s.label,
+                    }
+                },
+                episode: s.source.clone(),
+                moves: 0,
+            })
+        })
+        .collect()
 }
 
 /// The learning curve: success per round under each scheduler (and the

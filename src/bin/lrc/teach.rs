@@ -92,6 +92,29 @@ pub struct Args {
     /// with the teacher.
     #[arg(long, value_name = "ROWSxCOLS")]
     base: Vec<Rects>,
+    /// Before round 0, search every configuration of these small
+    /// rectangles (ROWSxCOLS, ranges allowed; repeatable) with the planner
+    /// (--teacher builtin:planner…, whose bounds apply) and label every
+    /// window they show once, consistently across all of them (the move
+    /// that brings the goal nearer wherever the window appears, else STAY,
+    /// then a greedy cover so that every configuration keeps a module that
+    /// moves; people's labels are kept). Every round then teaches these
+    /// labels where the table decides otherwise, and the episodes' lessons
+    /// take them as the teacher's answer.
+    #[arg(long, value_name = "ROWSxCOLS")]
+    cover: Vec<Rects>,
+    /// Also every start world (`.world` file, with its goal) in this folder
+    /// (repeatable).
+    #[arg(long, value_name = "DIR")]
+    cover_worlds: Vec<PathBuf>,
+    /// The goal distance of the --cover rectangles, in cells.
+    #[arg(long, default_value_t = 3)]
+    cover_goal: u32,
+    /// With --cover: in the examination's episodes, a window the labels do
+    /// not know is answered by the planner on starts of at most this many
+    /// modules, and not at all on larger ones.
+    #[arg(long, default_value_t = 12)]
+    plan_modules: usize,
     /// Write the last round's table here (`.lr`, as `lrc compile` of the
     /// demonstrations and the taught files would).
     #[arg(short, long)]
@@ -99,6 +122,100 @@ pub struct Args {
     /// Failures listed per round at most.
     #[arg(long, default_value_t = 8)]
     show: usize,
+}
+
+/// The teacher of a run: as loaded, or the planner behind the labels of
+/// `--cover`.
+enum Teacher {
+    Any(lrc::controllers::AnyDecider),
+    Covered(lrc::plan::Covered),
+}
+
+impl Teacher {
+    fn decider(&self) -> &dyn lrc::sim::Decider {
+        match self {
+            Teacher::Any(t) => t.decider(),
+            Teacher::Covered(c) => c,
+        }
+    }
+
+    fn window(&self) -> Option<&dyn lrc::runtime::Controller> {
+        match self {
+            Teacher::Any(t) => t.window(),
+            Teacher::Covered(_) => None,
+        }
+    }
+}
+
+/// `--cover`: the planner's searches of the cover starts, every window they
+/// show labelled consistently (people's labels kept), as the round's
+/// standing labels and the teacher that answers by them.
+fn cover(
+    args: &Args,
+    teacher: lrc::controllers::AnyDecider,
+    demos: &lrc::demo::DemoSet,
+) -> lrc::Result<(lrc::plan::Covered, Vec<teach::Standing>)> {
+    let lrc::controllers::AnyDecider::Planner(planner) = teacher else {
+        return Err(lrc::Error::usage(
+            "--cover and --cover-worlds label windows with the planner: the teacher must be builtin:planner",
+        ));
+    };
+    if args.cover_goal == 0 {
+        return Err(lrc::Error::usage("--cover-goal must be at least 1"));
+    }
+    let mut starts = StartSet::new();
+    for r in &args.cover {
+        let mut rects = StartSet::new();
+        rects.add_rects(*r)?;
+        for start in rects.to_vec() {
+            starts.push(start.with_goal_dx(args.cover_goal));
+        }
+    }
+    for dir in &args.cover_worlds {
+        crate::add_world_files(&mut starts, dir)?;
+    }
+    let starts = starts.to_vec();
+    let mut plans = Vec::new();
+    for start in &starts {
+        let plan = planner
+            .plan(&start.world, start.goal_dx)
+            .map_err(|e| lrc::sim::for_start(e.into_error(planner.settings()), &start.name))?;
+        plans.push(plan);
+    }
+    // People's labels (by a move or a decision) are kept as they are.
+    let explicit = lrc::dataset::TrainingSet::explicit_keys(demos);
+    let mut fixed = std::collections::BTreeMap::new();
+    for s in &lrc::dataset::TrainingSet::from_demos(demos).samples {
+        if explicit.contains(&s.key) {
+            fixed.entry(s.key).or_insert(s.label);
+        }
+    }
+    let refs: Vec<&lrc::plan::Plan> = plans.iter().map(|p| &**p).collect();
+    let labelling = lrc::plan::consistent_labels(&refs, &fixed);
+    outln!(
+        "cover: {} starts, {}",
+        starts.len(),
+        labelling.report.text()
+    );
+    let standing = labelling
+        .labels
+        .iter()
+        .filter(|(key, _)| !fixed.contains_key(key))
+        .map(|(&key, &(label, w))| teach::Standing {
+            key,
+            world: lrc::plan::cover::witness_world(&refs, w),
+            at: w.at,
+            label,
+            source: format!(
+                "{} configuration {} ({} moves from the goal)",
+                starts[w.plan].name, w.state, w.distance
+            ),
+        })
+        .collect();
+    Ok((
+        lrc::plan::Covered::new(&labelling, planner, args.plan_modules),
+        standing,
+    ))
 }
 
 /// Refuses a folder that exists and holds files, unless `force`.
@@ -217,6 +334,19 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let demos = lrc::demo::load(&args.demos)?;
     lrc::controllers::check_teachers(&demos)?;
+    let (teacher, standing) = match teacher {
+        Some(t) if !args.cover.is_empty() || !args.cover_worlds.is_empty() => {
+            let (covered, standing) = cover(&args, t, &demos)?;
+            (Some(Teacher::Covered(covered)), standing)
+        }
+        Some(t) => (Some(Teacher::Any(t)), Vec::new()),
+        None if !args.cover.is_empty() || !args.cover_worlds.is_empty() => {
+            return Err(lrc::Error::usage(
+                "--cover and --cover-worlds label windows with the planner: give --teacher builtin:planner",
+            ))
+        }
+        None => (None, Vec::new()),
+    };
     let compile = CompileConfig::builder(ModelKind::Svm)
         .grid(grid.build())
         .matrix(
@@ -238,6 +368,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .max_lessons(args.max_lessons)
         .verify(verify.to_vec())
         .base(base.to_vec())
+        .standing(standing)
         .verify_max_states(args.verify_max_states)
         .taught_dir(args.taught.display().to_string())
         .build()?;
@@ -374,6 +505,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     outln!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
+    let covering = !cfg.standing().is_empty();
     let mut write_error = None;
     let (rounds, compiled) =
         teach::teach(&demos, teacher.decider(), &teacher_name, &cfg, &bars, |r| {
@@ -394,6 +526,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 verified,
                 r.yielded
             );
+            if covering {
+                outln!(
+                    "       the cover's labels: {} decided otherwise by this round's table",
+                    r.standing_missed
+                );
+            }
             for (name, text) in &r.taught {
                 if let Err(e) = lrc::io::write_atomic(&taught_dir.join(name), text.as_bytes()) {
                     write_error.get_or_insert(e);
