@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the tunnel and platform courses (`courses/tunnels/`,
 `courses/platforms/`, held out: nothing is taught on them) and the small
-worlds the planner teaches on (`courses/teach/`). A throwaway generator:
+worlds the planner teaches on (`courses/teach/{obstacles,tunnels,platforms}/`). A throwaway generator:
 the files it writes are committed, nothing in the build runs it.
 
     python3 scripts/make_courses.py
@@ -79,17 +79,54 @@ def platform(rows, cols, p):
     return comment, goal, grid
 
 
+def obstacles(rows, cols, blocks):
+    """A robot and obstacle blocks (x offset east of the robot, width,
+    height); the goal past the last one, as the courses at the top of
+    `courses/` and `sim::generated_courses` set it."""
+    cells = set()
+    last = 0
+    for (dx, w, h) in blocks:
+        for x in range(cols + dx, cols + dx + w):
+            for y in range(h):
+                cells.add((x, y))
+            last = max(last, x)
+    width = last + 3
+    height = max(rows, max(h for (_, _, h) in blocks))
+    grid = []
+    for y in range(height - 1, -1, -1):
+        grid.append("".join(
+            "o" if x < cols and y < rows else "#" if (x, y) in cells else "."
+            for x in range(width)))
+    goal = max(last + 1 - (cols - 1) // 2, 5)
+    shown = ", ".join(f"{w}×{h} at {dx} cells" for (dx, w, h) in blocks)
+    comment = [
+        f"A {rows}×{cols} robot and obstacles (width×height, gap from the robot): {shown}.",
+        f"The goal: past the last one ({goal} cells).",
+    ]
+    return comment, goal, grid
+
+
 def main():
-    for d in ["courses/tunnels", "courses/platforms", "courses/teach"]:
+    for d in ["courses/tunnels", "courses/platforms", "courses/teach/obstacles",
+              "courses/teach/tunnels", "courses/teach/platforms"]:
         os.makedirs(os.path.join(ROOT, d), exist_ok=True)
     small = [(2, 2), (2, 3), (3, 2)]
     # The planner teaches on these (small robots, short tunnels, low platforms).
     teach_tunnels = [(r, c, h, l) for (r, c) in small for h in (2, 3) for l in (3, 4)]
     for (r, c, h, l) in teach_tunnels:
-        write(f"courses/teach/tunnel-{r}x{c}-h{h}-l{l}.world", *tunnel(r, c, h, l))
+        write(f"courses/teach/tunnels/tunnel-{r}x{c}-h{h}-l{l}.world", *tunnel(r, c, h, l))
     for (r, c) in small:
         for p in (1, 2):
-            write(f"courses/teach/platform-{r}x{c}-p{p}.world", *platform(r, c, p))
+            write(f"courses/teach/platforms/platform-{r}x{c}-p{p}.world", *platform(r, c, p))
+    obstacle_sets = {
+        "one": [(1, 1, 1)],
+        "wide": [(1, 2, 1)],
+        "tall": [(1, 1, 2)],
+        "two": [(1, 1, 1), (3, 1, 1)],
+    }
+    for (r, c) in small:
+        for name, blocks in obstacle_sets.items():
+            write(f"courses/teach/obstacles/obstacle-{r}x{c}-{name}.world", *obstacles(r, c, blocks))
     # Held out: nothing is taught on these.
     robots = [(2, 2), (2, 3), (3, 2), (3, 3), (4, 4), (5, 5), (6, 6)]
     for (r, c) in robots:

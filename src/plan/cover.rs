@@ -243,9 +243,10 @@ pub fn witness_world(plans: &[&Plan], w: Witness) -> World {
     c.world(plan.space())
 }
 
-/// The teacher of a covering run: a window the labelling knows gets its
-/// label (whatever the world around it, so every episode hears the same
-/// answer there); any other gets the planner's answer on a start of at
+/// The teacher of a covering run: a window the labelling gives a move gets
+/// that move (whatever the world around it, so every episode hears the
+/// same answer there); a table's STAY elsewhere stands; any other move is
+/// judged by the planner's answer (the move when it is optimal) on a start of at
 /// most `plan_modules` modules the planner can search, and no answer
 /// elsewhere: a robot beyond the planner's reach is still taught the
 /// windows it shares with the small ones, and no search is begun that
@@ -295,8 +296,15 @@ impl Turns for CoveredTurns<'_> {
         key: WindowKey,
         preferred: Label,
     ) -> Option<Label> {
-        if let Some(&l) = self.labels.get(&key) {
+        // A move of the labelling is its answer wherever the window is.
+        // Its STAY only says the window's move was not optimal in every
+        // configuration, so there the plan judges this configuration, and
+        // the table's STAY stands (a STAY never takes the goal further).
+        if let Some(&l) = self.labels.get(&key).filter(|&&l| l != Label::Stay) {
             return Some(l);
+        }
+        if preferred == Label::Stay {
+            return Some(Label::Stay);
         }
         let plan = self.plan.as_deref()?;
         let c = Config::encode(grid.positions()).ok()?;

@@ -17,11 +17,14 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every course, named by its path relative to the crate, in sorted order.
+/// Every obstacle course (the files at the top of `courses/`; its
+/// folders hold the tunnels, the platforms and the planner's small
+/// worlds), named by its path relative to the crate, in sorted order.
 fn courses() -> Vec<Start> {
     let files = lrc::io::collect_files(&[root().join("courses")], "world").unwrap();
     files
         .iter()
+        .filter(|path| path.parent() == Some(root().join("courses").as_path()))
         .map(|path| {
             let source = lrc::io::read_source(path).unwrap();
             let file = lrc::demo::load_world(&source).unwrap();
@@ -247,40 +250,43 @@ fn the_obstacle_demonstration_is_pinned() {
     assert!(end.modules().iter().eq(shifted.iter()));
 }
 
-/// `taught/obstacles/` (written by `lrc teach --teacher
-/// rules/eastward-obstacles.lr --worlds courses`, README "Evaluation")
-/// checks like any demonstration, and every label in it is what its
-/// teacher decides in that window (a blocked move counts as STAY): the
-/// files say they are the teacher's answers, and they are.
+/// The main job learns from people and the planner only (issue 19): every
+/// file in `demos/` is people's (no header, at the top of `demos/`) or was
+/// taught by `builtin:planner` (in `demos/taught/<task>/`); no hand-written
+/// table teaches it, and the taught files hold labels.
 #[test]
-fn the_obstacle_lessons_are_the_obstacle_teachers_answers() {
-    use lrc::lattice::check_local;
-    use lrc::runtime::{Cell, Controller, Label};
-    let set = lrc::demo::load(&[root().join("taught/obstacles")]).unwrap();
-    assert_eq!(set.demos.len(), 405);
-    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
-    assert_eq!(samples.len(), 405);
-    let teacher =
-        lrc::controllers::load(root().join("rules/eastward-obstacles.lr").to_str().unwrap())
-            .unwrap();
-    let mut moves = 0;
-    for s in &samples {
-        let decided = teacher.decide(s.key);
-        let effective = if decided != Label::Stay
-            && check_local(|dx, dy| s.key.at(dx, dy).unwrap_or(Cell::Empty), decided).is_ok()
-        {
-            decided
-        } else {
-            Label::Stay
-        };
-        assert_eq!(s.label, effective, "{}", s.key);
-        moves += usize::from(effective != Label::Stay);
+fn demos_are_written_by_people_or_taught_by_the_planner() {
+    use lrc::demo::Author;
+    let set = lrc::demo::load(&[root().join("demos")]).unwrap();
+    let (mut people, mut taught) = (0, 0);
+    for f in &set.files {
+        let rel = std::path::Path::new(&f.path)
+            .strip_prefix(root())
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|_| f.path.clone());
+        match &f.author {
+            Author::People => {
+                people += 1;
+                assert_eq!(
+                    std::path::Path::new(&rel).parent(),
+                    Some(std::path::Path::new("demos")),
+                    "{rel}: people's files sit at the top of demos/"
+                );
+            }
+            Author::Taught(t) => {
+                taught += 1;
+                assert!(
+                    t.teacher.starts_with("builtin:planner"),
+                    "{rel} is taught by {}",
+                    t.teacher
+                );
+                assert!(rel.starts_with("demos/taught/"), "{rel}");
+            }
+        }
     }
-    assert!(moves > 100, "{moves} of the lessons are moves");
-    // Some of them see an obstacle: the lessons are about the courses.
-    assert!(samples
-        .iter()
-        .any(|s| (0..25).any(|k| s.key.bits() >> (2 * k + 1) & 1 == 1)));
+    assert!(people >= 6 && taught >= 1, "{people} people's, {taught} taught");
+    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
+    assert!(samples.iter().any(|s| !set.by_people(s.origin.demo)));
 }
 
 /// Every start in a folder of world files, with its goal.

@@ -152,16 +152,20 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 184"),
         "{out}"
     );
-    // The teacher's recorded base and its lessons (`demos/taught/flat/`).
+    // People's tunnel and platform demonstrations, and the planner's lessons
+    // (`demos/taught/terrain/`).
     assert!(
-        out.contains("3x3-sequential (demos/taught/flat/base-3x3-sequential.demo): moves "),
+        out.contains("tunnel-2x2 (demos/tunnel-2x2.demo): moves 24"),
         "{out}"
     );
-    // Labels counted by who wrote them, told by the files' headers.
     assert!(
-        out.contains("\nlabels by author: people 755, people (reviewed corrections from rules/eastward.lr) 9, rules/eastward.lr (round 0) 692, "),
+        out.contains("platform-2x3 (demos/platform-2x3.demo): moves 42"),
         "{out}"
     );
+    assert!(out.contains("(demos/taught/terrain/round-01.demo)"), "{out}");
+    // Labels counted by who wrote them, told by the files' headers: people
+    // and the planner only.
+    assert!(out.contains("\nlabels by author: people 1093, builtin:planner"), "{out}");
     assert!(out.contains("\ntotal: demonstrations "), "{out}");
     assert!(out.contains("\nprecedence: "), "{out}");
 }
@@ -186,12 +190,13 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
     let (_, stdout, _) = lrc(&["samples", "demos/"]);
     let (_, again, _) = lrc(&[
         "samples",
-        "demos/corrections/eastward.demo",
         "demos/east-4x4.demo",
         "demos/east-narrow.demo",
         "demos/east-small.demo",
         "demos/obstacle-4x4.demo",
+        "demos/platform-2x3.demo",
         "demos/taught",
+        "demos/tunnel-2x2.demo",
     ]);
     assert_eq!(again, stdout, "files given one by one in the same order");
 }

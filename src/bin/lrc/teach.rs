@@ -107,6 +107,11 @@ pub struct Args {
     /// (repeatable).
     #[arg(long, value_name = "DIR")]
     cover_worlds: Vec<PathBuf>,
+    /// With --cover: also teach, every round, each cover label the table
+    /// decides otherwise, not only those of the windows its episodes visit
+    /// (many more labels: a slower compile, and measured worse).
+    #[arg(long)]
+    cover_all: bool,
     /// The goal distance of the --cover rectangles, in cells.
     #[arg(long, default_value_t = 3)]
     cover_goal: u32,
@@ -200,7 +205,7 @@ fn cover(
     let standing = labelling
         .labels
         .iter()
-        .filter(|(key, _)| !fixed.contains_key(key))
+        .filter(|(key, _)| args.cover_all && !fixed.contains_key(key))
         .map(|(&key, &(label, w))| teach::Standing {
             key,
             world: lrc::plan::cover::witness_world(&refs, w),
@@ -505,7 +510,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     outln!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
     create_dir(&args.taught)?;
     let taught_dir = args.taught.clone();
-    let covering = !cfg.standing().is_empty();
+    let covering = args.cover_all;
     let mut write_error = None;
     let (rounds, compiled) =
         teach::teach(&demos, teacher.decider(), &teacher_name, &cfg, &bars, |r| {
