@@ -284,7 +284,10 @@ fn demos_are_written_by_people_or_taught_by_the_planner() {
             }
         }
     }
-    assert!(people >= 6 && taught >= 1, "{people} people's, {taught} taught");
+    assert!(
+        people >= 6 && taught >= 1,
+        "{people} people's, {taught} taught"
+    );
     let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
     assert!(samples.iter().any(|s| !set.by_people(s.origin.demo)));
 }

@@ -162,10 +162,16 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("platform-2x3 (demos/platform-2x3.demo): moves 42"),
         "{out}"
     );
-    assert!(out.contains("(demos/taught/terrain/round-01.demo)"), "{out}");
+    assert!(
+        out.contains("(demos/taught/terrain/round-01.demo)"),
+        "{out}"
+    );
     // Labels counted by who wrote them, told by the files' headers: people
     // and the planner only.
-    assert!(out.contains("\nlabels by author: people 1093, builtin:planner"), "{out}");
+    assert!(
+        out.contains("\nlabels by author: people 1093, builtin:planner"),
+        "{out}"
+    );
     assert!(out.contains("\ntotal: demonstrations "), "{out}");
     assert!(out.contains("\nprecedence: "), "{out}");
 }

@@ -150,6 +150,67 @@ fn teach_asks_the_planner() {
     }
 }
 
+/// `lrc teach --cover`: the planner's labels over every configuration of
+/// the small starts, reported, and taught (with `--cover-all`, every one
+/// the table decides otherwise) as a file that checks and names the
+/// planner; without the planner as teacher, a usage error.
+#[test]
+fn teach_cover_labels_the_small_starts_consistently() {
+    let dir = tempfile::tempdir().unwrap();
+    let taught = dir.path().join("taught");
+    let (code, stdout, stderr) = lrc(&[
+        "teach",
+        "tests/fixtures/learn/demos",
+        "--teacher",
+        "builtin:planner",
+        "--cover",
+        "2x2",
+        "--cover",
+        "2x3",
+        "--cover-all",
+        "--taught",
+        taught.to_str().unwrap(),
+        "--rounds",
+        "1",
+        "--rect",
+        "2x2..3",
+        "--seeds",
+        "1",
+        "--c",
+        "1000",
+        "--gamma",
+        "0.05",
+    ]);
+    assert!(code == 0 || code == 1, "{stderr}");
+    let cover = stdout
+        .lines()
+        .find(|l| l.starts_with("cover: 2 starts, "))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(cover.contains(" safe movers"), "{cover}");
+    assert!(
+        stdout.contains("the cover's labels: "),
+        "each round says how many it missed: {stdout}"
+    );
+    let round = std::fs::read_to_string(taught.join("round-01.demo")).unwrap();
+    assert!(round.contains("\ntaught by builtin:planner\n"), "{round}");
+    assert!(round.contains("configuration "), "{round}");
+    let (code, _, stderr) = lrc(&["demos", "check", taught.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    // The cover needs the planner.
+    let (code, _, stderr) = lrc(&[
+        "teach",
+        "tests/fixtures/learn/demos",
+        "--teacher",
+        "rules/eastward.lr",
+        "--cover",
+        "2x2",
+        "--taught",
+        dir.path().join("other").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("builtin:planner"), "{stderr}");
+}
+
 #[test]
 fn window_commands_refuse_the_planner() {
     for args in [
