@@ -169,7 +169,7 @@ fn demos_check_exits_0_and_prints_the_report() {
     // Labels counted by who wrote them, told by the files' headers: people
     // and the planner only.
     assert!(
-        out.contains("\nlabels by author: people 1093, builtin:planner"),
+        out.contains("\nlabels by author: people 1076, builtin:planner,height=2 (round 1) 490, "),
         "{out}"
     );
     assert!(out.contains("\ntotal: demonstrations "), "{out}");
