@@ -172,7 +172,7 @@ fn cover(
     for r in &args.cover {
         let mut rects = StartSet::new();
         rects.add_rects(*r)?;
-        for start in rects.to_vec() {
+        for start in rects.iter().cloned() {
             starts.push(start.with_goal_dx(args.cover_goal));
         }
     }
