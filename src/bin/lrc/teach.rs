@@ -97,10 +97,10 @@ pub struct Args {
     /// (--teacher builtin:planner…, whose bounds apply) and label every
     /// window they show once, consistently across all of them (the move
     /// that brings the goal nearer wherever the window appears, else STAY,
-    /// then a greedy cover so that every configuration keeps a module that
-    /// moves; people's labels are kept). Every round then teaches these
-    /// labels where the table decides otherwise, and the episodes' lessons
-    /// take them as the teacher's answer.
+    /// then a greedy cover so that almost every configuration keeps a
+    /// module that moves; people's labels are kept). The rounds' teacher
+    /// then answers a window the labels give a move by that move, lets the
+    /// table's STAY stand, and judges other moves by the plan.
     #[arg(long, value_name = "ROWSxCOLS")]
     cover: Vec<Rects>,
     /// Also every start world (`.world` file, with its goal) in this folder
