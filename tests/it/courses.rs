@@ -17,11 +17,14 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every course, named by its path relative to the crate, in sorted order.
+/// Every obstacle course (the files at the top of `courses/`; its
+/// folders hold the tunnels, the platforms and the planner's small
+/// worlds), named by its path relative to the crate, in sorted order.
 fn courses() -> Vec<Start> {
     let files = lrc::io::collect_files(&[root().join("courses")], "world").unwrap();
     files
         .iter()
+        .filter(|path| path.parent() == Some(root().join("courses").as_path()))
         .map(|path| {
             let source = lrc::io::read_source(path).unwrap();
             let file = lrc::demo::load_world(&source).unwrap();
@@ -281,6 +284,50 @@ fn the_obstacle_lessons_are_the_obstacle_teachers_answers() {
     assert!(samples
         .iter()
         .any(|s| (0..25).any(|k| s.key.bits() >> (2 * k + 1) & 1 == 1)));
+}
+
+/// The terrain gait (issue 19: tunnels and platforms) learns from people and
+/// the planner only: every file in `terrain/` is people's (no header, at the
+/// top of `terrain/`) or was taught by `builtin:planner` (in
+/// `terrain/taught/`); no hand-written table teaches it, and the taught
+/// files hold labels. (It joins the main job's `demos/` once its table walks
+/// the flat floor as well as the hand-taught one does.)
+#[test]
+fn terrain_is_written_by_people_or_taught_by_the_planner() {
+    use lrc::demo::Author;
+    let set = lrc::demo::load(&[root().join("terrain")]).unwrap();
+    let (mut people, mut taught) = (0, 0);
+    for f in &set.files {
+        let rel = std::path::Path::new(&f.path)
+            .strip_prefix(root())
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|_| f.path.clone());
+        match &f.author {
+            Author::People => {
+                people += 1;
+                assert_eq!(
+                    std::path::Path::new(&rel).parent(),
+                    Some(std::path::Path::new("terrain")),
+                    "{rel}: people's files sit at the top of terrain/"
+                );
+            }
+            Author::Taught(t) => {
+                taught += 1;
+                assert!(
+                    t.teacher.starts_with("builtin:planner"),
+                    "{rel} is taught by {}",
+                    t.teacher
+                );
+                assert!(rel.starts_with("terrain/taught/"), "{rel}");
+            }
+        }
+    }
+    assert!(
+        people >= 2 && taught >= 1,
+        "{people} people's, {taught} taught"
+    );
+    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
+    assert!(samples.iter().any(|s| !set.by_people(s.origin.demo)));
 }
 
 /// Every start in a folder of world files, with its goal.
