@@ -16,6 +16,14 @@
 //! the members within [`NEAR_MARGIN`] of the margin), which a neighbouring
 //! problem's optimum rarely leaves, and on the whole problem only when that
 //! answer does not pass the check.
+//!
+//! The decomposition's answer is polished once, here: its active sets are
+//! solved exactly as a linear system ([`WarmStart::ActiveSets`]), kept only
+//! when every condition holds, so its α are the exact optimum to rounding.
+//! The polish is first tried at LIBSVM's gap of 10⁻³ ([`LOOSE_GAP`]), and
+//! the slow tail of the iteration to [`KKT_TOLERANCE`]/2 is only run when
+//! the active sets found there do not verify (which made leave-one-out
+//! over 2 259 samples 1.7 times faster, with the same counts).
 //! clarabel solves the whole dual as an interior-point problem
 //! ([`BinaryDual::solve_reference`]): the reference for small problems and
 //! tests, not the production path, since its time and memory grow with
@@ -27,7 +35,7 @@ use clarabel::solver::{
 };
 use faer::{linalg::solvers::Solve, Mat};
 
-use super::smo::{self, DecompositionSettings};
+use super::smo::{self, DecompositionSettings, NoConvergence, Problem, Smo};
 use crate::diag::{Error, Result};
 use crate::learn::kernel::{Point, RbfTable};
 use crate::runtime::{Label, WindowKey};
@@ -45,6 +53,14 @@ pub const BOX_MARGIN: f64 = 1e-6;
 /// this of its condition: = 1 for a free α, ≤ 1 at the upper bound, ≥ 1
 /// at zero.
 pub const KKT_TOLERANCE: f64 = 1e-6;
+
+// The decomposition's loosest gap is half the tolerance, so its answers
+// can pass the check.
+const _: () = assert!(KKT_TOLERANCE == 2.0 * smo::MAX_GAP);
+
+/// The gap of the decomposition's first stop (LIBSVM's stopping
+/// tolerance), where its answer is first polished.
+const LOOSE_GAP: f64 = 1e-3;
 
 /// The largest free set solved exactly by a dense system (an
 /// [`WarmStart::ActiveSets`] guess, or the polish of a decomposition
@@ -151,23 +167,6 @@ impl<'a> BinaryDual<'a> {
             table,
             members,
         }
-    }
-
-    /// The merged points of the problem, ascending.
-    pub fn members(&self) -> &[usize] {
-        &self.members
-    }
-
-    pub fn points(&self) -> &'a [Point] {
-        self.points
-    }
-
-    pub fn table(&self) -> &'a RbfTable {
-        self.table
-    }
-
-    pub fn c(&self) -> f64 {
-        self.c
     }
 
     /// Whether both classes have a member (else there is nothing to solve).
@@ -399,17 +398,65 @@ impl<'a> BinaryDual<'a> {
         self.solve(Some(&whole), settings).map(Some)
     }
 
-    /// The optimum by the decomposition solver ([`super::smo`]), polished
-    /// on its active sets when the free set is small enough
-    /// ([`ACTIVE_SET_LIMIT`]) and the polished answer verifies: then the
-    /// α are the exact solution of the optimality system, to rounding.
+    /// The optimum by the decomposition solver ([`super::smo`]) from
+    /// `seed`'s α or from zero, polished on its active sets when the free
+    /// set is small enough ([`ACTIVE_SET_LIMIT`]) and the polished answer
+    /// verifies: then the α are the exact solution of the optimality
+    /// system, to rounding. The polish is tried at [`LOOSE_GAP`] first
+    /// (see the module text), then once at the settings' gap.
     pub fn solve(
         &self,
         seed: Option<&BinarySolution>,
         settings: &DecompositionSettings,
     ) -> Result<BinarySolution> {
-        let sol = smo::solve(self, seed, settings)?;
+        if !self.has_both_classes() {
+            return Err(self.failed("one class has no sample"));
+        }
+        let mut smo = Smo::new(self.problem(), seed.map(|s| self.alpha_of(s)), settings);
+        let stalled = |e: NoConvergence| {
+            self.failed(&format!(
+                "no convergence in {} decomposition steps",
+                e.steps
+            ))
+        };
+        if LOOSE_GAP > settings.tolerance() {
+            smo.run(LOOSE_GAP).map_err(stalled)?;
+            if let Some(polished) = self.try_warm(WarmStart::ActiveSets(&self.answer(&smo))) {
+                return Ok(polished);
+            }
+        }
+        smo.run(settings.tolerance()).map_err(stalled)?;
+        let sol = self.answer(&smo);
         Ok(self.try_warm(WarmStart::ActiveSets(&sol)).unwrap_or(sol))
+    }
+
+    /// The problem as the decomposition sees it: one variable per member.
+    fn problem(&self) -> Problem {
+        let members = &self.members;
+        Problem {
+            keys: members.iter().map(|&i| self.points[i].key.bits()).collect(),
+            y: members.iter().map(|&i| self.y(i)).collect(),
+            upper: members.iter().map(|&i| self.upper(i)).collect(),
+            kernel: std::array::from_fn(|d| self.table.at_distance(d as u32)),
+            c: self.c,
+        }
+    }
+
+    /// `sol`'s α by member (0 where it has none).
+    fn alpha_of(&self, sol: &BinarySolution) -> Vec<f64> {
+        let mut alpha = vec![0.0; self.members.len()];
+        for a in &sol.alpha {
+            if let Ok(t) = self.members.binary_search(&a.index) {
+                alpha[t] = a.value;
+            }
+        }
+        alpha
+    }
+
+    /// The decomposition's current answer as a solution of this problem.
+    fn answer(&self, smo: &Smo) -> BinarySolution {
+        let (alpha, bias) = smo.answer();
+        self.solution(self.members.iter().copied().zip(alpha), bias)
     }
 
     /// Solves the optimality system on `template`'s active sets: with the

@@ -3,36 +3,40 @@
 //! Lin 2005, the method of LIBSVM), a kernel-row cache bounded in bytes,
 //! and shrinking.
 //!
-//! Each step picks the working set {i, j} by the optimality conditions:
-//! i the most violating index that can move up (max −yᵢ∇ᵢ over
-//! I_up), j among those that can move down the one whose step decreases
-//! the objective most (−b²/a, with a = K_ii + K_jj − 2K_ij). The sub-QP
-//! in two variables along the line that keeps yᵀα = 0 has a closed form:
-//! the unconstrained step b/a clipped to the box. That is the same
-//! sub-problem clarabel would solve on a working set of two, without the
-//! cost of an interior-point solve per step; clarabel solves whole
-//! problems as the reference ([`BinaryDual::solve_reference`]). The
-//! gradient ∇ = Qα − 1 is updated from the two kernel rows, which the
-//! cache keeps (least recently used first out, within
+//! The problem is `min ½αᵀQα − 1ᵀα, yᵀα = 0, 0 ≤ αₚ ≤ uₚ` over plain
+//! arrays ([`Problem`]: each variable's key bits, sign yₚ and bound uₚ, and
+//! the kernel by Hamming distance); this module knows nothing of classes,
+//! merged points, the optimality check or the polish, which are the
+//! dual's ([`super::dual`]). Each step picks the working set {i, j} by the
+//! optimality conditions: i the most violating index that can move up
+//! (max −yᵢ∇ᵢ over I_up), j among those that can move down the one whose
+//! step decreases the objective most (−b²/a, with a = K_ii + K_jj −
+//! 2K_ij). The sub-QP in two variables along the line that keeps yᵀα = 0
+//! has a closed form: the unconstrained step b/a clipped to the box. That
+//! is the same sub-problem clarabel would solve on a working set of two,
+//! without the cost of an interior-point solve per step. The gradient
+//! ∇ = Qα − 1 is updated from the two kernel rows, which the cache keeps
+//! (least recently used first out, within
 //! [`DecompositionSettings::cache_bytes`]). Shrinking sets aside indices
 //! at a bound that cannot be selected (their −y∇ lies beyond the current
 //! extremes); before stopping, their gradients are rebuilt from the
 //! support vectors and the whole problem is checked again, so the answer
-//! is an optimum of the whole dual at the stated tolerance.
+//! meets the gap on the whole problem.
 //!
-//! A key design decision is the tolerance: the iteration stops at a gap
-//! of [`KKT_TOLERANCE`]/2, 2000 times tighter than LIBSVM's 10⁻³, so that
-//! every margin meets the optimality check the warm starts are held to;
-//! the answer is then polished on its active sets (an exact linear solve,
-//! kept only when every condition holds). The polish is first tried at
-//! LIBSVM's gap of 10⁻³: the slow tail of the iteration is only run when the
-//! active sets found there do not verify (which made leave-one-out over
-//! 2 259 samples 1.7 times faster, with the same counts). The kernel costs one lookup, so
-//! the tighter tolerance is affordable.
+//! A key design decision is that a solve is resumable ([`Smo::run`] to a
+//! gap, then to a smaller one, with [`Smo::answer`] read in between): the
+//! caller decides when an answer is good enough (the dual polishes it
+//! first at LIBSVM's gap of 10⁻³ and runs the slow tail only when that
+//! fails). The gap the settings accept is at most [`MAX_GAP`], so that
+//! every margin meets the optimality check the dual holds answers to.
 
-use super::dual::{BinaryDual, BinarySolution, WarmStart, KKT_TOLERANCE};
 use crate::diag::{Error, Result};
 use crate::runtime::KEY_BITS;
+
+/// The loosest gap [`DecompositionSettings`] accept (and their default):
+/// at a gap of g every margin is within 2g of its condition, and the
+/// dual's optimality check allows `KKT_TOLERANCE` = 2 · this.
+pub const MAX_GAP: f64 = 5e-7;
 
 /// The settings of the decomposition solver. Build with
 /// [`DecompositionSettings::builder`].
@@ -56,14 +60,19 @@ impl Default for DecompositionSettings {
 }
 
 impl DecompositionSettings {
-    /// Defaults: a gap of [`KKT_TOLERANCE`]/2, 256 MiB of kernel rows per
-    /// solve, shrinking on.
+    /// Defaults: a gap of [`MAX_GAP`], 256 MiB of kernel rows per solve,
+    /// shrinking on.
     pub fn builder() -> DecompositionSettingsBuilder {
         DecompositionSettingsBuilder(DecompositionSettings {
-            tolerance: KKT_TOLERANCE / 2.0,
+            tolerance: MAX_GAP,
             cache_bytes: 256 << 20,
             shrinking: true,
         })
+    }
+
+    /// The gap at which a solve stops.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     pub fn cache_bytes(&self) -> usize {
@@ -73,8 +82,8 @@ impl DecompositionSettings {
 
 impl DecompositionSettingsBuilder {
     /// The gap max(−y∇ over I_up) − min(−y∇ over I_low) at which the
-    /// iteration stops; default
-    /// 5e-7, so every margin is within [`KKT_TOLERANCE`] of its condition.
+    /// iteration stops; default [`MAX_GAP`] (5e-7), so every margin is
+    /// within the dual's optimality tolerance of its condition.
     pub fn tolerance(mut self, gap: f64) -> Self {
         self.0.tolerance = gap;
         self
@@ -93,14 +102,13 @@ impl DecompositionSettingsBuilder {
         self
     }
 
-    /// Checks 0 < tolerance ≤ KKT_TOLERANCE/2 (a looser answer would fail
-    /// the optimality check every answer is held to).
+    /// Checks 0 < tolerance ≤ [`MAX_GAP`] (a looser answer would fail the
+    /// optimality check every answer is held to).
     pub fn build(self) -> Result<DecompositionSettings> {
         let s = self.0;
-        if !(s.tolerance > 0.0 && s.tolerance <= KKT_TOLERANCE / 2.0) {
+        if !(s.tolerance > 0.0 && s.tolerance <= MAX_GAP) {
             return Err(Error::usage(format!(
-                "the decomposition needs 0 < tolerance <= {}, not {}",
-                KKT_TOLERANCE / 2.0,
+                "the decomposition needs 0 < tolerance <= {MAX_GAP}, not {}",
                 s.tolerance
             )));
         }
@@ -112,42 +120,30 @@ impl DecompositionSettingsBuilder {
 /// (two copies of one window with opposite labels).
 const TAU: f64 = 1e-12;
 
-/// The gap of the first stop (LIBSVM's stopping tolerance), where the
-/// answer is first polished on its active sets.
-const LOOSE_GAP: f64 = 1e-3;
+/// One box-constrained dual for the decomposition, variable by variable.
+pub(crate) struct Problem {
+    /// The window key bits of each variable.
+    pub keys: Vec<u64>,
+    /// yₚ, +1 or −1.
+    pub y: Vec<f64>,
+    /// The upper bound uₚ of αₚ.
+    pub upper: Vec<f64>,
+    /// K at each Hamming distance 0..=50.
+    pub kernel: [f64; KEY_BITS as usize + 1],
+    /// The scale of the bounds (C), for the balance of a seed.
+    pub c: f64,
+}
 
-/// Solves `dual` from `seed`'s α (clipped to the box and rebalanced so
-/// yᵀα = 0) or from α = 0, to [`DecompositionSettings::tolerance`]; then
-/// polishes the answer on its active sets when that verifies.
-pub(crate) fn solve(
-    dual: &BinaryDual,
-    seed: Option<&BinarySolution>,
-    settings: &DecompositionSettings,
-) -> Result<BinarySolution> {
-    if !dual.has_both_classes() {
-        return Err(dual.failed("one class has no sample"));
-    }
-    let mut smo = Smo::new(dual, seed, settings);
-    // The tail of the iteration converges slowly at the tight gap, and the
-    // polish does not need it when the active sets are already right: stop
-    // first at LIBSVM's gap and try the polish, which is kept only when
-    // every condition holds at the tight tolerance, exactly as at the end.
-    if LOOSE_GAP > settings.tolerance {
-        smo.run(LOOSE_GAP)?;
-        if let Some(polished) = dual.try_warm(WarmStart::ActiveSets(&smo.solution())) {
-            return Ok(polished);
-        }
-    }
-    smo.run(settings.tolerance)?;
-    let sol = smo.solution();
-    Ok(dual.try_warm(WarmStart::ActiveSets(&sol)).unwrap_or(sol))
+/// The decomposition did not reach its gap within its step budget.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct NoConvergence {
+    pub steps: u64,
 }
 
 /// The state of one decomposition solve. Variables are kept by position:
 /// the active ones (not shrunk) first, so every pass runs over one
-/// contiguous prefix; `local[p]` is the member a position holds.
-struct Smo<'d, 'a> {
-    dual: &'d BinaryDual<'a>,
+/// contiguous prefix; `local[p]` is the variable a position holds.
+pub(crate) struct Smo {
     values: [f64; KEY_BITS as usize + 1],
     local: Vec<usize>,
     keys: Vec<u64>,
@@ -196,22 +192,28 @@ impl Extremes {
     }
 }
 
-impl<'d, 'a> Smo<'d, 'a> {
-    fn new(
-        dual: &'d BinaryDual<'a>,
-        seed: Option<&BinarySolution>,
+impl Smo {
+    /// A solve of `problem` from `seed`'s α (by variable; clipped to the
+    /// box and rebalanced so yᵀα = 0) or from α = 0.
+    pub(crate) fn new(
+        problem: Problem,
+        seed: Option<Vec<f64>>,
         settings: &DecompositionSettings,
     ) -> Self {
-        let members = dual.members();
-        let n = members.len();
-        let points = dual.points();
+        let Problem {
+            keys,
+            y,
+            upper,
+            kernel,
+            c,
+        } = problem;
+        let n = keys.len();
         let mut smo = Smo {
-            dual,
-            values: std::array::from_fn(|d| dual.table().at_distance(d as u32)),
+            values: kernel,
             local: (0..n).collect(),
-            keys: members.iter().map(|&i| points[i].key.bits()).collect(),
-            y: members.iter().map(|&i| dual.y(i)).collect(),
-            upper: members.iter().map(|&i| dual.upper(i)).collect(),
+            keys,
+            y,
+            upper,
             alpha: vec![0.0; n],
             grad: vec![-1.0; n],
             up: vec![false; n],
@@ -223,7 +225,7 @@ impl<'d, 'a> Smo<'d, 'a> {
             max_iterations: (100 * n as u64).max(10_000_000),
         };
         if let Some(seed) = seed {
-            smo.seed(seed);
+            smo.seed(seed, c);
         }
         for p in 0..n {
             smo.mark(p);
@@ -245,18 +247,16 @@ impl<'d, 'a> Smo<'d, 'a> {
 
 
     /// Takes `seed`'s α, clipped to this box, with the imbalance of yᵀα
-    /// removed from the heavier side in index order, and computes ∇.
-    fn seed(&mut self, seed: &BinarySolution) {
-        let members = self.dual.members();
+    /// removed from the heavier side in index order (until it is below
+    /// 10⁻¹²·`c`), and computes ∇.
+    fn seed(&mut self, seed: Vec<f64>, c: f64) {
         let n = self.alpha.len();
-        for a in &seed.alpha {
-            if let Ok(t) = members.binary_search(&a.index) {
-                self.alpha[t] = a.value.clamp(0.0, self.upper[t]);
-            }
+        for (t, a) in seed.into_iter().enumerate() {
+            self.alpha[t] = a.clamp(0.0, self.upper[t]);
         }
         let mut balance: f64 = (0..n).map(|t| self.y[t] * self.alpha[t]).sum();
         for t in 0..n {
-            if balance.abs() <= 1e-12 * self.dual.c() {
+            if balance.abs() <= 1e-12 * c {
                 break;
             }
             if (balance > 0.0) == (self.y[t] > 0.0) && self.alpha[t] > 0.0 {
@@ -313,7 +313,7 @@ impl<'d, 'a> Smo<'d, 'a> {
     }
 
     /// Iterates until the gap of the whole problem is at most `gap`.
-    fn run(&mut self, gap: f64) -> Result<()> {
+    pub(crate) fn run(&mut self, gap: f64) -> std::result::Result<(), NoConvergence> {
         let n = self.alpha.len();
         let interval = n.clamp(1, 1000);
         let mut countdown = interval;
@@ -381,10 +381,9 @@ impl<'d, 'a> Smo<'d, 'a> {
             e = self.step(i, j, e.gmax, slot_i, slot_j);
             self.iterations += 1;
             if self.iterations > self.max_iterations {
-                return Err(self.dual.failed(&format!(
-                    "no convergence in {} decomposition steps",
-                    self.max_iterations
-                )));
+                return Err(NoConvergence {
+                    steps: self.max_iterations,
+                });
             }
         }
     }
@@ -499,10 +498,9 @@ impl<'d, 'a> Smo<'d, 'a> {
         self.cache.clear();
     }
 
-    /// The current α and bias as a solution of the dual. b is the mean of
-    /// −yₜ∇ₜ over free α, or the middle of the interval the bounded and
-    /// zero α allow.
-    fn solution(&self) -> BinarySolution {
+    /// The current α (by variable) and bias. b is the mean of −yₜ∇ₜ over
+    /// free α, or the middle of the interval the bounded and zero α allow.
+    pub(crate) fn answer(&self) -> (Vec<f64>, f64) {
         let n = self.alpha.len();
         let (mut sum, mut free) = (0.0, 0usize);
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -529,11 +527,11 @@ impl<'d, 'a> Smo<'d, 'a> {
         } else {
             hi
         };
-        let members = self.dual.members();
-        self.dual.solution(
-            (0..n).map(|p| (members[self.local[p]], self.alpha[p])),
-            bias,
-        )
+        let mut alpha = vec![0.0; n];
+        for p in 0..n {
+            alpha[self.local[p]] = self.alpha[p];
+        }
+        (alpha, bias)
     }
 }
 
