@@ -22,15 +22,17 @@ pub mod svs;
 
 pub use heatmap::heatmap_svg;
 pub use loocv::{
-    loocv_grid, rls_loocv_errors, rls_loocv_errors_by_refit, svm_kfold_errors_over_c,
-    svm_loocv_errors, svm_loocv_errors_by_refit, svm_loocv_errors_over_c, train, Grid, GridPoint,
-    GridReport, GridSettings, GridSettingsBuilder, PointParams, Spacing, Validation,
+    loocv_grid, train, Grid, GridPoint, GridReport, GridSettings, GridSettingsBuilder,
+    PointParams, Spacing, Validation,
 };
 pub use model::{load_model, InputHash, Provenance, FORMAT_VERSION};
-pub use rls::{fit_rls, RlsModel, RlsParams, RlsParamsBuilder};
+pub use rls::{
+    fit_rls, rls_loocv_errors, rls_loocv_errors_by_refit, RlsModel, RlsParams, RlsParamsBuilder,
+};
 pub use svm::{
-    fit_svm, fit_svm_reference, fit_svm_with, DecompositionSettings, SupportVector, SvmModel,
-    SvmPair, SvmParams, SvmParamsBuilder,
+    fit_svm, fit_svm_reference, fit_svm_with, svm_kfold_errors_over_c, svm_loocv_errors,
+    svm_loocv_errors_by_refit, svm_loocv_errors_over_c, DecompositionSettings, SupportVector,
+    SvmModel, SvmPair, SvmParams, SvmParamsBuilder,
 };
 pub use svs::{superpose, svs_svg, ClassCells};
 

@@ -337,6 +337,42 @@ impl LooBasis {
     }
 }
 
+/// How many of `data` the leave-one-out `predicted` class indices get
+/// wrong.
+pub(crate) fn loo_errors(data: &[(WindowKey, Label)], classes: &[Label], predicted: &[usize]) -> usize {
+    data.iter()
+        .zip(predicted)
+        .filter(|((_, l), &p)| classes[p] != *l)
+        .count()
+}
+
+/// The RLS leave-one-out error count at `params` (closed form).
+pub fn rls_loocv_errors(data: &[(WindowKey, Label)], params: &RlsParams) -> Result<usize> {
+    let classes = check_training_set(data)?;
+    check_loo_size(data.len())?;
+    let basis = LooBasis::new(data, &classes, params.gamma())?;
+    let alpha = params.lambda() * data.len() as f64;
+    Ok(loo_errors(data, &classes, &basis.predictions(alpha)))
+}
+
+/// The slow reference: refits RLS without each sample (same class list,
+/// same ridge λn of the full set).
+pub fn rls_loocv_errors_by_refit(data: &[(WindowKey, Label)], params: &RlsParams) -> Result<usize> {
+    let classes = check_training_set(data)?;
+    let alpha = params.lambda() * data.len() as f64;
+    let mut errors = 0;
+    for i in 0..data.len() {
+        let mut rest = data.to_vec();
+        let (key, label) = rest.remove(i);
+        let model = fit_with_alpha(&rest, &classes, *params, alpha)?;
+        let s = model.scores(key);
+        if classes[argmax(&s)] != label {
+            errors += 1;
+        }
+    }
+    Ok(errors)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -392,5 +428,21 @@ mod tests {
         assert!(e.contains(&format!("{} samples", LOO_LIMIT + 1)), "{e}");
         assert!(e.contains("use the SVM") && e.contains("k-fold"), "{e}");
         assert!(!e.contains("--"), "library errors name no flags: {e}");
+    }
+
+    #[test]
+    fn rls_closed_form_equals_refits() {
+        let data = synthetic();
+        for (lambda, gamma) in [(1e-5, 0.01), (1e-2, 0.2), (0.5, 1.0)] {
+            let params = RlsParams::builder()
+                .lambda(lambda)
+                .gamma(gamma)
+                .build()
+                .unwrap();
+            assert_eq!(
+                rls_loocv_errors(&data, &params).unwrap(),
+                rls_loocv_errors_by_refit(&data, &params).unwrap()
+            );
+        }
     }
 }

@@ -16,6 +16,7 @@
 //! ([`dual::BinaryDual::kkt_holds`]): the fitted model, the LOOCV
 //! shortcut and a full refit decide through the same sums, so they agree.
 
+pub(crate) mod cv;
 pub mod dual;
 pub mod model;
 pub mod smo;
@@ -26,9 +27,12 @@ use super::kernel::{classes, merge, Point, RbfTable};
 use crate::diag::{Error, Result};
 use crate::runtime::{Label, WindowKey};
 
-pub(crate) use dual::{BinaryDual, BinarySolution, WarmStart};
+pub use cv::{
+    svm_kfold_errors_over_c, svm_loocv_errors, svm_loocv_errors_by_refit, svm_loocv_errors_over_c,
+};
+use dual::{BinaryDual, BinarySolution, WarmStart};
 pub use dual::{ACTIVE_SET_LIMIT, BOX_MARGIN, KKT_TOLERANCE, SV_THRESHOLD};
-pub(crate) use model::{assemble, tally, vote, vote_regardless};
+use model::{assemble, tally, vote, vote_regardless};
 pub use model::{SupportVector, SvmModel, SvmPair};
 pub use smo::{DecompositionSettings, DecompositionSettingsBuilder};
 
