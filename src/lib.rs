@@ -42,8 +42,8 @@
 //! planner, `builtin:planner`: an exact search to the goal that answers
 //! each turn; a `sim::Decider`, not a window controller), [`diag`]
 //! (diagnostics as data),
-//! [`io`] (all file access), [`svg`] and [`progress`] (what a person looks
-//! at).
+//! [`io`] (all file access), [`render`] (reports as text), [`svg`] and
+//! [`progress`] (what a person looks at).
 
 #![forbid(unsafe_code)]
 
@@ -78,6 +78,7 @@ with_full_feature! {
     pub mod minimise;
     pub mod plan;
     pub mod progress;
+    pub mod render;
     pub mod sim;
     pub mod svg;
     pub mod teach;

@@ -224,7 +224,7 @@ fn the_obstacle_demonstration_is_pinned() {
     set.files[0].path = "demos/obstacle-4x4.demo".into();
     let ts = lrc::dataset::TrainingSet::from_demos(&set);
     let relabels = lrc::dataset::TrainingSet::relabels(&set);
-    let report = lrc::dataset::check_report(&set, &ts, &relabels);
+    let report = lrc::render::demos::check_report(&set, &ts, &relabels);
     let demo = &set.demos[0];
     let mut text = format!(
         "{}\nstart:\n{}\n",

@@ -116,7 +116,10 @@ fn the_training_set_is_pinned() {
     let set = demos();
     let ts = TrainingSet::from_demos(&set);
     let relabels = TrainingSet::relabels(&set);
-    insta::assert_snapshot!("report", lrc::dataset::check_report(&set, &ts, &relabels));
+    insta::assert_snapshot!(
+        "report",
+        lrc::render::demos::check_report(&set, &ts, &relabels)
+    );
     insta::assert_snapshot!("libsvm", write_libsvm(&ts));
     // JSON of the smallest demonstration only: the schema, readable.
     let small = DemoSet {

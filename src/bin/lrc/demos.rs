@@ -84,14 +84,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                     lrc::dataset::TrainingSet::relabels(&set),
                 )
             };
-            out!("{}", lrc::dataset::check_report(&set, &ts, &relabels));
+            out!("{}", lrc::render::demos::check_report(&set, &ts, &relabels));
             if !plain {
                 let yields = lrc::dataset::TrainingSet::yields(&set);
-                out!("{}", lrc::dataset::yields_report(&ts, &yields, 20));
+                out!("{}", lrc::render::demos::yields_report(&ts, &yields, 20));
                 let corrections = lrc::dataset::TrainingSet::corrections(&set);
                 out!(
                     "{}",
-                    lrc::dataset::corrections_report(&ts, &corrections, 20)
+                    lrc::render::demos::corrections_report(&ts, &corrections, 20)
                 );
             }
             Ok(ExitCode::SUCCESS)

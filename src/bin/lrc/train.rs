@@ -147,7 +147,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if args.json {
         out!("{}", report.to_json());
     } else {
-        out!("{}", report.table());
+        out!("{}", lrc::render::loocv::grid_table(&report));
         out!("{}", model.summary());
         outln!("wrote {}", args.output.display());
     }

@@ -97,66 +97,6 @@ impl GridReport {
     }
 }
 
-impl GridReport {
-    /// The LOOCV table as text: rows C (SVM) or λ (RLS), columns γ, each
-    /// entry the error count, then the choice.
-    pub fn table(&self) -> String {
-        use std::fmt::Write;
-        let (rows, name) = match self.kind {
-            ModelKind::Svm => (&self.c_values, "C"),
-            ModelKind::Rls => (&self.lambda_values, "lambda"),
-        };
-        let n = self.points.first().map_or(0, |p| p.n);
-        let what = match self.validation {
-            Validation::LeaveOneOut => "LOOCV".to_string(),
-            Validation::KFold(k) => format!("{k}-fold CV"),
-        };
-        let mut out = format!(
-            "{what} errors of {} samples, {}: rows {name}, columns gamma\n",
-            n,
-            self.kind.name()
-        );
-        let _ = write!(out, "{:>10}", "");
-        for g in &self.gamma_values {
-            let _ = write!(out, " {:>7}", format_value(*g));
-        }
-        out.push('\n');
-        let cols = self.gamma_values.len();
-        for (r, v) in rows.iter().enumerate() {
-            let _ = write!(out, "{:>10}", format_value(*v));
-            for p in &self.points[r * cols..(r + 1) * cols] {
-                let _ = write!(out, " {:>7}", p.loocv_errors);
-            }
-            out.push('\n');
-        }
-        let c = self.chosen();
-        let param = match c.params {
-            PointParams::Svm(p) => format!("C = {}", format_value(p.c())),
-            PointParams::Rls(p) => format!("lambda = {}", format_value(p.lambda())),
-        };
-        let _ = writeln!(
-            out,
-            "chosen: {param}, gamma = {}: {} errors ({what} {:.4})",
-            format_value(c.gamma()),
-            c.loocv_errors,
-            c.loocv_errors as f64 / c.n.max(1) as f64
-        );
-        out
-    }
-}
-
-/// A parameter value in at most 4 significant digits.
-fn format_value(v: f64) -> String {
-    if v >= 1.0 {
-        format!("{}", (v * 1.0).round())
-    } else if v >= 1e-3 {
-        let s = format!("{v:.4}");
-        s.trim_end_matches('0').to_string()
-    } else {
-        format!("{v:.2e}")
-    }
-}
-
 /// The index of the best point under the tie rule of [`GridReport::chosen`].
 pub(super) fn choose(points: &[GridPoint]) -> usize {
     let key = |p: &GridPoint| {
