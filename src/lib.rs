@@ -68,6 +68,7 @@ with_full_feature! {
     pub mod check;
     pub mod compile;
     pub mod controllers;
+    pub mod cube;
     pub mod dataset;
     pub mod demo;
     pub mod diff;

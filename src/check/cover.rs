@@ -3,54 +3,21 @@
 //!
 //! A key design decision is to reason over the windows that can exist, cell
 //! by cell with three values (empty, module, obstacle), not over the 50 key
-//! bits: a cube of the key (a rule's mask and value) is first made canonical
-//! (a cell forced to be a module is forced not to be an obstacle, and the
-//! other way round), so that containment of canonical cubes is containment
-//! of the window sets. The test is a Shannon expansion: a rule's cube is
+//! bits: a rule's [`Cube`] is compared through the bits its window set
+//! fixes ([`Cube::fixed`]: a cell forced to be a module is forced not to be
+//! an obstacle, and the other way round), so that containment
+//! ([`Cube::within`]) is containment of the window sets. The test is a
+//! Shannon expansion: a rule's cube is
 //! covered when one earlier rule contains it, and otherwise it is split on
 //! a cell that an overlapping earlier rule constrains more, each part
 //! tested in turn. The domain fixes what every window of a [`Domain`] has:
-//! the centre a module, and on a flat floor the rows below it obstacles.
+//! on a flat floor the rows below it obstacles (the centre, always the
+//! module, is never constrained by a cube).
 
-/// The robot bit of every cell (bit 2k).
-const ROBOT: u64 = 0x5_5555_5555_5555 & ((1 << 50) - 1);
+use crate::cube::Cube;
 
-/// A set of windows: those whose key agrees with `value` on `mask`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Cube {
-    pub mask: u64,
-    pub value: u64,
-}
-
-impl Cube {
-    /// The canonical form, or `None` when no window is in the set (a cell
-    /// forced to be both a module and an obstacle, or contradictory
-    /// values).
-    pub fn new(mask: u64, value: u64) -> Option<Cube> {
-        let value = value & mask;
-        let robot_on = value & ROBOT;
-        let obstacle_on = (value >> 1) & ROBOT;
-        if robot_on & obstacle_on != 0 {
-            return None;
-        }
-        // A module is not an obstacle and an obstacle is not a module.
-        let mask = mask | robot_on << 1 | obstacle_on;
-        Some(Cube { mask, value })
-    }
-
-    /// The windows in both sets.
-    pub fn and(self, other: Cube) -> Option<Cube> {
-        if (self.value ^ other.value) & self.mask & other.mask != 0 {
-            return None;
-        }
-        Cube::new(self.mask | other.mask, self.value | other.value)
-    }
-
-    /// Whether every window of `self` is in `other`.
-    pub fn within(self, other: Cube) -> bool {
-        other.mask & !self.mask == 0 && self.value & other.mask == other.value
-    }
-}
+/// The obstacle bit of every cell (bit 2k + 1).
+const OBSTACLE: u64 = 0xA_AAAA_AAAA_AAAA & ((1 << 50) - 1);
 
 /// Which windows can exist at all.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,24 +35,21 @@ pub enum Domain {
 impl Domain {
     /// The domain as a union of cubes.
     pub fn cubes(self) -> Vec<Cube> {
-        let centre = 3u64 << 24;
-        let centre_value = 1u64 << 24;
         let row = |r: usize| -> u64 { (0..5).map(|c| 3u64 << (2 * (5 * c + r))).sum() };
         let obstacles_in = |r: usize| -> u64 { (0..5).map(|c| 2u64 << (2 * (5 * c + r))).sum() };
         match self {
-            Domain::AnyWorld => vec![Cube::new(centre, centre_value).expect("non-empty")],
+            Domain::AnyWorld => vec![Cube::new(0, 0)],
             Domain::FlatFloor => {
-                let no_obstacle = ROBOT << 1;
                 let mut out = Vec::new();
                 // Floor rows: none; row 4 (two below the centre); rows 3, 4.
                 for floor_rows in [&[][..], &[4][..], &[3, 4][..]] {
-                    let mut mask = centre | no_obstacle;
-                    let mut value = centre_value;
+                    let mut mask = OBSTACLE;
+                    let mut value = 0;
                     for &r in floor_rows {
                         mask |= row(r);
                         value |= obstacles_in(r);
                     }
-                    out.push(Cube::new(mask, value).expect("non-empty"));
+                    out.push(Cube::try_new(mask, value).expect("non-empty"));
                 }
                 out
             }
@@ -108,7 +72,7 @@ pub fn covered(cube: Cube, earlier: &[Cube], domain: Domain, budget: usize) -> C
     let mut nodes = 0usize;
     let mut all = Covered::Yes;
     for d in domain.cubes() {
-        let Some(part) = cube.and(d) else { continue };
+        let Some(part) = cube.meet(d) else { continue };
         match expand(part, earlier, &mut nodes, budget) {
             Covered::Yes => {}
             Covered::No => return Covered::No,
@@ -125,7 +89,7 @@ fn expand(cube: Cube, earlier: &[Cube], nodes: &mut usize, budget: usize) -> Cov
     }
     let overlapping: Vec<Cube> = earlier
         .iter()
-        .filter_map(|e| e.and(cube).map(|_| *e))
+        .filter_map(|e| e.meet(cube).map(|_| *e))
         .collect();
     if overlapping.is_empty() {
         return Covered::No;
@@ -134,15 +98,16 @@ fn expand(cube: Cube, earlier: &[Cube], nodes: &mut usize, budget: usize) -> Cov
         return Covered::Yes;
     }
     // Split on the cell the most overlapping rules constrain beyond `cube`.
+    let fixed = cube.fixed();
     let mut best = (0usize, 0usize);
     for k in 0..25 {
         let cell = 3u64 << (2 * k);
-        if cube.mask & cell == cell {
+        if fixed & cell == cell {
             continue;
         }
         let count = overlapping
             .iter()
-            .filter(|e| e.mask & cell & !cube.mask != 0)
+            .filter(|e| e.fixed() & cell & !fixed != 0)
             .count();
         if count > best.0 {
             best = (count, k);
@@ -151,7 +116,7 @@ fn expand(cube: Cube, earlier: &[Cube], nodes: &mut usize, budget: usize) -> Cov
     let k = best.1;
     let mut result = Covered::Yes;
     for v in [0u64, 1, 2] {
-        let Some(part) = Cube::new(3 << (2 * k), v << (2 * k)).and_then(|c| c.and(cube)) else {
+        let Some(part) = Cube::new(3 << (2 * k), v << (2 * k)).meet(cube) else {
             continue;
         };
         match expand(part, &overlapping, nodes, budget) {

@@ -25,7 +25,8 @@
 
 mod cover;
 
-pub use cover::{covered, Covered, Cube, Domain};
+pub use cover::{covered, Covered, Domain};
+use crate::cube::Cube;
 pub use crate::rules::counterexample;
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -241,7 +242,7 @@ pub fn check(table: &Table, windows: &BTreeSet<WindowKey>) -> CheckReport {
     let mut conflicts = Vec::new();
     let cubes: Vec<Option<Cube>> = compiled
         .iter()
-        .map(|r| Cube::new(r.mask, r.value))
+        .map(|r| Cube::try_new(r.mask, r.value))
         .collect();
     for j in 0..rules.len() {
         for i in 0..j {
@@ -254,7 +255,7 @@ pub fn check(table: &Table, windows: &BTreeSet<WindowKey>) -> CheckReport {
             continue;
         };
         let earlier: Vec<(usize, Cube)> = (0..j)
-            .filter_map(|i| cubes[i].and_then(|c| c.and(cube).map(|_| (i, c))))
+            .filter_map(|i| cubes[i].and_then(|c| c.meet(cube).map(|_| (i, c))))
             .collect();
         let only: Vec<Cube> = earlier.iter().map(|e| e.1).collect();
         let by: Vec<usize> = earlier.iter().map(|e| e.0).collect();

@@ -15,9 +15,11 @@ pub mod rust;
 use std::collections::BTreeMap;
 
 #[cfg(feature = "full")]
+use crate::cube::Cube;
+#[cfg(feature = "full")]
 use crate::diag::Result;
 #[cfg(feature = "full")]
-use crate::minimise::{Cube, Minimised};
+use crate::minimise::Minimised;
 #[cfg(feature = "full")]
 use crate::rules::{CellPattern, Header, Pattern, Rule, Table};
 #[cfg(feature = "full")]

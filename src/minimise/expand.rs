@@ -12,7 +12,7 @@
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
 
-use super::cube::{Cube, FREE_BITS};
+use crate::cube::{Cube, FREE_BITS};
 use crate::runtime::{CENTRE, SIDE};
 
 /// The reduced off-set differences around one seed.

@@ -25,12 +25,11 @@
 //! and the shuffled orders come from a seeded portable generator.
 
 mod cover;
-mod cube;
 mod expand;
 
 use std::collections::BTreeMap;
 
-pub use cube::{cell_mask, Cube, FREE_BITS};
+use crate::cube::Cube;
 
 use crate::runtime::{CompiledRule, Label, WindowKey};
 

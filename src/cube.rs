@@ -1,17 +1,28 @@
-//! Cubes over the 48 free bits of a window key: a (mask, value) pair, the
-//! pattern of one rule.
+//! The bit form of a rule's pattern: a cube, the set of windows whose key
+//! agrees with `value` on the bits of `mask`. The minimiser grows and
+//! covers with cubes, `lrc check` reasons about their window sets, and a
+//! `.lr` pattern compiles to one (`rules::Pattern::mask_value`).
 //!
-//! A key design decision is that a cube is kept in one canonical form: a cell
-//! whose robot bit is required set keeps only that bit (a module is never an
-//! obstacle), likewise for a required obstacle bit, and the centre's bits are
-//! never constrained. Every cube then reads as exactly one symbol per cell of
-//! the shared pattern alphabet (`o . # x + ?`), and two cubes that match the
-//! same windows have the same (mask, value).
+//! A key design decision is that a cube is kept in one canonical form,
+//! stated here once: a cell whose robot bit is required set keeps only
+//! that bit (a module is never an obstacle), likewise for a required
+//! obstacle bit, and the centre's bits are never constrained (the centre
+//! is always the module itself). Every cube then reads as exactly one
+//! symbol per cell of the pattern alphabet (`o . # x + ?`), two cubes that
+//! match the same windows have the same (mask, value), and the pair is the
+//! one a `.lr` pattern compiles to. Reasoning about window sets (the
+//! intersection, containment) needs every bit a set fixes, implied ones
+//! included: [`Cube::fixed`] gives that closure, and [`Cube::meet`] and
+//! [`Cube::within`] work on it, so they are exact over the windows that
+//! can exist (each cell empty, a module or an obstacle).
 
 use crate::runtime::{CompiledRule, Label, CENTRE, KEY_BITS, SIDE};
 
 /// The key bits a rule may constrain: all but the centre's two.
 pub const FREE_BITS: u64 = ((1u64 << KEY_BITS) - 1) & !(3u64 << (2 * CENTRE));
+
+/// The robot bit of every cell (bit 2k).
+const ROBOT: u64 = 0x5_5555_5555_5555 & ((1 << KEY_BITS) - 1);
 
 /// A set of windows given by the bits it fixes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -39,6 +50,39 @@ impl Cube {
             mask,
             value: key & mask,
         }
+    }
+
+    /// The cube of the windows that agree with `value` on `mask`, or
+    /// `None` when there is none (a cell required to be both a module and
+    /// an obstacle).
+    pub fn try_new(mask: u64, value: u64) -> Option<Cube> {
+        let value = value & mask;
+        if value & ROBOT & (value >> 1) != 0 {
+            return None;
+        }
+        Some(Cube::new(mask, value))
+    }
+
+    /// Every bit this cube's windows agree on (bits of the centre aside):
+    /// the mask with the bits it implies, a required module or obstacle
+    /// fixing its cell's other bit to 0.
+    pub fn fixed(self) -> u64 {
+        self.mask | (self.value & ROBOT) << 1 | (self.value >> 1) & ROBOT
+    }
+
+    /// The windows in both cubes, `None` when there is none.
+    pub fn meet(self, other: Cube) -> Option<Cube> {
+        let (a, b) = (self.fixed(), other.fixed());
+        if (self.value ^ other.value) & a & b != 0 {
+            return None;
+        }
+        Cube::try_new(a | b, self.value | other.value)
+    }
+
+    /// Whether every window of `self` is in `other`.
+    pub fn within(self, other: Cube) -> bool {
+        let (a, b) = (self.fixed(), other.fixed());
+        b & !a == 0 && self.value & b == other.value
     }
 
     /// The constrained bits.
@@ -186,5 +230,50 @@ mod tests {
             plus.rows(),
             [".....", ".....", "..@+.", ".....", "....."].map(|r| r.replace('.', "?"))
         );
+    }
+
+    /// Every cube over two cells (each cell one of the six symbols), as
+    /// the windows of those cells it holds (the other cells free).
+    fn two_cell_cubes() -> Vec<(Cube, Vec<u64>)> {
+        let (e, n) = (
+            WindowKey::offset_index(1, 0).unwrap(),
+            WindowKey::offset_index(0, 1).unwrap(),
+        );
+        // (mask, value) per symbol: o . # x + ?
+        let symbols = [(1, 1), (3, 0), (2, 2), (1, 0), (2, 0), (0, 0)];
+        let windows: Vec<u64> = (0..9u64)
+            .map(|w| (w % 3) << (2 * e) | (w / 3) << (2 * n))
+            .collect();
+        let mut out = Vec::new();
+        for &(me, ve) in &symbols {
+            for &(mn, vn) in &symbols {
+                let mask = me << (2 * e) | mn << (2 * n);
+                let cube = Cube::new(mask, ve << (2 * e) | vn << (2 * n));
+                let holds = windows.iter().copied().filter(|&w| cube.contains(w)).collect();
+                out.push((cube, holds));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn meet_and_within_are_exact_on_the_windows_that_exist() {
+        let cubes = two_cell_cubes();
+        for (a, wa) in &cubes {
+            for (b, wb) in &cubes {
+                let both: Vec<u64> = wa.iter().copied().filter(|w| wb.contains(w)).collect();
+                match a.meet(*b) {
+                    None => assert!(both.is_empty(), "{a:?} {b:?}"),
+                    Some(m) => {
+                        let (_, wm) = cubes.iter().find(|(c, _)| *c == m).expect("canonical");
+                        assert_eq!(*wm, both, "{a:?} {b:?}");
+                    }
+                }
+                assert_eq!(a.within(*b), wa.iter().all(|w| wb.contains(w)), "{a:?} {b:?}");
+            }
+        }
+        // A module and an obstacle in one cell: no window.
+        assert_eq!(Cube::try_new(3, 3), None);
+        assert_eq!(Cube::try_new(3, 1), Some(Cube::new(1, 1)));
     }
 }
