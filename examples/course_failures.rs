@@ -7,7 +7,7 @@
 //! ```
 
 use lrc::lattice::{render_around, Pos};
-use lrc::sim::{run_episode, Scheduler, SimConfig, Start};
+use lrc::sim::{run_episode, Scheduler, SimConfig};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -21,11 +21,7 @@ fn main() {
         };
         let seed: u64 = parts.next().map_or(0, |s| s.parse().unwrap());
         let source = lrc::io::read_source(std::path::Path::new(path)).unwrap();
-        let file = lrc::demo::load_world(&source).unwrap();
-        let mut start = Start::named(path, file.world).unwrap();
-        if let Some(goal) = file.goal_dx {
-            start = start.with_goal_dx(goal);
-        }
+        let start = lrc::demo::load_start(&source).unwrap();
         let base = SimConfig::builder()
             .scheduler(scheduler)
             .seed(seed)

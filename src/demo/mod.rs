@@ -20,6 +20,7 @@ use sha2::{Digest, Sha256};
 
 use crate::diag::{Diagnostic, Error, Location, Result, Source};
 use crate::lattice::{check_move, render_around, Cell, Label, Pos, World};
+use crate::sim::Start;
 use crate::syntax::demo::{self as ast, DemoAst, Step, WorldBody};
 
 pub use picture::draw;
@@ -339,6 +340,25 @@ pub struct WorldFile {
     pub world: World,
     /// The file's `goal`, if it has one (the simulator's default is 5).
     pub goal_dx: Option<u32>,
+}
+
+impl WorldFile {
+    /// The start this file describes, named `name`: its world, with its
+    /// goal when it sets one (else the simulator's default). `Err` for a
+    /// world too large to simulate ([`Start::named`]).
+    pub fn into_start(self, name: impl Into<String>) -> Result<Start> {
+        let start = Start::named(name, self.world)?;
+        Ok(match self.goal_dx {
+            Some(goal) => start.with_goal_dx(goal),
+            None => start,
+        })
+    }
+}
+
+/// The start of a world file ([`load_world`]), named by its path as the
+/// user gave it: what `--world` and a folder of `.world` files read.
+pub fn load_start(source: &Source) -> Result<Start> {
+    load_world(source)?.into_start(source.path.clone())
 }
 
 /// The largest goal a world file may set, in cells (the simulator's bound,

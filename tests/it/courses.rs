@@ -25,9 +25,9 @@ fn courses() -> Vec<Start> {
         .map(|path| {
             let source = lrc::io::read_source(path).unwrap();
             let file = lrc::demo::load_world(&source).unwrap();
+            assert!(file.goal_dx.is_some(), "every course sets its goal");
             let name = path.strip_prefix(root()).unwrap().display().to_string();
-            let start = Start::named(name, file.world).unwrap();
-            start.with_goal_dx(file.goal_dx.expect("every course sets its goal"))
+            file.into_start(name).unwrap()
         })
         .collect()
 }
@@ -291,11 +291,7 @@ fn worlds_in(folder: &str) -> Vec<Start> {
         .map(|path| {
             let file = lrc::demo::load_world(&lrc::io::read_source(path).unwrap()).unwrap();
             let name = path.strip_prefix(root()).unwrap().display().to_string();
-            let start = Start::named(name, file.world).unwrap();
-            match file.goal_dx {
-                Some(goal) => start.with_goal_dx(goal),
-                None => start,
-            }
+            file.into_start(name).unwrap()
         })
         .collect()
 }

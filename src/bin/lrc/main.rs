@@ -128,13 +128,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
 /// notation (or a demonstration file, whose first start world is used),
 /// with its `goal` line if it has one.
 fn world_file(path: &std::path::Path) -> lrc::Result<lrc::sim::Start> {
-    let source = lrc::io::read_source(path)?;
-    let file = lrc::demo::load_world(&source)?;
-    let start = lrc::sim::Start::named(path.display().to_string(), file.world)?;
-    Ok(match file.goal_dx {
-        Some(goal) => start.with_goal_dx(goal),
-        None => start,
-    })
+    lrc::demo::load_start(&lrc::io::read_source(path)?)
 }
 
 /// The start set of `compile` and `teach`: the rectangles given, or
