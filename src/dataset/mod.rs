@@ -124,15 +124,68 @@ enum Kind {
     Correction,
 }
 
-/// What the labelling gives: the samples, the STAY samples relabelled by
-/// the gait-aware rule and the inferred STAY samples that yield.
-struct Labelling {
+/// A demonstration set labelled once, by the rules of
+/// [`TrainingSet::from_demos`]: the training set and what the labelling
+/// did on the way (the STAY samples the gait-aware rule relabelled, the
+/// inferred STAY samples that yield, the samples a correction
+/// supersedes), so that every question about it is answered from one
+/// labelling.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LabelledSet {
     set: TrainingSet,
     /// Per sample of `set`: whether it is an inferred STAY.
     inferred: Vec<bool>,
+    /// Per demonstration: whether people wrote it ([`DemoSet::by_people`]).
+    by_people: Vec<bool>,
     relabels: Vec<Relabel>,
     yields: Vec<Yield>,
     corrections: Vec<Correction>,
+}
+
+impl LabelledSet {
+    /// Labels `demos` (see [`TrainingSet::from_demos`]).
+    pub fn new(demos: &DemoSet) -> LabelledSet {
+        TrainingSet::build(demos, true)
+    }
+
+    /// The samples.
+    pub fn training_set(&self) -> &TrainingSet {
+        &self.set
+    }
+
+    pub fn into_training_set(self) -> TrainingSet {
+        self.set
+    }
+
+    /// The STAY samples the gait-aware rule relabels, in sample order.
+    pub fn relabels(&self) -> &[Relabel] {
+        &self.relabels
+    }
+
+    /// The inferred STAY samples left out because an explicit label of
+    /// the same window says otherwise, in sample order.
+    pub fn yields(&self) -> &[Yield] {
+        &self.yields
+    }
+
+    /// The samples left out because a `corrections` demonstration labels
+    /// their window, in sample order.
+    pub fn corrections(&self) -> &[Correction] {
+        &self.corrections
+    }
+
+    /// The windows people label explicitly: by a move made in them (or
+    /// the gait-aware rule's next move) or a decision, not only by an
+    /// inferred STAY.
+    pub fn explicit_keys(&self) -> std::collections::BTreeSet<WindowKey> {
+        self.set
+            .samples
+            .iter()
+            .zip(&self.inferred)
+            .filter(|(s, &inf)| !inf && self.by_people[s.origin.demo])
+            .map(|(s, _)| s.key)
+            .collect()
+    }
 }
 
 impl TrainingSet {
@@ -167,7 +220,7 @@ impl TrainingSet {
     ///   left out. Corrections that disagree with each other stay
     ///   conflicts.
     pub fn from_demos(set: &DemoSet) -> TrainingSet {
-        Self::build(set, true).set
+        LabelledSet::new(set).into_training_set()
     }
 
     /// The samples labelled exactly as `MODEL.md` says: every neighbour of
@@ -177,37 +230,16 @@ impl TrainingSet {
         Self::build(set, false).set
     }
 
-    /// The STAY samples that [`TrainingSet::from_demos`] relabels, in
-    /// sample order.
-    pub fn relabels(set: &DemoSet) -> Vec<Relabel> {
-        Self::build(set, true).relabels
-    }
-
-    /// The inferred STAY samples that [`TrainingSet::from_demos`] leaves
-    /// out because an explicit label of the same window says otherwise, in
-    /// sample order.
+    /// [`LabelledSet::yields`] of `set`, for a caller with that one
+    /// question (several questions: build one [`LabelledSet`]).
     pub fn yields(set: &DemoSet) -> Vec<Yield> {
-        Self::build(set, true).yields
+        LabelledSet::new(set).yields
     }
 
-    /// The samples that [`TrainingSet::from_demos`] leaves out because a
-    /// `corrections` demonstration labels their window, in sample order.
-    pub fn corrections(set: &DemoSet) -> Vec<Correction> {
-        Self::build(set, true).corrections
-    }
-
-    /// The windows that [`TrainingSet::from_demos`] labels explicitly: by
-    /// a move made in them (or the gait-aware rule's next move) or a
-    /// decision, not only by an inferred STAY.
+    /// [`LabelledSet::explicit_keys`] of `set`, for a caller with that one
+    /// question (several questions: build one [`LabelledSet`]).
     pub fn explicit_keys(set: &DemoSet) -> std::collections::BTreeSet<WindowKey> {
-        let l = Self::build(set, true);
-        l.set
-            .samples
-            .iter()
-            .zip(&l.inferred)
-            .filter(|(s, &inf)| !inf && set.by_people(s.origin.demo))
-            .map(|(s, _)| s.key)
-            .collect()
+        LabelledSet::new(set).explicit_keys()
     }
 
     /// How many samples each author gave ([`DemoSet::author_name`]), people
@@ -221,7 +253,7 @@ impl TrainingSet {
         counts.into_iter().map(|((_, n), c)| (n, c)).collect()
     }
 
-    fn build(set: &DemoSet, gait_aware: bool) -> Labelling {
+    fn build(set: &DemoSet, gait_aware: bool) -> LabelledSet {
         let mut samples = Vec::new();
         // What each sample is: an inferred STAY (a bystander's), a move or
         // another inferred label, or a decision.
@@ -353,9 +385,10 @@ impl TrainingSet {
                 .collect(),
             files: set.files.clone(),
         };
-        Labelling {
+        LabelledSet {
             set: ts,
             inferred: kinds.iter().map(|&k| k == Kind::InferredStay).collect(),
+            by_people: (0..set.demos.len()).map(|d| set.by_people(d)).collect(),
             relabels,
             yields,
             corrections,
@@ -510,7 +543,7 @@ mod tests {
         };
         // C at (1, 1) starts the next cycle as A started this one: after
         // the last move its window is the first move's, and it moves NE.
-        let relabels = TrainingSet::relabels(&set_);
+        let relabels = LabelledSet::new(&set_).relabels().to_vec();
         assert_eq!(relabels.len(), 1);
         let r = relabels[0];
         assert_eq!((r.origin.move_index, r.origin.at), (5, Pos::new(1, 1)));
@@ -570,8 +603,9 @@ mod tests {
         };
         let plain = set(people);
         let both = load(&[people.to_string(), correct("STAY")]);
-        let ts = TrainingSet::from_demos(&both);
-        let corrections = TrainingSet::corrections(&both);
+        let labelled = LabelledSet::new(&both);
+        let ts = labelled.training_set().clone();
+        let corrections = labelled.corrections().to_vec();
         // The person's NE move is superseded, nothing else.
         assert_eq!(corrections.len(), 1, "{corrections:?}");
         let c = corrections[0];
@@ -581,7 +615,7 @@ mod tests {
         assert!(ts.samples.iter().all(|s| s.key != c.key || s.origin.demo == 1));
         assert!(ts.conflicts().is_empty());
         // Still a window people label explicitly: never taught.
-        assert!(TrainingSet::explicit_keys(&both).contains(&c.key));
+        assert!(labelled.explicit_keys().contains(&c.key));
         let report = crate::render::demos::corrections_report(&ts, &corrections, 5);
         assert!(report.contains("1 samples superseded") && report.contains("NE for the module"), "{report}");
         // Without the precedence rules the two labels are a conflict.
@@ -631,8 +665,9 @@ mod tests {
             }
         };
         let both = load(&decided);
-        let ts = TrainingSet::from_demos(&both);
-        let yields = TrainingSet::yields(&both);
+        let labelled = LabelledSet::new(&both);
+        let ts = labelled.training_set();
+        let yields = labelled.yields();
         assert_eq!(yields.len(), 1, "{yields:?}");
         assert_eq!((yields[0].origin.at, yields[0].label), (who, dir));
         assert_eq!(yields[0].to.demo, 1);

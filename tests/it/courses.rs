@@ -222,9 +222,9 @@ fn the_obstacle_demonstration_is_pinned() {
     // module went.
     let mut set = lrc::demo::load(&[root().join("demos/obstacle-4x4.demo")]).unwrap();
     set.files[0].path = "demos/obstacle-4x4.demo".into();
-    let ts = lrc::dataset::TrainingSet::from_demos(&set);
-    let relabels = lrc::dataset::TrainingSet::relabels(&set);
-    let report = lrc::render::demos::check_report(&set, &ts, &relabels);
+    let labelled = lrc::dataset::LabelledSet::new(&set);
+    let (ts, relabels) = (labelled.training_set(), labelled.relabels());
+    let report = lrc::render::demos::check_report(&set, ts, relabels);
     let demo = &set.demos[0];
     let mut text = format!(
         "{}\nstart:\n{}\n",

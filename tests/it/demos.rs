@@ -114,13 +114,13 @@ fn the_replay_is_pinned() {
 #[test]
 fn the_training_set_is_pinned() {
     let set = demos();
-    let ts = TrainingSet::from_demos(&set);
-    let relabels = TrainingSet::relabels(&set);
+    let labelled = lrc::dataset::LabelledSet::new(&set);
+    let (ts, relabels) = (labelled.training_set(), labelled.relabels());
     insta::assert_snapshot!(
         "report",
-        lrc::render::demos::check_report(&set, &ts, &relabels)
+        lrc::render::demos::check_report(&set, ts, relabels)
     );
-    insta::assert_snapshot!("libsvm", write_libsvm(&ts));
+    insta::assert_snapshot!("libsvm", write_libsvm(ts));
     // JSON of the smallest demonstration only: the schema, readable.
     let small = DemoSet {
         files: set.files.clone(),

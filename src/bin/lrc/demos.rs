@@ -73,25 +73,23 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         DemosCommand::Check { paths, plain } => {
             let set = lrc::demo::load(&paths)?;
             lrc::controllers::check_teachers(&set)?;
-            let (ts, relabels) = if plain {
-                (
-                    lrc::dataset::TrainingSet::from_demos_plain(&set),
-                    Vec::new(),
-                )
+            if plain {
+                let ts = lrc::dataset::TrainingSet::from_demos_plain(&set);
+                out!("{}", lrc::render::demos::check_report(&set, &ts, &[]));
             } else {
-                (
-                    lrc::dataset::TrainingSet::from_demos(&set),
-                    lrc::dataset::TrainingSet::relabels(&set),
-                )
-            };
-            out!("{}", lrc::render::demos::check_report(&set, &ts, &relabels));
-            if !plain {
-                let yields = lrc::dataset::TrainingSet::yields(&set);
-                out!("{}", lrc::render::demos::yields_report(&ts, &yields, 20));
-                let corrections = lrc::dataset::TrainingSet::corrections(&set);
+                let labelled = lrc::dataset::LabelledSet::new(&set);
+                let ts = labelled.training_set();
                 out!(
                     "{}",
-                    lrc::render::demos::corrections_report(&ts, &corrections, 20)
+                    lrc::render::demos::check_report(&set, ts, labelled.relabels())
+                );
+                out!(
+                    "{}",
+                    lrc::render::demos::yields_report(ts, labelled.yields(), 20)
+                );
+                out!(
+                    "{}",
+                    lrc::render::demos::corrections_report(ts, labelled.corrections(), 20)
                 );
             }
             Ok(ExitCode::SUCCESS)

@@ -293,7 +293,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     };
 
     let teacher_name = args.teacher.clone().unwrap_or_default();
-    let human = lrc::dataset::TrainingSet::from_demos(&demos);
+    let labelled = lrc::dataset::LabelledSet::new(&demos);
+    let explicit = labelled.explicit_keys();
+    let human = labelled.into_training_set();
     // A window controller is asked about every window people labelled; the
     // planner needs a start world and a goal, which a demonstration's
     // window does not give, so it is not.
@@ -306,7 +308,6 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         }
         None => Vec::new(),
     };
-    let explicit = lrc::dataset::TrainingSet::explicit_keys(&demos);
     // The contradictions of labels people gave by a move or decision: never
     // taught, listed, and what `--corrections` proposes.
     let explicit_contra: Vec<_> = contra
