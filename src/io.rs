@@ -160,6 +160,12 @@ pub fn create_folder(path: &Path) -> Result<()> {
     })
 }
 
+/// Whether something (a file, a folder) is at `path`: what a command
+/// checks before it would overwrite it.
+pub fn exists(path: &Path) -> bool {
+    path.exists()
+}
+
 /// Whether `dir` holds any entry (false when it does not exist).
 pub fn folder_has_entries(dir: &Path) -> Result<bool> {
     if !dir.exists() {

@@ -183,7 +183,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 // Only the proposals are written: no round runs.
                 Some(file) => {
                     lrc::io::check_output_folder(file)?;
-                    if file.exists() && !args.force {
+                    if lrc::io::exists(file) && !args.force {
                         return Err(lrc::Error::usage(format!(
                             "--corrections {}: the file exists (give --force to overwrite)",
                             file.display()
