@@ -22,7 +22,7 @@ pub mod svs;
 
 pub use heatmap::heatmap_svg;
 pub use loocv::{
-    loocv_grid, train, Grid, GridPoint, GridReport, GridSettings, GridSettingsBuilder,
+    fixed_json, fixed_params, loocv_grid, train, Grid, GridPoint, GridReport, GridSettings, GridSettingsBuilder,
     PointParams, Spacing, Validation,
 };
 pub use model::{load_model, InputHash, Provenance, FORMAT_VERSION};
@@ -148,7 +148,12 @@ impl Controller for Model {
 
 /// Fits the model of one grid point.
 pub fn fit_model(data: &[(WindowKey, Label)], point: &GridPoint) -> Result<Model> {
-    Ok(Model::new(match &point.params {
+    fit(data, &point.params)
+}
+
+/// Fits the model of these parameters (no cross-validation).
+pub fn fit(data: &[(WindowKey, Label)], params: &PointParams) -> Result<Model> {
+    Ok(Model::new(match params {
         PointParams::Svm(p) => Classifier::Svm(fit_svm(data, p)?),
         PointParams::Rls(p) => Classifier::Rls(fit_rls(data, p)?),
     }))

@@ -50,6 +50,24 @@ pub fn grid_table(report: &GridReport) -> String {
     out
 }
 
+/// What `lrc train` says of a fit at fixed parameters without
+/// cross-validation: the parameters, and `why` none was run.
+pub fn fixed_text(params: &PointParams, why: &str) -> String {
+    let shown = match params {
+        PointParams::Svm(p) => format!(
+            "svm, C = {}, gamma = {}",
+            format_value(p.c()),
+            format_value(p.gamma())
+        ),
+        PointParams::Rls(p) => format!(
+            "rls, lambda = {}, gamma = {}",
+            format_value(p.lambda()),
+            format_value(p.gamma())
+        ),
+    };
+    format!("no cross-validation ({why}): {shown} fixed\n")
+}
+
 /// A parameter value in at most 4 significant digits.
 fn format_value(v: f64) -> String {
 if v >= 1.0 {

@@ -23,4 +23,5 @@ mod rules_sim;
 mod sim_cli;
 mod sim_reference;
 mod teach_cli;
+mod train_fixed;
 mod verify;

@@ -6,7 +6,10 @@
 //! point, write the model file.
 //!
 //! A fixed parameter (`--c 1000`) is a grid of one value, so the LOOCV
-//! table is printed whatever is given.
+//! table is printed whatever is given, unless every parameter is fixed and
+//! `--no-loo` says to fit without it, or the model is RLS beyond its
+//! leave-one-out limit (its fit at fixed λ and γ needs none and goes to
+//! `lrc::learn::rls::FIT_LIMIT`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -55,6 +58,10 @@ pub struct Args {
     /// Draw the LOOCV heatmap here (SVG).
     #[arg(long)]
     heatmap: Option<PathBuf>,
+    /// Fit at the fixed parameters (--c and --gamma, or --lambda and
+    /// --gamma) without counting cross-validation errors.
+    #[arg(long, conflicts_with_all = ["folds", "heatmap"])]
+    no_loo: bool,
     /// Print the grid as JSON instead of the table.
     #[arg(long)]
     json: bool,
@@ -137,6 +144,35 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let (data, mut provenance) = super::learn_input::training_data(&args.inputs)?;
     if let Validation::KFold(_) = validation {
         provenance.validation = Some(validation.name());
+    }
+    let fixed = lrc::learn::fixed_params(&settings)?;
+    if args.no_loo && fixed.is_none() {
+        return Err(lrc::Error::usage(
+            "--no-loo needs every parameter fixed (--c and --gamma, or --lambda and --gamma): a grid is searched by cross-validation",
+        ));
+    }
+    let beyond_rls_loo =
+        kind == ModelKind::Rls && data.len() > lrc::learn::rls::LOO_LIMIT && args.heatmap.is_none();
+    if let Some(params) = fixed.filter(|_| args.no_loo || beyond_rls_loo) {
+        let model = lrc::learn::fit(&data, &params)?.with_provenance(provenance);
+        lrc::io::write_atomic(&args.output, model.to_json().as_bytes())?;
+        if args.json {
+            out!("{}", lrc::learn::fixed_json(&params, data.len()));
+        } else {
+            let why = if args.no_loo {
+                "--no-loo".to_string()
+            } else {
+                format!(
+                    "{} samples are beyond the RLS leave-one-out's {}, and the fit needs none",
+                    data.len(),
+                    lrc::learn::rls::LOO_LIMIT
+                )
+            };
+            out!("{}", lrc::render::loocv::fixed_text(&params, &why));
+            out!("{}", model.summary());
+            outln!("wrote {}", args.output.display());
+        }
+        return Ok(ExitCode::SUCCESS);
     }
     let (report, model) = lrc::learn::train(&data, &settings, &crate::bars::Bars::from_env())?;
     let model = model.with_provenance(provenance);

@@ -35,7 +35,7 @@ use crate::progress::Progress;
 use crate::runtime::{Label, WindowKey};
 
 pub use grid::{Grid, GridSettings, GridSettingsBuilder, Spacing, Validation};
-pub use report::{GridPoint, GridReport, PointParams};
+pub use report::{fixed_json, GridPoint, GridReport, PointParams};
 use report::choose;
 
 /// Runs cross-validation at every grid point, reporting each γ done to
@@ -136,6 +136,29 @@ fn grid_points(
         }
     }
     Ok(points)
+}
+
+/// The parameters of the one point of `settings`'s grids when every
+/// parameter of its model is fixed (C and γ for the SVM, λ and γ for RLS:
+/// grids of one value), so that no cross-validation is needed to choose
+/// it; `None` when one of them is a grid to search.
+pub fn fixed_params(settings: &GridSettings) -> Result<Option<PointParams>> {
+    let single = |g: &Grid| (g.values().len() == 1).then(|| g.values()[0]);
+    let gamma = single(&settings.gamma);
+    Ok(match settings.kind {
+        ModelKind::Svm => match (single(&settings.c), gamma) {
+            (Some(c), Some(gamma)) => Some(PointParams::Svm(
+                SvmParams::builder().c(c).gamma(gamma).build()?,
+            )),
+            _ => None,
+        },
+        ModelKind::Rls => match (single(&settings.lambda), gamma) {
+            (Some(lambda), Some(gamma)) => Some(PointParams::Rls(
+                RlsParams::builder().lambda(lambda).gamma(gamma).build()?,
+            )),
+            _ => None,
+        },
+    })
 }
 
 /// Runs the grid and fits the chosen point.

@@ -97,6 +97,24 @@ impl GridReport {
     }
 }
 
+/// The report's JSON for a fit at fixed parameters that ran no
+/// cross-validation: no grid, and the chosen point's `loocv_errors` null.
+pub fn fixed_json(params: &PointParams, n: usize) -> String {
+    let point = GridPoint {
+        params: *params,
+        loocv_errors: 0,
+        n,
+    };
+    let mut chosen = serde_json::to_value(point).expect("a point serialises");
+    chosen["loocv_errors"] = serde_json::Value::Null;
+    let kind = match params {
+        PointParams::Svm(_) => ModelKind::Svm,
+        PointParams::Rls(_) => ModelKind::Rls,
+    };
+    let v = serde_json::json!({"model": kind.name(), "grid": [], "chosen": chosen});
+    serde_json::to_string_pretty(&v).expect("a report serialises") + "\n"
+}
+
 /// The index of the best point under the tie rule of [`GridReport::chosen`].
 pub(super) fn choose(points: &[GridPoint]) -> usize {
     let key = |p: &GridPoint| {
