@@ -28,9 +28,9 @@ fn courses() -> Vec<Start> {
         .map(|path| {
             let source = lrc::io::read_source(path).unwrap();
             let file = lrc::demo::load_world(&source).unwrap();
+            assert!(file.goal_dx.is_some(), "every course sets its goal");
             let name = path.strip_prefix(root()).unwrap().display().to_string();
-            let start = Start::named(name, file.world).unwrap();
-            start.with_goal_dx(file.goal_dx.expect("every course sets its goal"))
+            file.into_start(name).unwrap()
         })
         .collect()
 }
@@ -225,9 +225,9 @@ fn the_obstacle_demonstration_is_pinned() {
     // module went.
     let mut set = lrc::demo::load(&[root().join("demos/obstacle-4x4.demo")]).unwrap();
     set.files[0].path = "demos/obstacle-4x4.demo".into();
-    let ts = lrc::dataset::TrainingSet::from_demos(&set);
-    let relabels = lrc::dataset::TrainingSet::relabels(&set);
-    let report = lrc::dataset::check_report(&set, &ts, &relabels);
+    let labelled = lrc::dataset::LabelledSet::new(&set);
+    let (ts, relabels) = (labelled.training_set(), labelled.relabels());
+    let report = lrc::render::demos::check_report(&set, ts, relabels);
     let demo = &set.demos[0];
     let mut text = format!(
         "{}\nstart:\n{}\n",
@@ -338,11 +338,7 @@ fn worlds_in(folder: &str) -> Vec<Start> {
         .map(|path| {
             let file = lrc::demo::load_world(&lrc::io::read_source(path).unwrap()).unwrap();
             let name = path.strip_prefix(root()).unwrap().display().to_string();
-            let start = Start::named(name, file.world).unwrap();
-            match file.goal_dx {
-                Some(goal) => start.with_goal_dx(goal),
-                None => start,
-            }
+            file.into_start(name).unwrap()
         })
         .collect()
 }
