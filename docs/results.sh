@@ -56,17 +56,27 @@ for table in rules/demos.lr rules/eastward.lr; do
   figure "$table, random, 2..8 × 2..8, seeds 0..9" "^success" \
     $lrc eval "$table" --scheduler random --seeds 10
   figure "$table, random, 2..8 × 2..8, seeds 30..49 (run by nothing else)" "^success" \
-    $lrc eval "$table" --scheduler random --seeds 20 --first-seed 30
+    $lrc eval "$table" --scheduler random --seeds 20 --seed 30
   figure "$table, shapes that are not rectangles (shapes/)" "^success|^(sequential|random):" \
-    $lrc eval "$table" --worlds shapes --rows 2 --cols 2 --scheduler sequential,random --seeds 10
+    $lrc eval "$table" --worlds shapes --scheduler sequential,random --seeds 10
 done
 
 echo "## Obstacle courses" >>"$tmp"; echo >>"$tmp"
+mkdir -p "$work/obstacles"
+cp courses/*.world "$work/obstacles/"
 for table in rules/demos.lr rules/eastward-obstacles.lr; do
-  figure "$table, courses/, both schedulers, 10 seeds" "^success|^(sequential|random):" \
-    $lrc eval "$table" --worlds courses --rows 2 --cols 2 --scheduler sequential,random --seeds 10
+  figure "$table, the obstacle courses at the top of courses/, both schedulers, 10 seeds" "^success|^(sequential|random):" \
+    $lrc eval "$table" --worlds "$work/obstacles" --scheduler sequential,random --seeds 10
   figure "$table, 100 generated courses nothing was taught on" "^success|^(sequential|random):|disconnected" \
     $lrc eval "$table" --generated 100 --generated-seed 1 --scheduler sequential,random --seeds 5
+done
+
+echo "## Tunnels and platforms (courses/tunnels, courses/platforms: nothing was taught on them)" >>"$tmp"; echo >>"$tmp"
+for table in rules/demos.lr rules/eastward-obstacles.lr; do
+  for task in tunnels platforms; do
+    figure "$table, courses/$task, both schedulers, 10 seeds" "^success|^(sequential|random):" \
+      $lrc eval "$table" --worlds "courses/$task" --scheduler sequential,random --seeds 10
+  done
 done
 
 echo "## Checks" >>"$tmp"; echo >>"$tmp"

@@ -5,8 +5,10 @@
 //!
 //! A key design decision is that a rendering is a pure function of its
 //! values, so every output is byte-stable and testable as a string. The
-//! SVG pictures stay beside their data (`learn::heatmap`, `learn::svs`,
-//! `sim::picture`), drawn with [`crate::svg`].
+//! teaching curve is drawn here (`teach`); the other SVG pictures stay
+//! beside their data (`learn::heatmap`, `learn::svs`, `sim::picture`), all
+//! drawn with [`crate::svg`].
 
 pub mod demos;
 pub mod loocv;
+pub mod teach;

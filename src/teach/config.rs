@@ -1,0 +1,181 @@
+//! The teaching loop's settings, by builder.
+
+use super::*;
+
+/// Settings of the teaching loop. Build with [`TeachConfig::builder`];
+/// every part has a documented default.
+#[derive(Clone, Debug)]
+pub struct TeachConfig {
+    pub(super) compile: CompileConfig,
+    pub(super) exam: RunMatrix,
+    pub(super) rounds: usize,
+    pub(super) target: f64,
+    pub(super) max_lessons: usize,
+    pub(super) verify: Vec<crate::sim::Start>,
+    pub(super) verify_max_states: usize,
+    pub(super) base: Vec<crate::sim::Start>,
+    pub(super) standing: Vec<Standing>,
+    pub(super) taught_dir: String,
+    pub(super) command: Option<String>,
+}
+
+impl TeachConfig {
+    /// The defaults around how each round compiles.
+    pub fn builder(compile: CompileConfig) -> TeachConfigBuilder {
+        let exam = RunMatrix::builder(compile.matrix().starts().clone())
+            .sequential_and_random(10)
+            .build()
+            .expect("ten seeds are valid");
+        TeachConfigBuilder(TeachConfig {
+            compile,
+            exam,
+            rounds: 5,
+            target: 0.95,
+            max_lessons: 400,
+            verify: Vec::new(),
+            verify_max_states: 200_000,
+            base: Vec::new(),
+            standing: Vec::new(),
+            taught_dir: "demos/taught".to_string(),
+            command: None,
+        })
+    }
+
+    /// How each round compiles.
+    pub fn compile(&self) -> &CompileConfig {
+        &self.compile
+    }
+
+    /// The examination's episodes.
+    pub fn exam(&self) -> &RunMatrix {
+        &self.exam
+    }
+
+    pub fn rounds(&self) -> usize {
+        self.rounds
+    }
+
+    pub fn target(&self) -> f64 {
+        self.target
+    }
+
+    pub fn max_lessons(&self) -> usize {
+        self.max_lessons
+    }
+
+    pub fn verify(&self) -> &[crate::sim::Start] {
+        &self.verify
+    }
+
+    pub fn verify_max_states(&self) -> usize {
+        self.verify_max_states
+    }
+
+    pub fn base(&self) -> &[crate::sim::Start] {
+        &self.base
+    }
+
+    pub fn taught_dir(&self) -> &str {
+        &self.taught_dir
+    }
+
+    pub fn standing(&self) -> &[Standing] {
+        &self.standing
+    }
+}
+
+/// Builds a [`TeachConfig`]; [`TeachConfigBuilder::build`] checks the
+/// numbers.
+#[derive(Clone, Debug)]
+pub struct TeachConfigBuilder(TeachConfig);
+
+impl TeachConfigBuilder {
+    /// The examination's episodes. Default: the compile matrix's starts,
+    /// the sequential scheduler and the random one with seeds 0..10.
+    pub fn exam(mut self, exam: RunMatrix) -> Self {
+        self.0.exam = exam;
+        self
+    }
+
+    /// The command line written into every taught file's `taught by`
+    /// header (`command …`). Default none.
+    pub fn command(mut self, command: impl Into<String>) -> Self {
+        self.0.command = Some(command.into());
+        self
+    }
+
+    /// Rounds of teaching at most. Default 5.
+    pub fn rounds(mut self, rounds: usize) -> Self {
+        self.0.rounds = rounds;
+        self
+    }
+
+    /// Stop when both schedulers succeed on at least this share of their
+    /// episodes, in 0..=1. Default 0.95.
+    pub fn target(mut self, target: f64) -> Self {
+        self.0.target = target;
+        self
+    }
+
+    /// Lessons recorded per round at most (the first in job order, the
+    /// episodes' before the verifier's), at least 1. Default 400.
+    pub fn max_lessons(mut self, max_lessons: usize) -> Self {
+        self.0.max_lessons = max_lessons;
+        self
+    }
+
+    /// Small starts verified under every turn order each round, whose
+    /// configurations where the table goes wrong are taught too. Default
+    /// none.
+    pub fn verify(mut self, starts: Vec<crate::sim::Start>) -> Self {
+        self.0.verify = starts;
+        self
+    }
+
+    /// States per start of those searches, at least 1. Default 200 000.
+    pub fn verify_max_states(mut self, states: usize) -> Self {
+        self.0.verify_max_states = states;
+        self
+    }
+
+    /// Starts whose sequential episode of the teacher is recorded before
+    /// round 0 as a `decisions only` demonstration (`base-NAME.demo`): a
+    /// base consistent with the teacher. Default none.
+    pub fn base(mut self, starts: Vec<crate::sim::Start>) -> Self {
+        self.0.base = starts;
+        self
+    }
+
+    /// Labels proposed every round where the table decides otherwise,
+    /// before the episodes' lessons (windows people labelled excepted).
+    /// Default none.
+    pub fn standing(mut self, standing: Vec<Standing>) -> Self {
+        self.0.standing = standing;
+        self
+    }
+
+    /// Where the taught files are written (their provenance in the table).
+    /// Default `demos/taught`.
+    pub fn taught_dir(mut self, dir: impl Into<String>) -> Self {
+        self.0.taught_dir = dir.into();
+        self
+    }
+
+    /// The settings, or a usage error for a target outside 0..=1 or a
+    /// zero lesson or state budget.
+    pub fn build(self) -> Result<TeachConfig> {
+        let c = &self.0;
+        if !(0.0..=1.0).contains(&c.target) {
+            return Err(crate::diag::Error::usage(format!(
+                "the teaching target is a share of episodes in 0..=1, not {}",
+                c.target
+            )));
+        }
+        if c.max_lessons == 0 || c.verify_max_states == 0 {
+            return Err(crate::diag::Error::usage(
+                "the lessons per round and the states per verified start must be at least 1",
+            ));
+        }
+        Ok(self.0)
+    }
+}
