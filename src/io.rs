@@ -253,6 +253,101 @@ fn io_error(path: &str, e: &std::io::Error) -> Error {
     }
 }
 
+/// A path a client named, relative to `root`, checked to stay inside it:
+/// relative, no `..`, no root or drive prefix, and, where it or its folder
+/// exists, no link that leads out of `root` (`lrc studio`'s file access).
+/// The error message says which rule the path breaks.
+pub fn inside(root: &Path, relative: &str) -> std::result::Result<PathBuf, String> {
+    use std::path::Component;
+    if relative.is_empty() {
+        return Err("the path is empty".to_string());
+    }
+    let rel = Path::new(relative);
+    for c in rel.components() {
+        match c {
+            Component::Normal(_) | Component::CurDir => {}
+            Component::ParentDir => {
+                return Err(format!(
+                    "`{relative}`: `..` is refused; paths stay inside the folder"
+                ))
+            }
+            Component::RootDir | Component::Prefix(_) => {
+                return Err(format!(
+                    "`{relative}`: absolute paths are refused; give a path inside the folder"
+                ))
+            }
+        }
+    }
+    let joined = root.join(rel);
+    let root_real = std::fs::canonicalize(root).map_err(|e| format!("the folder: {e}"))?;
+    // The deepest existing ancestor must resolve inside the root (a link
+    // out of the folder is refused as `..` is).
+    let mut probe = joined.clone();
+    loop {
+        if let Ok(real) = std::fs::canonicalize(&probe) {
+            if !real.starts_with(&root_real) {
+                return Err(format!("`{relative}` leads out of the folder"));
+            }
+            break;
+        }
+        if !probe.pop() {
+            break;
+        }
+    }
+    Ok(joined)
+}
+
+/// Whether `path` names an existing file or folder.
+pub fn exists(path: &Path) -> bool {
+    path.exists()
+}
+
+/// Every file under `root` whose extension is one of `exts`, as paths
+/// relative to `root` with `/` between components, sorted; hidden entries
+/// (names starting with `.`) and `target` folders are skipped, and at most
+/// `limit` files are listed.
+pub fn list_relative(root: &Path, exts: &[&str], limit: usize) -> Result<Vec<String>> {
+    fn go(
+        dir: &Path,
+        prefix: &str,
+        exts: &[&str],
+        limit: usize,
+        depth: usize,
+        out: &mut Vec<String>,
+    ) -> Result<()> {
+        let shown = dir.display().to_string();
+        let mut entries: Vec<_> = std::fs::read_dir(dir)
+            .map_err(|e| io_error(&shown, &e))?
+            .filter_map(|e| e.ok())
+            .collect();
+        entries.sort_by_key(|e| e.file_name());
+        for e in entries {
+            if out.len() >= limit {
+                return Ok(());
+            }
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') || name == "target" {
+                continue;
+            }
+            let Ok(kind) = e.file_type() else { continue };
+            let rel = format!("{prefix}{name}");
+            if kind.is_dir() && depth < 8 {
+                go(&e.path(), &format!("{rel}/"), exts, limit, depth + 1, out)?;
+            } else if kind.is_file()
+                && Path::new(&name)
+                    .extension()
+                    .is_some_and(|x| exts.iter().any(|w| x == *w))
+            {
+                out.push(rel);
+            }
+        }
+        Ok(())
+    }
+    let mut out = Vec::new();
+    go(root, "", exts, limit, 0, &mut out)?;
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

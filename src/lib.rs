@@ -79,6 +79,7 @@ with_full_feature! {
     pub mod plan;
     pub mod progress;
     pub mod sim;
+    pub mod studio;
     pub mod svg;
     pub mod teach;
     pub mod verify;

@@ -12,6 +12,7 @@
 //! demonstration, at its first fault), not only the first.
 
 mod picture;
+pub mod text;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -23,6 +24,7 @@ use crate::lattice::{check_move, render_around, Cell, Label, Pos, World};
 use crate::syntax::demo::{self as ast, DemoAst, Step, WorldBody};
 
 pub use picture::draw;
+pub use text::{DemoText, FileText, Kind, TextStep};
 
 /// A demonstration file, for provenance.
 #[derive(Clone, Debug, PartialEq, Eq)]

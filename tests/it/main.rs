@@ -22,5 +22,6 @@ mod rules_cli;
 mod rules_sim;
 mod sim_cli;
 mod sim_reference;
+mod studio;
 mod teach_cli;
 mod verify;

@@ -26,6 +26,19 @@ enum DemosCommand {
         #[arg(long)]
         plain: bool,
     },
+    /// Print a demonstration file in canonical form (the form `lrc studio`
+    /// saves): the file is checked first, pictures are redrawn, comments
+    /// kept above the item they belong to.
+    Fmt {
+        /// The `.demo` file.
+        file: PathBuf,
+        /// Print nothing; exit 1 (and say so) when the file is not canonical.
+        #[arg(long, conflicts_with = "write")]
+        check: bool,
+        /// Rewrite the file in place (atomically) instead of printing it.
+        #[arg(long)]
+        write: bool,
+    },
     /// Run one episode of a controller and write it as a demonstration:
     /// the start world, every executed move (the movers lettered, in the
     /// order they first move) and a checkpoint of the end, with the
@@ -95,6 +108,18 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                 );
             }
             Ok(ExitCode::SUCCESS)
+        }
+        DemosCommand::Fmt { file, check, write } => {
+            let source = lrc::io::read_source(&file)?;
+            let formatted = lrc::demo::text::format(&source)?;
+            crate::fmt::finish(
+                &file,
+                &source,
+                &formatted.text,
+                formatted.canonical,
+                (check, write),
+                "lrc demos fmt",
+            )
         }
         DemosCommand::Record {
             controller,

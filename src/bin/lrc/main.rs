@@ -55,6 +55,7 @@ mod learn_input;
 mod predict;
 mod samples;
 mod sim;
+mod studio;
 mod svs;
 mod teach;
 mod train;
@@ -88,6 +89,9 @@ enum Command {
     Emit(emit::Args),
     /// Run one episode of a controller.
     Sim(sim::Args),
+    /// Serve the demonstrator page on 127.0.0.1: demonstrate by clicking,
+    /// watch a gait.
+    Studio(studio::Args),
     /// Run a controller on a matrix of rectangles (and world files).
     Eval(eval::Args),
     /// Teach: find where the compiled table fails, write stubs or record a
@@ -115,6 +119,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Diff(args) => diff::run(args),
         Command::Emit(args) => emit::run(args),
         Command::Sim(args) => sim::run(args),
+        Command::Studio(args) => studio::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Teach(args) => teach::run(args),
         Command::Train(args) => train::run(args),
