@@ -36,6 +36,20 @@ pub(crate) fn window_rows(key: WindowKey) -> Vec<String> {
         .collect()
 }
 
+/// One move as the page steps through it: the trace's line, the mover's
+/// window before it and the rule that decided it, when there is one.
+pub(crate) fn move_json(m: &crate::sim::TraceMove, key: WindowKey, rule: Option<String>) -> Value {
+    json!({
+        "step": m.step,
+        "from": [m.from.x, m.from.y],
+        "to": [m.to.x, m.to.y],
+        "dir": m.dir.name(),
+        "disconnects": m.disconnects,
+        "window": window_rows(key),
+        "rule": rule,
+    })
+}
+
 /// `/api/play {controller, world, scheduler, seed, max_moves}`.
 pub fn play(studio: &Studio, body: &Value) -> Answer {
     let name: String = field(body, "controller")?;
@@ -105,15 +119,7 @@ pub fn play(studio: &Studio, body: &Value) -> Answer {
                     .and_then(|i| table.as_ref()?.rules().get(i))
                     .map(|rule| rule.name.clone())
             });
-            json!({
-                "step": m.step,
-                "from": [m.from.x, m.from.y],
-                "to": [m.to.x, m.to.y],
-                "dir": m.dir.name(),
-                "disconnects": m.disconnects,
-                "window": window_rows(key),
-                "rule": rule,
-            })
+            move_json(m, key, rule)
         })
         .collect();
     Ok(json!({

@@ -21,6 +21,7 @@
 
 mod demonstrate;
 mod gait;
+mod verify;
 mod world;
 
 use std::path::{Path, PathBuf};
@@ -183,6 +184,7 @@ pub fn handle(studio: &Studio, req: &Request) -> Response {
                 "/api/save" => demonstrate::save(studio, &body),
                 "/api/save-world" => world::save(studio, &body),
                 "/api/play" => gait::play(studio, &body),
+                "/api/verify" => verify::verify(studio, &body),
                 _ => return Response::error(404, format!("unknown path {path}")),
             };
             answer(result)

@@ -237,6 +237,47 @@ fn bad_requests_get_4xx_with_a_message_and_the_server_keeps_serving() {
 }
 
 #[test]
+fn verify_gives_lrc_verifys_counterexamples_as_moves() {
+    let dir = temp_folder();
+    std::fs::copy(
+        repo("tests/verify/disconnection.lr"),
+        dir.path().join("disconnection.lr"),
+    )
+    .unwrap();
+    let server = Server::start(dir.path());
+    let world = json!({"floor": true, "modules": [[0, 0], [1, 0], [2, 0], [3, 0]]});
+    let (status, v) = post(
+        &format!("{}/api/verify", server.url),
+        &json!({"controller": "disconnection.lr", "world": world}),
+    );
+    assert_eq!(status, 200, "{v}");
+    assert_eq!(v["clean"], json!(false));
+    let first = &v["counterexamples"][0];
+    assert_eq!(first["kind"], json!("disconnection"));
+    // The moves are the counterexample's trace, the last one disconnecting.
+    let trace: Vec<Value> = first["trace"]
+        .as_str()
+        .unwrap()
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter(|l| l.get("step").is_some())
+        .collect();
+    let steps = first["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), trace.len());
+    for (s, t) in steps.iter().zip(&trace) {
+        assert_eq!(
+            (&s["from"], &s["to"], &s["dir"]),
+            (&t["from"], &t["to"], &t["dir"])
+        );
+    }
+    assert_eq!(steps.last().unwrap()["disconnects"], json!(true));
+    // `lrc verify` finds the same first counterexample.
+    let (_, out, _) =
+        crate::common::lrc_in(dir.path(), &["verify", "disconnection.lr", "--rect", "1x4"]);
+    assert!(out.contains("disconnection"), "{out}");
+}
+
+#[test]
 fn a_link_out_of_the_folder_is_refused() {
     let dir = temp_folder();
     let outside = temp_folder();

@@ -442,6 +442,40 @@ function playGait() {
   S.timer = setInterval(() => gaitStep(1), 1000 / parseInt($("gait-speed").value, 10));
 }
 
+// ---- verifying -------------------------------------------------------------
+
+async function runVerify() {
+  const world = startWorld();
+  const body = { controller: $("verify-controller").value, world, max_states: parseInt($("verify-states").value, 10) || 200000 };
+  $("verify-list").innerHTML = "";
+  const r = await api("/api/verify", body);
+  if (r.status !== 200) { say("verify-message", r.data.error, "error"); return; }
+  $("verify-text").textContent = r.data.text;
+  const n = r.data.counterexamples.length;
+  say("verify-message", r.data.clean ? "no counterexample: both properties hold" : `${n} counterexamples`, r.data.clean ? "ok" : "error");
+  r.data.counterexamples.forEach((c, i) => {
+    const li = document.createElement("li");
+    const b = document.createElement("button");
+    b.id = "counterexample-" + i;
+    b.textContent = `${c.kind} #${c.rank}: ${c.depth} moves` + (c.cycle ? `, then a cycle of ${c.cycle}` : "");
+    b.addEventListener("click", () => showCounterexample(world, body.controller, c));
+    li.appendChild(b);
+    $("verify-list").appendChild(li);
+  });
+}
+
+// A counterexample in the gait view, to step through.
+function showCounterexample(world, controller, c) {
+  stopGait();
+  const all = [world].concat(c.steps.map((m) => ({ modules: [m.to], obstacles: [] })));
+  const moves = c.steps.filter((m) => !m.disconnects).length;
+  S.gait = { start: world, controller, steps: c.steps, outcome: c.kind, moves, rounds: 0, com_dx: 0, bounds: bounds(all, world.floor), goal: goalLine(world) };
+  S.gaitK = 0;
+  showView("gait");
+  say("gait-message", `${controller}: ${c.kind} (a counterexample of lrc verify)`, "error");
+  renderGait();
+}
+
 // ---- set up ------------------------------------------------------------
 
 function option(sel, value, text) {
@@ -462,6 +496,9 @@ async function loadFiles() {
   const c = $("controller");
   c.innerHTML = "";
   for (const f of r.data.tables.concat(r.data.models, r.data.builtins)) option(c, f);
+  const v = $("verify-controller");
+  v.innerHTML = "";
+  for (const f of r.data.tables.concat(r.data.models, r.data.builtins.filter((b) => !b.startsWith("builtin:planner")))) option(v, f);
 }
 
 function showView(name) {
@@ -490,6 +527,7 @@ window.addEventListener("DOMContentLoaded", async () => {
   $("gait-back").addEventListener("click", () => { stopGait(); gaitStep(-1); });
   $("gait-reset").addEventListener("click", () => { stopGait(); S.gaitK = 0; renderGait(); });
   $("gait-play").addEventListener("click", playGait);
+  $("verify").addEventListener("click", runVerify);
   await loadFiles();
   newRectangle();
   document.body.dataset.ready = "1";
