@@ -81,6 +81,7 @@ with_full_feature! {
     pub mod progress;
     pub mod render;
     pub mod sim;
+    pub mod studio;
     pub mod svg;
     pub mod teach;
     pub mod verify;

@@ -23,6 +23,7 @@ mod rules_cli;
 mod rules_sim;
 mod sim_cli;
 mod sim_reference;
+mod studio;
 mod teach_cli;
 mod train_fixed;
 mod verify;
