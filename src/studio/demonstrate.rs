@@ -189,7 +189,7 @@ pub(crate) fn checked(file: &FileText, name: &str) -> Value {
                 "text": text,
                 "end": end.map(|w| WorldJson::from_world(&w, None)),
                 "samples": ts.samples.len(),
-                "report": crate::render::demos::check_report(&set, &ts, labelled.relabels()),
+                "report": crate::render::demos::check_report(&set, ts, labelled.relabels()),
             })
         }
         Err(crate::Error::Input(ds)) => json!({
