@@ -52,7 +52,7 @@ figure "The same bytes as the committed rules/demos.lr" "" cmp "$work/rules.lr" 
 echo "## Flat floor" >>"$tmp"; echo >>"$tmp"
 for table in rules/demos.lr rules/eastward.lr; do
   figure "$table, sequential, 2..16 × 2..16" "^success" \
-    $lrc eval "$table" --rows 2..16 --cols 2..16
+    $lrc eval "$table" --rect 2..16x2..16
   figure "$table, random, 2..8 × 2..8, seeds 0..9" "^success" \
     $lrc eval "$table" --scheduler random --seeds 10
   figure "$table, random, 2..8 × 2..8, seeds 30..49 (run by nothing else)" "^success" \
