@@ -31,7 +31,7 @@ use crate::minimise::{self, MinimiseConfig, Minimised};
 use crate::progress::{Progress, Silent};
 use crate::rules::Table;
 use crate::runtime::{Controller, Label, WindowKey};
-use crate::sim::{self, EvalReport, RunMatrix, Scheduler, StartSet};
+use crate::sim::{self, EvalReport, RunMatrix, Scheduler};
 
 /// How the model's parameters are chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -225,12 +225,11 @@ impl CompileConfigBuilder {
     }
 }
 
-/// The default episodes: rectangles 2..8 × 2..8, the sequential scheduler
-/// and the random one with seeds 0..8.
+/// The default episodes, [`StartDefaults::COMPILE`]'s: rectangles
+/// 2..8 × 2..8, the sequential scheduler and the random one with seeds 0..8.
 pub fn default_matrix() -> RunMatrix {
-    RunMatrix::builder(StartSet::default_rectangles())
-        .sequential_and_random(8)
-        .build()
+    crate::sim::StartSpec::default()
+        .run_matrix(&crate::sim::StartDefaults::COMPILE)
         .expect("the default matrix is valid")
 }
 

@@ -272,7 +272,7 @@ pub fn matrix_svg(report: &EvalReport) -> String {
             .max(40.0 + 7.0 * title.chars().count() as f64 + 20.0);
         let h = 76.0 + rows.len() as f64 * cell + named as f64 * 16.0 + 10.0;
         max_h = max_h.max(h);
-        panels.push((*scheduler, worlds, rows, cols, w));
+        panels.push((title, worlds, rows, cols, w));
     }
     let total_w: f64 = panels.iter().map(|p| p.4).sum::<f64>().max(LEGEND_WIDTH);
     let mut svg = Svg::new(total_w, max_h + 20.0 + LEGEND_HEIGHT);
@@ -284,14 +284,8 @@ pub fn matrix_svg(report: &EvalReport) -> String {
         &format!("success {}/{}", report.success, report.total),
     );
     let mut ox = 0.0;
-    for (scheduler, worlds, rows, cols, w) in &panels {
-        svg.text(
-            ox + 40.0,
-            34.0,
-            12.0,
-            "start",
-            &panel_title(*scheduler, worlds),
-        );
+    for (title, worlds, rows, cols, w) in &panels {
+        svg.text(ox + 40.0, 34.0, 12.0, "start", title);
         svg.text(
             ox + 40.0,
             48.0,

@@ -22,10 +22,12 @@ pub struct TeachConfig {
 impl TeachConfig {
     /// The defaults around how each round compiles.
     pub fn builder(compile: CompileConfig) -> TeachConfigBuilder {
-        let exam = RunMatrix::builder(compile.matrix().starts().clone())
-            .sequential_and_random(10)
-            .build()
-            .expect("ten seeds are valid");
+        let exam = crate::sim::StartSpec {
+            worlds: compile.matrix().starts().to_vec(),
+            ..crate::sim::StartSpec::default()
+        }
+        .run_matrix(&crate::sim::StartDefaults::TEACH)
+        .expect("the teaching defaults are valid");
         TeachConfigBuilder(TeachConfig {
             compile,
             exam,
