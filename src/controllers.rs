@@ -23,6 +23,11 @@ pub type BoxedController = Box<dyn Controller + Send + Sync>;
 /// The prefix that names a built-in controller instead of a file.
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
+/// The repair teacher of `lrc teach` (`teach::repair_lessons`): it plans
+/// over the table being taught and its examination, so it runs only there,
+/// never as a controller, but a `taught by` header may name it.
+pub const REPAIR_TEACHER: &str = "builtin:repair";
+
 /// The built-in controllers: name and one-line description.
 pub const BUILTINS: [(&str, &str); 5] = [
     ("stay", "every module always stays"),
@@ -342,7 +347,7 @@ pub fn check_teachers(set: &crate::demo::DemoSet) -> Result<()> {
         let crate::demo::Author::Taught(t) = &file.author else {
             continue;
         };
-        if loaded.contains(&t.teacher) {
+        if loaded.contains(&t.teacher) || t.teacher == REPAIR_TEACHER {
             continue;
         }
         match load_decider(&t.teacher) {

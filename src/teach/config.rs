@@ -17,6 +17,7 @@ pub struct TeachConfig {
     pub(super) standing: Vec<Standing>,
     pub(super) taught_dir: String,
     pub(super) command: Option<String>,
+    pub(super) repair: bool,
 }
 
 impl TeachConfig {
@@ -40,6 +41,7 @@ impl TeachConfig {
             standing: Vec::new(),
             taught_dir: "demos/taught".to_string(),
             command: None,
+            repair: false,
         })
     }
 
@@ -83,6 +85,10 @@ impl TeachConfig {
 
     pub fn standing(&self) -> &[Standing] {
         &self.standing
+    }
+
+    pub fn repair(&self) -> bool {
+        self.repair
     }
 }
 
@@ -153,6 +159,14 @@ impl TeachConfigBuilder {
     /// Default none.
     pub fn standing(mut self, standing: Vec<Standing>) -> Self {
         self.0.standing = standing;
+        self
+    }
+
+    /// Teach by repair ([`super::repair_lessons`]): each round's lessons
+    /// are the labels that make the most of the examination's episodes
+    /// succeed, found failure by failure. Default off.
+    pub fn repair(mut self, on: bool) -> Self {
+        self.0.repair = on;
         self
     }
 

@@ -22,12 +22,14 @@ mod config;
 mod examine;
 mod lessons;
 pub mod record;
+mod repair;
 mod rounds;
 mod text;
 
 pub use config::*;
 pub use examine::*;
 pub use lessons::*;
+pub use repair::{repair_lessons, Repair, REPAIR_TEACHER};
 pub use rounds::*;
 pub use text::*;
 #[doc(inline)]

@@ -25,6 +25,13 @@ pub struct Round {
     /// The round's taught files `(name, text)`: round 0's base recordings,
     /// then each round's lessons.
     pub taught: Vec<(String, String)>,
+    /// This round's table did worse on the examination than the round
+    /// before, so the lessons that made it were withdrawn: the round is
+    /// tried again with the first half of them (`retried` lessons, the
+    /// repairs found first), or, with one lesson left, the loop stopped
+    /// with the round before's table (`retried` 0).
+    pub rejected: bool,
+    pub retried: usize,
 }
 
 /// Runs the loop: round 0 compiles `human`; each later round adds the
@@ -80,6 +87,11 @@ pub fn teach(
         add(&mut demos, &file, &text)?;
         base_files.push((file, text));
     }
+    // The round before: its score, its table, and how many files and
+    // demonstrations it compiled (to withdraw the lessons added after it).
+    let mut before: Option<(f64, Compiled, usize, usize)> = None;
+    // The lessons added after the round before, to halve on a rejection.
+    let mut pending: Vec<Lesson> = Vec::new();
     loop {
         let compiled = crate::compile::compile(&demos, &cfg.compile, progress)?;
         let set = TrainingSet::from_demos(&demos);
@@ -124,6 +136,7 @@ pub fn teach(
         let done = share(exam.sequential) >= cfg.target
             && share(exam.random) >= cfg.target
             && standing.is_empty();
+        let score = share(exam.sequential) + share(exam.random);
         let mut r = Round {
             round,
             human_labels,
@@ -134,10 +147,51 @@ pub fn teach(
             standing_missed: standing.len(),
             added: 0,
             taught: std::mem::take(&mut base_files),
+            rejected: false,
+            retried: 0,
         };
+        if let Some((best, _, files, demos_before)) = &before {
+            if score < *best {
+                // Withdraw the lessons: the round before's file goes, or
+                // comes back with the first half of them.
+                demos.files.truncate(*files);
+                demos.demos.truncate(*demos_before);
+                r.rejected = true;
+                let last = rounds.last_mut().expect("a round before");
+                let last: &mut Round = last;
+                last.taught.truncate(last.taught.len().saturating_sub(1));
+                last.added = 0;
+                if pending.len() > 1 {
+                    pending.truncate(pending.len() / 2);
+                    let text = lessons_text(&pending, teacher_name, round, cfg.command.as_deref())?;
+                    let name = format!("round-{round:02}.demo");
+                    add(&mut demos, &name, &text)?;
+                    last.added = pending.len();
+                    last.taught.push((name, text));
+                    r.retried = pending.len();
+                    on_round(&r);
+                    continue;
+                }
+                on_round(&r);
+                rounds.push(r);
+                let (_, compiled, _, _) = before.expect("checked above");
+                return Ok((rounds, compiled));
+            }
+        }
         let mut all: Vec<Lesson> = standing;
         let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
         all.extend(r.exam.lessons.iter().filter(|l| !seen.contains(&l.key)).cloned());
+        if cfg.repair && !done && round < cfg.rounds {
+            let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
+            let repairs = repair_lessons(
+                &cfg.exam,
+                &compiled.table,
+                &human_keys,
+                cfg.max_lessons.saturating_sub(all.len()),
+                progress,
+            );
+            all.extend(repairs.into_iter().filter(|l| !seen.contains(&l.key)));
+        }
         if let Some(v) = &r.verified {
             let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
             all.extend(v.lessons.iter().filter(|l| !seen.contains(&l.key)).cloned());
@@ -148,7 +202,9 @@ pub fn teach(
             return Ok((rounds, compiled));
         }
         let lessons: Vec<Lesson> = all.into_iter().take(cfg.max_lessons).collect();
+        before = Some((score, compiled, demos.files.len(), demos.demos.len()));
         let text = lessons_text(&lessons, teacher_name, round + 1, cfg.command.as_deref())?;
+        pending = lessons.clone();
         let name = format!("round-{:02}.demo", round + 1);
         add(&mut demos, &name, &text)?;
         r.added = lessons.len();

@@ -440,3 +440,79 @@ fn zero_seeds_are_refused_as_eval_refuses_them() {
     assert_eq!(teach_err, eval_err);
     assert!(!stubs.exists(), "nothing written");
 }
+
+/// The random successes of each printed round (`12/20 (60.0%)` in the
+/// random column), in order.
+fn random_column(stdout: &str) -> Vec<usize> {
+    stdout
+        .lines()
+        .filter(|l| l.len() > 5 && l[..5].trim().parse::<usize>().is_ok())
+        .filter_map(|l| {
+            let fields: Vec<&str> = l.split_whitespace().collect();
+            let random = fields.iter().filter(|f| f.contains('/')).nth(1)?;
+            random.split('/').next()?.parse().ok()
+        })
+        .collect()
+}
+
+#[test]
+fn the_repair_teacher_mends_random_failures_from_people_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let taught = dir.path().join("taught");
+    let t = taught.to_str().unwrap();
+    let (code, stdout, stderr) = lrc(&[
+        "teach",
+        "demos/east-small.demo",
+        "demos/east-4x4.demo",
+        "--teacher",
+        "builtin:repair",
+        "--rect",
+        "2..5x2..5",
+        "--seeds",
+        "3",
+        "--rounds",
+        "1",
+        "--c",
+        "1000",
+        "--gamma",
+        "0.01",
+        "--taught",
+        t,
+    ]);
+    assert!(code == 0 || code == 1, "{stderr}");
+    let random = random_column(&stdout);
+    assert_eq!(random.len(), 2, "rounds 0 and 1: {stdout}");
+    // Round 0 fails somewhere under the random scheduler, and the
+    // repairs make round 1 succeed more (a worse round is withdrawn).
+    assert!(random[0] < 48, "{stdout}");
+    assert!(random[1] > random[0], "{stdout}");
+    let text = std::fs::read_to_string(taught.join("round-01.demo")).unwrap();
+    assert!(
+        text.contains("\ntaught by builtin:repair\n  round 1\n"),
+        "{text}"
+    );
+    assert!(text.contains("episodes succeed, "), "{text}");
+    let (code, stdout, stderr) = lrc(&["demos", "check", "demos/east-small.demo", t]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("labels by author: people ")
+            && stdout.contains("builtin:repair (round 1) "),
+        "{stdout}"
+    );
+    // The repair teacher plans over the table being taught: it is no
+    // controller of its own, and it labels no --cover.
+    let (code, _, stderr) = lrc(&["eval", "builtin:repair", "--rect", "2x2"]);
+    assert_eq!(code, 2, "{stderr}");
+    let (code, _, stderr) = lrc(&[
+        "teach",
+        "demos/east-small.demo",
+        "--teacher",
+        "builtin:repair",
+        "--cover",
+        "2x2",
+        "--taught",
+        dir.path().join("other").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("not builtin:repair"), "{stderr}");
+}

@@ -127,6 +127,7 @@ pub struct Args {
 enum Teacher {
     Any(lrc::controllers::AnyDecider),
     Covered(lrc::plan::Covered),
+    Repair(teach::Repair),
 }
 
 impl Teacher {
@@ -134,13 +135,14 @@ impl Teacher {
         match self {
             Teacher::Any(t) => t.decider(),
             Teacher::Covered(c) => c,
+            Teacher::Repair(r) => r,
         }
     }
 
     fn window(&self) -> Option<&dyn lrc::runtime::Controller> {
         match self {
             Teacher::Any(t) => t.window(),
-            Teacher::Covered(_) => None,
+            Teacher::Covered(_) | Teacher::Repair(_) => None,
         }
     }
 }
@@ -294,7 +296,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let teacher = match &args.teacher {
         Some(t) => {
             // A teacher that does not load is the first thing to say.
-            let teacher = lrc::controllers::load_decider(t)?.decider;
+            let teacher = if t == teach::REPAIR_TEACHER {
+                None
+            } else {
+                Some(lrc::controllers::load_decider(t)?.decider)
+            };
             match &args.corrections {
                 // Only the proposals are written: no round runs.
                 Some(file) => {
@@ -334,11 +340,17 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let demos = lrc::demo::load(&args.demos)?;
     lrc::controllers::check_teachers(&demos)?;
     let (teacher, standing) = match teacher {
-        Some(t) if !args.cover.is_empty() || !args.cover_worlds.is_empty() => {
+        Some(None) if !args.cover.is_empty() || !args.cover_worlds.is_empty() => {
+            return Err(lrc::Error::usage(
+                "--cover and --cover-worlds label windows with the planner: the teacher must be builtin:planner, not builtin:repair",
+            ))
+        }
+        Some(None) => (Some(Teacher::Repair(teach::Repair)), Vec::new()),
+        Some(Some(t)) if !args.cover.is_empty() || !args.cover_worlds.is_empty() => {
             let (covered, standing) = cover(&args, t, &demos)?;
             (Some(Teacher::Covered(covered)), standing)
         }
-        Some(t) => (Some(Teacher::Any(t)), Vec::new()),
+        Some(Some(t)) => (Some(Teacher::Any(t)), Vec::new()),
         None if !args.cover.is_empty() || !args.cover_worlds.is_empty() => {
             return Err(lrc::Error::usage(
                 "--cover and --cover-worlds label windows with the planner: give --teacher builtin:planner",
@@ -372,6 +384,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .standing(standing)
         .verify_max_states(args.verify_max_states)
         .taught_dir(args.taught.display().to_string())
+        .repair(matches!(teacher, Some(Teacher::Repair(_))))
         .build()?;
     let bars = crate::bars::Bars::from_env();
 
@@ -506,11 +519,29 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     outln!("round  labels (people + teacher)  added  sequential        random            hazards  failing  verified  yielded");
     create_dir(&args.taught)?;
-    let taught_dir = args.taught.clone();
     let covering = args.cover_all;
-    let mut write_error = None;
-    let (rounds, compiled) =
-        teach::teach(&demos, teacher.decider(), &teacher_name, &cfg, &bars, |r| {
+    let (rounds, compiled) = teach::teach(
+        &demos,
+        teacher.decider(),
+        &teacher_name,
+        &cfg,
+        &bars,
+        |r| {
+            if r.rejected {
+                let then = if r.retried > 0 {
+                    format!("tried again with the first {} of them", r.retried)
+                } else {
+                    format!("round {}'s table kept", r.round - 1)
+                };
+                outln!(
+                    "{:>5}  did worse than round {} ({} sequential, {} random): its lessons withdrawn, {then}",
+                    r.round,
+                    r.round - 1,
+                    share(r.exam.sequential),
+                    share(r.exam.random),
+                );
+                return;
+            }
             let verified = match &r.verified {
                 Some(v) => format!("{}/{} clean", v.clean, v.starts),
                 None => "-".to_string(),
@@ -534,28 +565,30 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
                     r.standing_missed
                 );
             }
-            for (name, text) in &r.taught {
-                if let Err(e) = lrc::io::write_atomic(&taught_dir.join(name), text.as_bytes()) {
-                    write_error.get_or_insert(e);
-                }
-            }
-        })?;
-    if let Some(e) = write_error {
-        return Err(e);
+        },
+    )?;
+    // Written when the loop is done: a round that did worse withdraws the
+    // lessons of the round before.
+    for (name, text) in rounds.iter().flat_map(|r| &r.taught) {
+        lrc::io::write_atomic(&args.taught.join(name), text.as_bytes())?;
     }
     if args.force {
         let names: Vec<String> = rounds
             .iter()
             .flat_map(|r| r.taught.iter().map(|(n, _)| n.clone()))
             .collect();
-        remove_stale(&taught_dir, &names, |_, source| {
+        remove_stale(&args.taught, &names, |_, source| {
             lrc::demo::is_taught(source)
         })?;
     }
-    let last = rounds.last().expect("a round ran");
+    let last = rounds
+        .iter()
+        .rev()
+        .find(|r| !r.rejected)
+        .expect("round 0 is never rejected");
     if let Some(out) = &args.output {
         lrc::io::write_atomic(out, compiled.text.as_bytes())?;
-        outln!("wrote {} (the last round's table)", out.display());
+        outln!("wrote {} (the last kept round's table)", out.display());
     }
     let cuts: usize = rounds
         .iter()

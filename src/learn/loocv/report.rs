@@ -74,8 +74,8 @@ pub struct GridReport {
     pub lambda_values: Vec<f64>,
     /// Row-major: the outer axis is C (SVM) or λ (RLS), the inner γ.
     pub points: Vec<GridPoint>,
-    /// Index of the chosen point: fewest errors, ties to smaller γ, then
-    /// smaller C or larger λ.
+    /// Index of the chosen point: the smoothest within one standard error
+    /// of the fewest errors (see `choose`).
     pub chosen: usize,
     /// How the errors were counted.
     pub validation: Validation,
@@ -115,25 +115,41 @@ pub fn fixed_json(params: &PointParams, n: usize) -> String {
     serde_json::to_string_pretty(&v).expect("a report serialises") + "\n"
 }
 
-/// The index of the best point under the tie rule of [`GridReport::chosen`].
+/// The index of the chosen point, by the one-standard-error rule (Breiman
+/// et al. 1984; Hastie, Tibshirani and Friedman, *The Elements of
+/// Statistical Learning*, §7.10): among the points whose error count is
+/// within one standard error of the fewest (`√(e(1−e)/n)` of the error
+/// rate `e`), the smoothest: the smallest γ, then the smallest C or the
+/// largest λ. Why: the counts of neighbouring points differ by a sample
+/// or two, well inside the noise of `n` leave-one-out trials, and a table
+/// is run on windows no demonstration shows, where a wider kernel carries
+/// people's gait further than one that fits every label by itself.
 pub(super) fn choose(points: &[GridPoint]) -> usize {
+    let Some(fewest) = points.iter().map(|p| p.loocv_errors).min() else {
+        return 0;
+    };
+    let n = points[0].n.max(1) as f64;
+    let rate = fewest as f64 / n;
+    let within = fewest as f64 + (rate * (1.0 - rate) / n).sqrt() * n;
     let key = |p: &GridPoint| {
         (
-            p.loocv_errors,
             p.gamma(),
             p.c().unwrap_or(0.0),
             -p.lambda().unwrap_or(0.0),
+            p.loocv_errors,
         )
     };
-    let mut best = 0;
+    let mut best: Option<usize> = None;
     for (i, p) in points.iter().enumerate() {
-        if key(p).partial_cmp(&key(&points[best])) == Some(std::cmp::Ordering::Less) {
-            best = i;
+        if p.loocv_errors as f64 > within {
+            continue;
+        }
+        if best.is_none_or(|b| key(p).partial_cmp(&key(&points[b])) == Some(std::cmp::Ordering::Less)) {
+            best = Some(i);
         }
     }
-    best
+    best.unwrap_or(0)
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -165,6 +181,24 @@ mod tests {
             n: 10,
         };
         let pts = [r(0.1, 0.1, 1), r(1.0, 0.1, 1), r(1.0, 0.2, 1)];
+        assert_eq!(choose(&pts), 1);
+    }
+
+    #[test]
+    fn choice_takes_the_smoothest_model_within_one_standard_error() {
+        let p = |gamma, e| GridPoint {
+            params: PointParams::Svm(SvmParams::builder().c(1000.0).gamma(gamma).build().unwrap()),
+            loocv_errors: e,
+            n: 250,
+        };
+        // 25 of 250 wrong: one standard error is √(0.1 · 0.9 / 250) · 250
+        // = 4.7 errors, so 29 is within it and 30 is not.
+        let pts = [p(0.005, 30), p(0.01, 29), p(0.13, 25), p(0.2, 26)];
+        assert_eq!(choose(&pts), 1);
+        let pts = [p(0.005, 30), p(0.13, 25), p(0.2, 26)];
+        assert_eq!(choose(&pts), 1);
+        // No error at all: nothing else is within.
+        let pts = [p(0.01, 1), p(0.13, 0)];
         assert_eq!(choose(&pts), 1);
     }
 }
