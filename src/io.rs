@@ -169,6 +169,11 @@ pub fn exists(path: &Path) -> bool {
     path.exists()
 }
 
+/// Whether `path` is a folder.
+pub fn is_folder(path: &Path) -> bool {
+    path.is_dir()
+}
+
 /// Whether `dir` holds any entry (false when it does not exist).
 pub fn folder_has_entries(dir: &Path) -> Result<bool> {
     if !dir.exists() {

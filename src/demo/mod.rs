@@ -36,6 +36,35 @@ pub struct DemoFile {
     pub sha256: String,
     /// Who wrote it: its `taught by` header, or people.
     pub author: Author,
+    /// Its `asked by` header: people's answers to a tool's questions
+    /// (`lrc teach --ask`). The author stays [`Author::People`].
+    pub asked: Option<AskedBy>,
+}
+
+/// An `asked by` header: which tool asked the questions a person answered
+/// in this file, in which round, and the command.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct AskedBy {
+    /// Who asked, as written: `lrc teach --ask`.
+    pub asker: String,
+    pub round: Option<u32>,
+    pub command: Option<String>,
+}
+
+impl AskedBy {
+    /// The header lrc writes at the top of a file of answers.
+    pub fn header(asker: &str, round: Option<u32>, command: Option<&str>) -> String {
+        let taught = Author::header(asker, round, command);
+        format!("asked by {}", taught.trim_start_matches("taught by "))
+    }
+
+    /// One line for reports: `asked by lrc teach --ask, round 3`.
+    pub fn describe(&self) -> String {
+        match self.round {
+            Some(r) => format!("asked by {}, round {r}", self.asker),
+            None => format!("asked by {}", self.asker),
+        }
+    }
 }
 
 /// Who wrote a demonstration file.
@@ -240,13 +269,9 @@ pub fn load(paths: &[PathBuf]) -> Result<DemoSet> {
             Err(e) => return Err(e),
         };
         let file = set.files.len();
-        match check_file(&source, file) {
-            Ok((author, demos)) => {
-                set.files.push(DemoFile {
-                    path: source.path.clone(),
-                    sha256: sha256_hex(source.file_text().as_bytes()),
-                    author,
-                });
+        match file_entry(&source, file) {
+            Ok((entry, demos)) => {
+                set.files.push(entry);
                 set.demos.extend(demos);
             }
             Err(Error::Input(ds)) => diagnostics.extend(ds),
@@ -271,19 +296,53 @@ pub fn check_source(source: &Source, file: usize) -> Result<Vec<Demonstration>> 
     check_file(source, file).map(|(_, demos)| demos)
 }
 
+/// Checks one source as file number `file` of a set: its entry (path,
+/// hash, author, `asked by`) and its demonstrations.
+pub fn file_entry(source: &Source, file: usize) -> Result<(DemoFile, Vec<Demonstration>)> {
+    let (author, asked, demos) = check_headers(source, file)?;
+    let entry = DemoFile {
+        path: source.path.clone(),
+        sha256: sha256_hex(source.file_text().as_bytes()),
+        author,
+        asked,
+    };
+    Ok((entry, demos))
+}
+
 /// Checks one source: who wrote it (its `taught by` header) and its
 /// demonstrations; `file` is the index they record.
 pub fn check_file(source: &Source, file: usize) -> Result<(Author, Vec<Demonstration>)> {
+    check_headers(source, file).map(|(author, _, demos)| (author, demos))
+}
+
+/// A header's `round N` as a number, located when it is too large.
+fn round_of(source: &Source, round: &Option<ast::Word>) -> Result<Option<u32>> {
+    match round {
+        None => Ok(None),
+        Some(w) => Ok(Some(w.text.parse::<u32>().map_err(|_| {
+            Diagnostic::at(source, w.offset, format!("round `{}` is too large", w.text))
+        })?)),
+    }
+}
+
+/// [`check_file`] and the file's `asked by` header.
+fn check_headers(
+    source: &Source,
+    file: usize,
+) -> Result<(Author, Option<AskedBy>, Vec<Demonstration>)> {
     let parsed = ast::parse_demo_file(source)?;
+    let asked = match &parsed.asked_by {
+        None => None,
+        Some(a) => Some(AskedBy {
+            asker: a.teacher.text.clone(),
+            round: round_of(source, &a.round)?,
+            command: a.command.as_ref().map(|c| c.text.clone()),
+        }),
+    };
     let author = match &parsed.taught_by {
         None => Author::People,
         Some(t) => {
-            let round = match &t.round {
-                None => None,
-                Some(w) => Some(w.text.parse::<u32>().map_err(|_| {
-                    Diagnostic::at(source, w.offset, format!("round `{}` is too large", w.text))
-                })?),
-            };
+            let round = round_of(source, &t.round)?;
             let (line, col) = source.line_col(t.teacher.offset);
             Author::Taught(TaughtBy {
                 teacher: t.teacher.text.clone(),
@@ -329,7 +388,7 @@ pub fn check_file(source: &Source, file: usize) -> Result<(Author, Vec<Demonstra
         }
     }
     if diagnostics.is_empty() {
-        Ok((author, demos))
+        Ok((author, asked, demos))
     } else {
         Err(Error::Input(diagnostics))
     }

@@ -64,7 +64,8 @@ pub struct DemoText {
 }
 
 /// A whole file: its `taught by` header (as [`super::Author::header`]
-/// writes it) and its demonstrations.
+/// writes it) or `asked by` header ([`super::AskedBy::header`]) and its
+/// demonstrations.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct FileText {
     pub header: Option<String>,
@@ -105,6 +106,12 @@ pub fn format(source: &Source) -> Result<Formatted> {
         let command = t.command.as_ref().map(|c| c.text.as_str());
         file.header = Some(super::Author::header(&t.teacher.text, round, command));
         anchors.push(t.teacher.offset);
+    }
+    if let Some(a) = &parsed.asked_by {
+        let round = a.round.as_ref().and_then(|w| w.text.parse::<u32>().ok());
+        let command = a.command.as_ref().map(|c| c.text.as_str());
+        file.header = Some(super::AskedBy::header(&a.teacher.text, round, command));
+        anchors.push(a.teacher.offset);
     }
     for d in &parsed.demos {
         let (demo, offsets) = from_ast(source, d)?;
@@ -330,6 +337,15 @@ mod tests {
         assert!(!f.canonical);
         assert_eq!(f.text, canonical);
         assert_eq!(fmt(&f.text).text, f.text);
+    }
+
+    #[test]
+    fn an_asked_by_header_is_printed_in_canonical_form() {
+        let messy = "asked by   lrc teach --ask   // who asked\n round 2\n\n\ndemo a\nstart\nAo\n==\nA decides STAY\nend\n";
+        let canonical = "// who asked\nasked by lrc teach --ask\n  round 2\n\ndemo a\n  start\n    Ao\n    ==\n  A decides STAY\nend\n";
+        let f = fmt(messy);
+        assert_eq!(f.text, canonical);
+        assert!(fmt(canonical).canonical);
     }
 
     #[test]

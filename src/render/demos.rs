@@ -20,10 +20,15 @@ pub fn check_report(set: &DemoSet, ts: &TrainingSet, relabels: &[Relabel]) -> St
             Some(s) => format!(", cycle ({}, {})", s.dx, s.dy),
             None => String::new(),
         };
+        let file = set.file_of(d);
+        let asked = match &file.asked {
+            Some(a) => format!(", {}", a.describe()),
+            None => String::new(),
+        };
         out.push_str(&format!(
-            "{} ({}): moves {}, checkpoints {}{cycle}, labels {}, conflicts {}\n  {}\n",
+            "{} ({}{asked}): moves {}, checkpoints {}{cycle}, labels {}, conflicts {}\n  {}\n",
             d.name,
-            set.file_of(d).path,
+            file.path,
             d.moves.len(),
             d.checkpoints,
             counts.iter().sum::<usize>(),

@@ -179,6 +179,7 @@ pub(crate) fn checked(file: &FileText, name: &str) -> Value {
                     path: source.path.clone(),
                     sha256: crate::demo::sha256_hex(text.as_bytes()),
                     author,
+                    asked: None,
                 }],
                 demos,
             };

@@ -21,6 +21,7 @@
 
 mod demonstrate;
 mod gait;
+mod teach;
 mod verify;
 mod world;
 
@@ -185,6 +186,8 @@ pub fn handle(studio: &Studio, req: &Request) -> Response {
                 "/api/save-world" => world::save(studio, &body),
                 "/api/play" => gait::play(studio, &body),
                 "/api/verify" => verify::verify(studio, &body),
+                "/api/teach/questions" => teach::questions(studio, &body),
+                "/api/teach/answer" => teach::answer(studio, &body),
                 _ => return Response::error(404, format!("unknown path {path}")),
             };
             answer(result)

@@ -90,10 +90,17 @@ pub struct TaughtByAst {
     pub command: Option<Word>,
 }
 
+/// A file's `asked by` header: people's answers to the questions of a
+/// tool. The same shape as [`TaughtByAst`]: `teacher` holds the asker (the
+/// rest of its line, trimmed).
+pub type AskedByAst = TaughtByAst;
+
 /// A `.demo` file: its author header, if any, and its demonstrations.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DemoFileAst {
     pub taught_by: Option<TaughtByAst>,
+    /// An `asked by` header (a file has this one or `taught by`, not both).
+    pub asked_by: Option<AskedByAst>,
     pub demos: Vec<DemoAst>,
 }
 
@@ -104,11 +111,13 @@ pub fn parse_demo_file(source: &Source) -> Result<DemoFileAst> {
     let file = pairs.next().expect("the grammar yields one demo_file");
     let mut out = DemoFileAst {
         taught_by: None,
+        asked_by: None,
         demos: Vec::new(),
     };
     for p in file.into_inner() {
         match p.as_rule() {
             Rule::taught_by => out.taught_by = Some(taught_by(p)),
+            Rule::asked_by => out.asked_by = Some(taught_by(p)),
             Rule::demo => out.demos.push(demo(p)),
             _ => {}
         }
@@ -128,6 +137,11 @@ fn taught_by(p: Pair<'_, Rule>) -> TaughtByAst {
     for q in p.into_inner() {
         match q.as_rule() {
             Rule::teacher => out.teacher = word(q),
+            Rule::asker => {
+                let mut w = word(q);
+                w.text = w.text.trim_end().to_string();
+                out.teacher = w;
+            }
             Rule::round_line => out.round = Some(word(only(q, Rule::round))),
             Rule::command_line => {
                 let mut w = word(only(q, Rule::command));
@@ -180,6 +194,8 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::cycle => "`cycle`",
         Rule::decisions_only => "`decisions only`",
         Rule::taught_by => "`taught by TEACHER`",
+        Rule::asked_by => "`asked by ASKER`",
+        Rule::asker => "who asked (`lrc teach --ask`)",
         Rule::teacher => "the teacher (a rule table, a model or builtin:NAME)",
         Rule::round_line | Rule::round => "`round N`",
         Rule::command_line | Rule::command => "`command` and the command line",
@@ -328,6 +344,23 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(err.starts_with("t.demo:5:1: error: syntax error"), "{err}");
+    }
+
+    #[test]
+    fn an_asked_file_names_its_asker_round_and_command() {
+        let text = "asked by lrc teach --ask  // people answered\n  round 3\n  command lrc teach d/ --ask\n\ndemo a\nstart\no\nend\n";
+        let f = parse_demo_file(&Source::new("t.demo", text)).unwrap();
+        assert_eq!(f.taught_by, None);
+        let a = f.asked_by.unwrap();
+        assert_eq!(a.teacher.text, "lrc teach --ask");
+        assert_eq!(a.round.unwrap().text, "3");
+        assert_eq!(a.command.unwrap().text, "lrc teach d/ --ask");
+        // One header at most.
+        assert!(parse_demo_file(&Source::new(
+            "t.demo",
+            "asked by x\ntaught by y\ndemo a\nstart\no\nend\n"
+        ))
+        .is_err());
     }
 
     #[test]

@@ -9,6 +9,9 @@
 //!   and, given a teacher, every visited decision where the teacher would
 //!   do otherwise.
 //! - [`stubs`]: one demonstration stub per distinct failure, for a person.
+//! - [`questions`]: the same examination as questions for a person
+//!   (`lrc teach --ask`, the studio's teach view), and [`answers_text`],
+//!   their answers as people's demonstrations with an `asked by` header.
 //! - [`teach`]: the loop: compile, examine, record the teacher's answers as
 //!   demonstrations, recompile, round after round.
 //!
@@ -18,6 +21,7 @@
 //! reported as a conflict (a teacher must be consistent with the
 //! demonstrations it extends, or the mixture walks neither gait).
 
+mod ask;
 mod config;
 mod examine;
 mod lessons;
@@ -25,6 +29,7 @@ pub mod record;
 mod rounds;
 mod text;
 
+pub use ask::*;
 pub use config::*;
 pub use examine::*;
 pub use lessons::*;

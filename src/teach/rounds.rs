@@ -50,15 +50,7 @@ pub fn teach(
             format!("{}/{name}", cfg.taught_dir.trim_end_matches('/')),
             text.to_string(),
         );
-        let file = demos.files.len();
-        let (author, checked) = crate::demo::check_file(&source, file)?;
-        demos.files.push(crate::demo::DemoFile {
-            path: source.path.clone(),
-            sha256: crate::demo::sha256_hex(text.as_bytes()),
-            author,
-        });
-        demos.demos.extend(checked);
-        Ok(())
+        add_source(demos, &source)
     };
     let mut base_files = Vec::new();
     for start in &cfg.base {
@@ -157,6 +149,15 @@ pub fn teach(
         rounds.push(r);
         round += 1;
     }
+}
+
+/// Checks `source` and adds it to `demos` as its next file (a round's
+/// taught file, a round's answers), as `demo::load` would have read it.
+pub fn add_source(demos: &mut DemoSet, source: &Source) -> Result<()> {
+    let (entry, checked) = crate::demo::file_entry(source, demos.files.len())?;
+    demos.files.push(entry);
+    demos.demos.extend(checked);
+    Ok(())
 }
 
 /// The standing labels `table` decides otherwise (its effective decision:

@@ -11,6 +11,8 @@ use lrc::learn::{GridSettings, ModelKind, Spacing, C_RANGE, GAMMA_RANGE};
 use lrc::sim::{Rects, StartDefaults, StartSet, StartSpec};
 use lrc::teach::{self, TeachConfig};
 
+mod ask;
+
 /// Run the table compiled from the demonstrations on the start set (the
 /// sequential scheduler and the random one, seeds 0..--seeds), report each
 /// failing episode's first wrong decision and the hazard windows. With
@@ -120,6 +122,24 @@ pub struct Args {
     /// Failures listed per round at most.
     #[arg(long, default_value_t = 8)]
     show: usize,
+    /// Ask a person instead of a teacher: each failing episode's first
+    /// wrong decision as a question (the world, the asked module `A`, its
+    /// window, the legal answers), read an answer line from stdin (`E`,
+    /// `NE`, …, `STAY`, `skip`, `quit`; end of input is `quit`), write each
+    /// round's answers as people's demonstrations to
+    /// DEMOS/answers/round-NN.demo and recompile, until --target or
+    /// --rounds. The first DEMOS must be a folder. --c and --gamma default
+    /// to 1000 and 0.05 here.
+    #[arg(long, conflicts_with_all = ["teacher", "stubs", "corrections"])]
+    ask: bool,
+    /// With --ask: answers per round before recompiling.
+    #[arg(long, default_value_t = 10, requires = "ask")]
+    per_round: usize,
+    /// With --ask, a simulation aid: answer every question as this table
+    /// (.lr) would (its decision, STAY where that would disconnect), to
+    /// measure how many answers the loop needs. Not a person.
+    #[arg(long, value_name = "TABLE", requires = "ask")]
+    answer_with: Option<String>,
 }
 
 /// The teacher of a run: as loaded, or the planner behind the labels of
@@ -330,6 +350,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     if !verify.is_empty() {
         crate::check_state_bound("--verify-max-states", args.verify_max_states)?;
+    }
+    if args.ask {
+        return ask::run(&args, exam);
     }
     let demos = lrc::demo::load(&args.demos)?;
     lrc::controllers::check_teachers(&demos)?;

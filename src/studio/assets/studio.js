@@ -476,6 +476,110 @@ function showCounterexample(world, controller, c) {
   renderGait();
 }
 
+// ---- teaching ----------------------------------------------------------------
+
+// The round being answered: {round, questions, k, answers, figures}.
+S.teach = null;
+
+function drawWindow(el, rows, centre) {
+  el.innerHTML = "";
+  rows.forEach((row, r) => [...row].forEach((c, i) => {
+    const d = document.createElement("div");
+    d.className = centre && r === 2 && i === 2 ? "c" : c === "o" ? "m" : c === "#" ? "o" : "";
+    el.appendChild(d);
+  }));
+}
+
+function figures(t) {
+  const pc = (s) => s.episodes ? (100 * s.success / s.episodes).toFixed(1) : "100.0";
+  return `round ${t.round} · answers given ${t.answers_given} · sequential ${t.sequential.success}/${t.sequential.episodes} (${pc(t.sequential)}%) · random ${t.random.success}/${t.random.episodes} (${pc(t.random)}%) · hazard windows ${t.hazards} · failing episodes ${t.failing} · questions ${t.questions_in_all}`;
+}
+
+function renderTeach() {
+  const t = S.teach;
+  if (!t) return;
+  $("teach-status").textContent = figures(t);
+  const list = $("teach-answers");
+  list.innerHTML = "";
+  for (const a of t.answers) {
+    const li = document.createElement("li");
+    li.textContent = `${a.label} (${a.failure})`;
+    list.appendChild(li);
+  }
+  const q = t.questions[t.k];
+  if (!q) {
+    $("teach-board").innerHTML = "";
+    $("teach-question").textContent = t.answers.length ? "No more questions this round: write the answers." : "No questions: every episode succeeds, or people labelled every window asked.";
+    drawWindow($("teach-window"), [".....", ".....", ".....", ".....", "....."], false);
+    return;
+  }
+  const w = q.world;
+  drawWorld($("teach-board"), w, {
+    bounds: bounds([w], w.floor),
+    selected: q.at,
+    targets: q.choices.filter((c) => c.to && !hasModule(w, c.to)).map((c) => ({ to: c.to, dir: c.label })),
+    letters: new Map([[key(q.at), "A"]]),
+  });
+  $("teach-question").textContent = `Question ${t.k + 1} of ${t.questions.length}: ${q.episodes} failing episodes, the first: ${q.failure}. The table decides ${q.table}. What does A do?`;
+  drawWindow($("teach-window"), q.window, true);
+}
+
+async function teachAsk() {
+  const body = {
+    folder: $("teach-folder").value.trim(),
+    rect: $("teach-rect").value.trim(),
+    seeds: parseInt($("teach-seeds").value, 10) || 0,
+    per_round: parseInt($("teach-per-round").value, 10) || 5,
+  };
+  say("teach-message", "compiling and examining…");
+  const r = await api("/api/teach/questions", body);
+  if (r.status !== 200) { say("teach-message", r.data.error, "error"); return; }
+  S.teach = Object.assign(r.data, { k: 0, answers: [], body });
+  say("teach-message", r.data.questions.length ? "click where A goes, or STAY" : "nothing to ask", "ok");
+  renderTeach();
+}
+
+function teachAnswer(label) {
+  const t = S.teach;
+  const q = t && t.questions[t.k];
+  if (!q) return;
+  const c = q.choices.find((c) => c.label === label);
+  if (!c || !c.legal) { say("teach-message", c ? c.reason : `${label} is not an answer`, "error"); return; }
+  t.answers.push({ world: q.world, at: q.at, label, failure: q.failure, table: q.table, episodes: q.episodes });
+  t.k++;
+  say("teach-message", `answered ${label}`, "ok");
+  renderTeach();
+  if (t.k >= t.questions.length) teachWrite();
+}
+
+function teachSkip() {
+  const t = S.teach;
+  if (!t || !t.questions[t.k]) return;
+  t.k++;
+  renderTeach();
+  if (t.k >= t.questions.length && t.answers.length) teachWrite();
+}
+
+async function teachWrite() {
+  const t = S.teach;
+  if (!t || !t.answers.length) { say("teach-message", "no answers to write", "error"); return; }
+  const r = await api("/api/teach/answer", { folder: t.body.folder, round: t.round, answers: t.answers });
+  if (r.status !== 200) { say("teach-message", r.data.error, "error"); return; }
+  $("teach-text").textContent = r.data.text;
+  const saved = r.data.saved;
+  await teachAsk();
+  say("teach-message", `wrote ${saved} (${r.data.answers} answers) and compiled again`, "ok");
+}
+
+function teachBoardClick(ev) {
+  const t = ev.target;
+  const q = S.teach && S.teach.questions[S.teach.k];
+  if (!q || !t.dataset || t.dataset.x === undefined) return;
+  const p = [parseInt(t.dataset.x, 10), parseInt(t.dataset.y, 10)];
+  const c = q.choices.find((c) => c.to && key(c.to) === key(p));
+  if (c) teachAnswer(c.label);
+}
+
 // ---- set up ------------------------------------------------------------
 
 function option(sel, value, text) {
@@ -528,6 +632,11 @@ window.addEventListener("DOMContentLoaded", async () => {
   $("gait-reset").addEventListener("click", () => { stopGait(); S.gaitK = 0; renderGait(); });
   $("gait-play").addEventListener("click", playGait);
   $("verify").addEventListener("click", runVerify);
+  $("teach-ask").addEventListener("click", teachAsk);
+  $("teach-stay").addEventListener("click", () => teachAnswer("STAY"));
+  $("teach-skip").addEventListener("click", teachSkip);
+  $("teach-write").addEventListener("click", teachWrite);
+  $("teach-board").addEventListener("click", teachBoardClick);
   await loadFiles();
   newRectangle();
   document.body.dataset.ready = "1";
