@@ -24,6 +24,7 @@ mod rules_sim;
 mod sim_cli;
 mod sim_reference;
 mod studio;
+mod teach_ask;
 mod teach_cli;
 mod train_fixed;
 mod verify;

@@ -809,3 +809,313 @@ fn an_episode_played_in_the_page_moves_as_lrc_sim_trace_says() {
     }
     assert!(browser.text("gait-status").contains("success"));
 }
+
+// ---- teaching ------------------------------------------------------------
+
+/// A browser on a studio serving `dir`, its page loaded (`None`, said
+/// loudly, without a browser).
+fn page(dir: &Path) -> Option<(Browser, Server)> {
+    let browser = Browser::start()?;
+    let server = Server::start(dir);
+    browser.goto(&format!("{}/", server.url));
+    Some((browser, server))
+}
+
+/// A studio folder holding people's three flat files under `demos/`.
+fn teach_folder() -> tempfile::TempDir {
+    let dir = temp_folder();
+    std::fs::create_dir(dir.path().join("demos")).unwrap();
+    for f in ["east-4x4.demo", "east-narrow.demo", "east-small.demo"] {
+        std::fs::copy(repo("demos").join(f), dir.path().join("demos").join(f)).unwrap();
+    }
+    dir
+}
+
+#[test]
+fn bad_teach_requests_get_4xx_and_the_server_keeps_serving() {
+    let dir = teach_folder();
+    std::fs::create_dir(dir.path().join("demos/answers")).unwrap();
+    std::fs::write(dir.path().join("demos/answers/round-01.demo"), "kept\n").unwrap();
+    let server = Server::start(dir.path());
+    let api = |p: &str| format!("{}{p}", server.url);
+    let questions = api("/api/teach/questions");
+    let answer = api("/api/teach/answer");
+    // The top west module of a 3×3 square: W has nothing to slide on.
+    let world =
+        json!({"floor": true, "modules": [[0,0],[0,1],[0,2],[1,0],[1,1],[1,2],[2,0],[2,1],[2,2]]});
+    let one = |label: &str| json!([{"world": world, "at": [0, 2], "label": label}]);
+    let cases: Vec<(&str, &String, Value, u16, &str)> = vec![
+        ("no folder", &questions, json!({}), 400, "no `folder`"),
+        (
+            "`..`",
+            &questions,
+            json!({"folder": "../x"}),
+            403,
+            "`..` is refused",
+        ),
+        (
+            "not a folder",
+            &questions,
+            json!({"folder": "nothing"}),
+            400,
+            "is not a folder",
+        ),
+        (
+            "bad rectangles",
+            &questions,
+            json!({"folder": "demos", "rect": "big"}),
+            400,
+            "`rect`",
+        ),
+        (
+            "no questions",
+            &questions,
+            json!({"folder": "demos", "per_round": 0}),
+            400,
+            "`per_round`",
+        ),
+        (
+            "too many episodes",
+            &questions,
+            json!({"folder": "demos", "rect": "2..8x2..8", "seeds": 100}),
+            400,
+            "at most 1000",
+        ),
+        (
+            "no answers",
+            &answer,
+            json!({"folder": "demos", "round": 2, "answers": []}),
+            400,
+            "`answers`",
+        ),
+        (
+            "round 0",
+            &answer,
+            json!({"folder": "demos", "round": 0, "answers": one("STAY")}),
+            400,
+            "`round`",
+        ),
+        (
+            "not a direction",
+            &answer,
+            json!({"folder": "demos", "round": 2, "answers": one("UP")}),
+            400,
+            "`UP` is not a direction",
+        ),
+        (
+            "an illegal answer",
+            &answer,
+            json!({"folder": "demos", "round": 2, "answers": one("W")}),
+            400,
+            "answer 1: move 1 `A W` is illegal: no substrate",
+        ),
+        (
+            "no module there",
+            &answer,
+            json!({"folder": "demos", "round": 2, "answers": [{"world": world, "at": [5, 5], "label": "STAY"}]}),
+            400,
+            "no module at",
+        ),
+        (
+            "a round's file exists",
+            &answer,
+            json!({"folder": "demos", "round": 1, "answers": one("STAY")}),
+            409,
+            "exists; confirm to overwrite it",
+        ),
+    ];
+    for (what, url, body, status, message) in cases {
+        let (got, value) = post(url, &body);
+        assert_eq!(got, status, "{what}: {value}");
+        let error = value["error"].as_str().unwrap_or_default();
+        assert!(
+            error.contains(message),
+            "{what}: {error:?} lacks {message:?}"
+        );
+        let (ok, _) = request("GET", &api("/api/files"), None);
+        assert_eq!(ok, 200, "{what}: the server stopped serving");
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("demos/answers/round-01.demo")).unwrap(),
+        "kept\n",
+        "a refused answer wrote nothing"
+    );
+    assert!(!dir.path().join("demos/answers/round-02.demo").exists());
+}
+
+#[test]
+fn three_teach_questions_answered_by_clicking_are_written_as_peoples_demonstrations() {
+    let dir = teach_folder();
+    let Some((browser, _server)) = page(dir.path()) else {
+        return;
+    };
+    browser.click("#tab-teach");
+    browser.type_into("#teach-per-round", "3");
+    browser.click("#teach-ask");
+    assert!(
+        browser
+            .text("teach-status")
+            .starts_with("round 1 · answers given 0 · sequential "),
+        "{}",
+        browser.text("teach-status")
+    );
+    let questions = browser.script("return S.teach.questions");
+    let questions = questions.as_array().expect("questions");
+    assert_eq!(questions.len(), 3, "three questions a round");
+    let mut expected = Vec::new();
+    for (k, q) in questions.iter().enumerate() {
+        let world = &q["world"];
+        let occupied = |to: &Value| world["modules"].as_array().unwrap().contains(to);
+        let choices = q["choices"].as_array().unwrap();
+        // An illegal target on an empty cell is refused with its reason.
+        if let Some(bad) = choices
+            .iter()
+            .find(|c| c["legal"] == json!(false) && !c["to"].is_null() && !occupied(&c["to"]))
+        {
+            let to = &bad["to"];
+            browser.click_cell(
+                "teach-board",
+                to[0].as_i64().unwrap() as i32,
+                to[1].as_i64().unwrap() as i32,
+            );
+            assert_eq!(
+                browser.text("teach-message"),
+                bad["reason"].as_str().unwrap()
+            );
+            assert_eq!(
+                browser.script("return S.teach.k"),
+                json!(k),
+                "a refusal answers nothing"
+            );
+        }
+        // A legal move by clicking its target, else STAY.
+        let label = match choices
+            .iter()
+            .find(|c| c["legal"] == json!(true) && !c["to"].is_null())
+        {
+            Some(c) => {
+                let to = &c["to"];
+                browser.click_cell(
+                    "teach-board",
+                    to[0].as_i64().unwrap() as i32,
+                    to[1].as_i64().unwrap() as i32,
+                );
+                c["label"].as_str().unwrap().to_string()
+            }
+            None => {
+                browser.click("#teach-stay");
+                "STAY".to_string()
+            }
+        };
+        expected.push(label);
+        if k == 1 {
+            browser.screenshot("studio-teach.png");
+        }
+    }
+    // The third answer wrote the round and compiled again.
+    browser.wait("return S.teach && S.teach.round === 2");
+    browser.idle();
+    assert!(
+        browser
+            .text("teach-status")
+            .starts_with("round 2 · answers given 3 · "),
+        "{}",
+        browser.text("teach-status")
+    );
+    let text = std::fs::read_to_string(dir.path().join("demos/answers/round-01.demo")).unwrap();
+    assert!(
+        text.contains("\nasked by lrc teach --ask\n  round 1\n  command lrc studio (teach view)\n"),
+        "{text}"
+    );
+    assert!(!text.contains("taught by"));
+    let decided: Vec<String> = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("A decides "))
+        .map(str::to_string)
+        .collect();
+    assert_eq!(decided, expected);
+    // Each answer's start is its question's world (redrawn from x = 0).
+    let (code, fmt, err) =
+        crate::common::lrc_in(dir.path(), &["demos", "fmt", "demos/answers/round-01.demo"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(fmt, text, "the file is in canonical form");
+    let (code, report, err) = crate::common::lrc_in(
+        dir.path(),
+        &["demos", "check", "demos/answers/round-01.demo"],
+    );
+    assert_eq!(code, 0, "{err}");
+    for k in 1..=3 {
+        assert!(
+            report.contains(&format!(
+                "answer-1-{k} (demos/answers/round-01.demo, asked by lrc teach --ask, round 1): moves 0, checkpoints 0, labels 1, conflicts 0"
+            )),
+            "{report}"
+        );
+    }
+    assert!(report.contains("labels by author: people 3\n"), "{report}");
+    // The samples are the asked modules' windows, labelled by the answers.
+    let (code, samples, err) = crate::common::lrc_in(
+        dir.path(),
+        &["samples", "demos/answers/round-01.demo", "--format", "json"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let samples: Value = serde_json::from_str(&samples).expect("JSON samples");
+    let got: Vec<(String, Value)> = samples["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["label"].as_str().unwrap_or("").to_string(),
+                s["window"].clone(),
+            )
+        })
+        .collect();
+    let want: Vec<(String, Value)> = questions
+        .iter()
+        .zip(&expected)
+        .map(|(q, l)| (l.clone(), q["window"].clone()))
+        .collect();
+    assert_eq!(got, want);
+}
+
+#[test]
+fn the_verify_view_lists_counterexamples_and_steps_through_one() {
+    let dir = temp_folder();
+    std::fs::copy(
+        repo("tests/verify/disconnection.lr"),
+        dir.path().join("disconnection.lr"),
+    )
+    .unwrap();
+    let Some((browser, server)) = page(dir.path()) else {
+        return;
+    };
+    // A 1×4 row.
+    browser.type_into("#rect-rows", "1");
+    browser.type_into("#rect-cols", "4");
+    browser.click("#rect");
+    browser.click("#tab-verify");
+    browser.click("#verify-controller option[value='disconnection.lr']");
+    browser.click("#verify");
+    let message = browser.text("verify-message");
+    assert!(message.ends_with("counterexamples"), "{message}");
+    browser.screenshot("studio-verify.png");
+    let (status, v) = post(
+        &format!("{}/api/verify", server.url),
+        &json!({"controller": "disconnection.lr", "world": {"floor": true, "modules": [[0, 0], [1, 0], [2, 0], [3, 0]]}}),
+    );
+    assert_eq!(status, 200);
+    let steps = v["counterexamples"][0]["steps"].as_array().unwrap().clone();
+    browser.click("#counterexample-0");
+    assert!(browser.text("gait-message").contains("disconnection"));
+    for (i, s) in steps.iter().enumerate() {
+        browser.click("#gait-step");
+        let dir_shown = browser.text("gait-dir");
+        assert!(
+            dir_shown.starts_with(s["dir"].as_str().unwrap()),
+            "step {}: {dir_shown}",
+            i + 1
+        );
+    }
+    assert!(browser.text("gait-dir").contains("would disconnect"));
+}
