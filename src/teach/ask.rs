@@ -187,14 +187,23 @@ pub fn answers_path(round: u32) -> String {
     format!("answers/round-{round:02}.demo")
 }
 
+/// Where a question stands before its episodes are counted: the failure's
+/// kind (a disconnecting move first), whether the module cannot advance the
+/// robot, and the first failure's place in job order.
+type Rank = (u8, u8, usize);
+
 /// Compiles `demos` (`cfg.compile()`), examines the table on `cfg.exam()`
 /// and turns each failing episode's first wrong decision into questions:
 /// every module concerned (the mover that disconnects, the modules that
 /// could have moved when it got stuck, the ones oscillating in a timeout)
-/// where the failure happens. One question per window, windows people
-/// labelled by a move or a decision skipped (an answer would repeat them),
-/// the window in the most failing episodes first, then in the order the
-/// failures come.
+/// where the failure happens (for a timeout also every module that could
+/// move there). One question per window, windows people labelled by a
+/// move or a decision skipped (an answer would repeat them). Ordered so
+/// that few answers fix many failures: the moves that would disconnect
+/// first (the table is wrong there whatever the answer), then the modules
+/// that could advance the robot (a legal E, NE or SE move: the goal is
+/// eastward), each group by the number of failing episodes whose window it
+/// is, then in the order the failures come.
 pub fn questions(
     demos: &DemoSet,
     cfg: &TeachConfig,
@@ -205,7 +214,7 @@ pub fn questions(
     let labelled = TrainingSet::explicit_keys(demos);
     let controller = compiled.table.controller();
     // Per window: its first question and the episodes it fails in.
-    let mut by_key: BTreeMap<WindowKey, (usize, Question, BTreeSet<&str>)> = BTreeMap::new();
+    let mut by_key: BTreeMap<WindowKey, (Rank, Question, BTreeSet<&str>)> = BTreeMap::new();
     for (order, f) in exam.failures.iter().enumerate() {
         let mut end = f.before.clone();
         for &(from, dir) in &f.lead_in {
@@ -214,12 +223,20 @@ pub fn questions(
                 break;
             }
         }
-        let concerned: &[Pos] = match &f.kind {
-            FailureKind::Disconnect { at, .. } => std::slice::from_ref(at),
-            FailureKind::Stuck { movable } => movable,
-            FailureKind::Timeout { movers } => movers,
+        // A livelock may be ended by another module's move as well as by
+        // one of the oscillating pair's, so a timeout asks about both.
+        let (rank, concerned): (u8, Vec<Pos>) = match &f.kind {
+            FailureKind::Disconnect { at, .. } => (0, vec![*at]),
+            FailureKind::Stuck { movable } => (1, movable.clone()),
+            FailureKind::Timeout { movers } => {
+                let mut all = movers.clone();
+                all.extend(crate::lattice::movable(&end));
+                all.sort();
+                all.dedup();
+                (1, all)
+            }
         };
-        for &at in concerned {
+        for &at in &concerned {
             if !end.modules().contains(&at) {
                 continue;
             }
@@ -227,9 +244,15 @@ pub fn questions(
             if labelled.contains(&key) {
                 continue;
             }
+            // A module that could advance the robot (a legal move with an
+            // eastward step) is the likelier one to be wrong where the robot
+            // is stuck: the goal is eastward.
+            let advances = [Label::E, Label::NE, Label::SE]
+                .iter()
+                .any(|&d| check_move(&end, at, d).is_ok());
             let entry = by_key.entry(key).or_insert_with(|| {
                 (
-                    order,
+                    (rank, u8::from(!advances), order),
                     Question {
                         world: end.clone(),
                         at,
@@ -244,14 +267,20 @@ pub fn questions(
             entry.2.insert(f.episode.as_str());
         }
     }
-    let mut ranked: Vec<(usize, Question)> = by_key
+    let mut ranked: Vec<(Rank, Question)> = by_key
         .into_values()
         .map(|(order, mut q, episodes)| {
             q.episodes = episodes.len();
             (order, q)
         })
         .collect();
-    ranked.sort_by(|a, b| b.1.episodes.cmp(&a.1.episodes).then(a.0.cmp(&b.0)));
+    ranked.sort_by(|a, b| {
+        let ((kind_a, still_a, first_a), (kind_b, still_b, first_b)) = (a.0, b.0);
+        (kind_a, still_a)
+            .cmp(&(kind_b, still_b))
+            .then(b.1.episodes.cmp(&a.1.episodes))
+            .then(first_a.cmp(&first_b))
+    });
     Ok(Asked {
         round: next_round(demos),
         compiled,

@@ -121,6 +121,8 @@ pub fn run(args: &Args, exam: lrc::sim::RunMatrix) -> lrc::Result<ExitCode> {
             loop {
                 out!("A? (a direction, STAY, skip, quit) ");
                 let Some(line) = lines.next() else {
+                    // End of input: the prompt's line ends here.
+                    outln!("");
                     quit = true;
                     break;
                 };
