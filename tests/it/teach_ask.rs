@@ -184,3 +184,37 @@ fn a_scripted_person_answers_rounds_of_questions_and_ask_refuses_a_file_as_folde
     assert_eq!(code, 2);
     assert!(err.contains("is not a folder"), "{err}");
 }
+
+#[test]
+fn an_answers_file_parses_with_its_asked_by_header_and_its_labels_are_peoples() {
+    let relative = "tests/fixtures/ask/round-01.demo";
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let source = lrc::Source::new(relative, text.clone());
+    let ast = lrc::syntax::demo::parse_demo_file(&source).unwrap();
+    assert_eq!(ast.taught_by, None);
+    insta::assert_debug_snapshot!((&ast.asked_by, &ast.demos[1]));
+    let set = lrc::demo::load(&[path]).unwrap();
+    assert_eq!(set.files[0].author, lrc::demo::Author::People);
+    assert_eq!(
+        set.files[0].asked,
+        Some(lrc::demo::AskedBy {
+            asker: "lrc teach --ask".to_string(),
+            round: Some(1),
+            command: Some("lrc teach ask --ask".to_string()),
+        })
+    );
+    // One sample per answer: the asked module's window, labelled by it.
+    let ts = lrc::dataset::TrainingSet::from_demos(&set);
+    let got: Vec<(lrc::runtime::WindowKey, lrc::lattice::Label)> =
+        ts.samples.iter().map(|s| (s.key, s.label)).collect();
+    let want: Vec<_> = set
+        .demos
+        .iter()
+        .map(|d| (d.start.window(d.names[&'A']), d.decisions[0].label))
+        .collect();
+    assert_eq!(got, want);
+    assert!((0..set.demos.len()).all(|d| set.by_people(d)));
+    let formatted = lrc::demo::text::format(&source).unwrap();
+    assert!(formatted.canonical, "{}", formatted.text);
+}
