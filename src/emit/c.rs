@@ -328,7 +328,7 @@ fn source(table: &Table, origin: &str, header_name: &str, shape: CShape) -> Stri
     out.push('\n');
     let needs_guard = super::rust::needs_guard(table);
     if needs_guard.iter().any(|&g| g) {
-        out.push_str(GUARD);
+        out.push_str(&guard_source());
         out.push('\n');
     }
     let guarded = table.header().guarded();
@@ -398,8 +398,14 @@ const DE_BRUIJN: u32 = 0x077c_b531;
 fn lookup(out: &mut String, table: &Table, needs_guard: &[bool]) {
     let compiled = table.compile();
     let words = compiled.len().div_ceil(32);
+    let any_guard = needs_guard.iter().any(|&g| g);
+    // As the runtime's lookup: with one word and its high bits free, the
+    // words also carry the 3x3 block the guard reads first, and a last
+    // rule that matches every window and says STAY.
+    let carries = any_guard && words == 1 && compiled.len() <= C_BLOCK_SHIFT as usize;
+    let sentinel = compiled.len() < 32 * words;
     let shifts: Vec<u32> = {
-        let mut left = crate::runtime::lookup::constrained_bits(&compiled);
+        let mut left = crate::runtime::lookup::covered_bits(&compiled, carries);
         let mut shifts = Vec::new();
         while left != 0 {
             let start = left.trailing_zeros();
@@ -428,6 +434,26 @@ fn lookup(out: &mut String, table: &Table, needs_guard: &[bool]) {
         let slot = ((1u32 << bit).wrapping_mul(DE_BRUIJN) >> 27) as usize;
         answers[w][slot] = rule.action.index() | if guard { 0x80 } else { 0 };
     }
+    for (c, &shift) in shifts.iter().enumerate() {
+        for v in 0..256u32 {
+            let entry = &mut admits[words - 1][c][v as usize];
+            if sentinel {
+                // The STAY rule, bit 31: its answer is 0, STAY, already.
+                *entry |= 1 << 31;
+            }
+            if carries {
+                // Bit 22 + j: the robot bit of the block's cell j where
+                // the chunk covers it, else one.
+                for (j, &cell) in crate::runtime::guard::BLOCK_CELLS.iter().enumerate() {
+                    let at = 2 * cell as u32;
+                    let covered = (shift..shift + 8).contains(&at);
+                    if !covered || (v >> (at - shift)) & 1 != 0 {
+                        *entry |= 1 << (C_BLOCK_SHIFT as usize + j);
+                    }
+                }
+            }
+        }
+    }
     out.push_str("// The rules in table order, bit i of word w being rule 32w + i:\n");
     for (i, rule) in table.rules().iter().enumerate() {
         let _ = writeln!(
@@ -436,6 +462,21 @@ fn lookup(out: &mut String, table: &Table, needs_guard: &[bool]) {
             i / 32,
             i % 32,
             comment_text(&rule.name)
+        );
+    }
+    if sentinel {
+        let _ = writeln!(
+            out,
+            "//   word {}, bit 31: every window, STAY (after the table's rules)",
+            words - 1
+        );
+    }
+    if carries {
+        let _ = writeln!(
+            out,
+            "// Bits {}..{} of word 0: the 3x3 block around the centre, for the guard.",
+            C_BLOCK_SHIFT,
+            C_BLOCK_SHIFT + 8
         );
     }
     out.push_str("// For each 8-bit chunk of the window that a rule constrains (the window\n// shifted right by ");
@@ -482,13 +523,18 @@ fn lookup(out: &mut String, table: &Table, needs_guard: &[bool]) {
         );
     }
     out.push_str("    uint32_t alive;\n    uint8_t answer;\n");
-    let any_guard = needs_guard.iter().any(|&g| g);
+    if carries {
+        out.push_str("    uint32_t rules;\n");
+    }
     for w in 0..words {
-        let present = if (w + 1) * 32 <= compiled.len() {
+        let mut present = if (w + 1) * 32 <= compiled.len() {
             u32::MAX
         } else {
             (1u32 << (compiled.len() - 32 * w)) - 1
         };
+        if sentinel && w + 1 == words {
+            present |= 1 << 31;
+        }
         let terms: Vec<String> = (0..shifts.len())
             .map(|c| format!("lrc_admits[{w}][{c}][chunk{c}]"))
             .collect();
@@ -499,24 +545,67 @@ fn lookup(out: &mut String, table: &Table, needs_guard: &[bool]) {
             let _ = writeln!(out, "    alive = {};", terms.join("\n        & "));
         }
         out.push_str("    if (alive != 0u) {\n");
+        let bits = if carries {
+            let _ = writeln!(
+                out,
+                "        rules = alive & UINT32_C(0x{:08x});",
+                !(0x1ffu32 << C_BLOCK_SHIFT)
+            );
+            "rules"
+        } else {
+            "alive"
+        };
         let _ = writeln!(
             out,
-            "        answer = lrc_answers[{w}][((alive & (0u - alive)) * UINT32_C(0x{DE_BRUIJN:08x})) >> 27];"
+            "        answer = lrc_answers[{w}][(({bits} & (0u - {bits})) * UINT32_C(0x{DE_BRUIJN:08x})) >> 27];"
         );
-        if any_guard {
+        if carries {
+            // One test: a guarded rule whose ring does not settle it.
+            let _ = writeln!(
+                out,
+                "        if ((((uint32_t)answer >> 7) & (lrc_block_joins_at((alive >> {C_BLOCK_SHIFT}) & 0777u) ^ 1u)) != 0u) {{\n\
+                 \x20           return lrc_guarded(window, (lrc_label)(answer & 127u));\n\
+                 \x20       }}\n\
+                 \x20       return (lrc_label)(answer & 127u);"
+            );
+        } else if any_guard {
             out.push_str(
                 "        if (answer >= 128u) {\n\
                  \x20           return lrc_guarded(window, (lrc_label)(answer - 128u));\n\
-                 \x20       }\n",
+                 \x20       }\n\
+                 \x20       return answer;",
             );
+            out.push('\n');
+        } else {
+            out.push_str("        return answer;\n");
         }
-        out.push_str("        return answer;\n    }\n");
+        out.push_str("    }\n");
     }
     out.push_str("    return LRC_STAY;\n}\n");
 }
 
-/// `lrc_runtime::guard::proves_connected` in C, on 32-bit words.
-const GUARD: &str = "\
+/// Where the C lookup's one word carries the 3x3 block: bits 22..30, below
+/// the STAY rule's bit 31 (so at most 22 rules).
+const C_BLOCK_SHIFT: u32 = 22;
+
+/// `lrc_runtime::guard::proves_connected` in C, on 32-bit words, and the
+/// same algorithm: the ring's table bit, else a flood six steps between
+/// tests. The table is the runtime's (`guard::block_joins`), written out.
+fn guard_source() -> String {
+    let words: Vec<String> = (0..16u32)
+        .map(|w| {
+            let bits = (0..32u32)
+                .filter(|&i| crate::runtime::guard::block_joins(32 * w + i))
+                .fold(0u32, |acc, i| acc | 1 << i);
+            format!("UINT32_C(0x{bits:08x})")
+        })
+        .collect();
+    let rows: Vec<String> = words
+        .chunks(4)
+        .map(|row| format!("    {},", row.join(", ")))
+        .collect();
+    format!(
+        "\
 // The guard (lrc_runtime::guard): whether the window proves that the modules
 // other than the centre stay one group when the centre leaves, i.e. its edge
 // neighbours are joined by modules inside the window without the centre. Bit
@@ -527,53 +616,75 @@ const GUARD: &str = "\
 #define LRC_CENTRE UINT32_C(0x0001000)
 #define LRC_EDGE UINT32_C(0x0022880)
 
+// Bit b: whether the ring of the 3x3 block b around the centre (bit 3c + r
+// the cell of column c + 1 and row r + 1, bit 4 the centre, ignored) joins
+// the centre's edge neighbours: at most one of them is a module, or one run
+// of ring cells holds them all.
+static const uint32_t lrc_block_joins[16] = {{
+{}
+}};
+
+static uint32_t lrc_block_joins_at(uint32_t block)
+{{
+    return (lrc_block_joins[(block >> 5) & 15u] >> (block & 31u)) & 1u;
+}}
+
 // The even bits of x (the module bits of 16 cells), gathered low.
 static uint32_t lrc_even_bits(uint32_t x)
-{
+{{
     x &= UINT32_C(0x55555555);
     x = (x | (x >> 1)) & UINT32_C(0x33333333);
     x = (x | (x >> 2)) & UINT32_C(0x0f0f0f0f);
     x = (x | (x >> 4)) & UINT32_C(0x00ff00ff);
     x = (x | (x >> 8)) & UINT32_C(0x0000ffff);
     return x;
-}
+}}
 
-// A flood fill from the lowest edge neighbour through the other modules;
-// true when it reaches every edge neighbour (always with at most one).
+// The ring's table bit; else a flood from the lowest edge neighbour through
+// the other modules, six steps between tests (a test per step would branch
+// as often as windows differ), true when it reaches every edge neighbour.
 static int lrc_proves_connected(uint64_t window)
-{
+{{
     uint32_t modules = lrc_even_bits((uint32_t)window)
         | (lrc_even_bits((uint32_t)(window >> 32)) << 16);
     uint32_t others = modules & LRC_CELLS & ~LRC_CENTRE;
     uint32_t edge = others & LRC_EDGE;
-    uint32_t reach;
-    if ((edge & (edge - 1u)) == 0u) {
+    uint32_t reach = edge & (0u - edge);
+    uint32_t before;
+    int step;
+    if (lrc_block_joins_at(((others >> 6) & 07u) | ((others >> 8) & 070u)
+            | ((others >> 10) & 0700u))) {{
         return 1;
-    }
-    reach = edge & (0u - edge);
-    for (;;) {
-        // North is k - 1 and south k + 1 within a column; a shift across a
-        // column's end is dropped.
-        uint32_t next = (reach | ((reach >> 1) & ~LRC_ROW4)
-            | ((reach << 1) & ~LRC_ROW0) | (reach >> 5) | (reach << 5))
-            & others;
-        if ((next & edge) == edge) {
+    }}
+    for (;;) {{
+        before = reach;
+        for (step = 0; step < 6; ++step) {{
+            before = reach;
+            // North is k - 1 and south k + 1 within a column; a shift
+            // across a column's end is dropped.
+            reach = (reach | ((reach >> 1) & ~LRC_ROW4)
+                | ((reach << 1) & ~LRC_ROW0) | (reach >> 5) | (reach << 5))
+                & others;
+        }}
+        if ((reach & edge) == edge) {{
             return 1;
-        }
-        if (next == reach) {
+        }}
+        if (reach == before) {{
             return 0;
-        }
-        reach = next;
-    }
-}
+        }}
+    }}
+}}
 
 // `label`, or STAY when the window cannot prove the move keeps the robot
 // connected: the answer of a rule whose pattern does not prove it.
 static lrc_label lrc_guarded(uint64_t window, lrc_label label)
-{
+{{
     return lrc_proves_connected(window) ? label : LRC_STAY;
+}}
+",
+        rows.join("\n")
+    )
 }
-";
 
 /// `s` as text inside a C `//` comment: printable ASCII stays, but for a
 /// backslash (a line splice before a line's end), the second `?` of `??`

@@ -279,7 +279,9 @@ fn lookup(out: &mut String, table: &Table) {
     let compiled = table.compile();
     let guarded = needs_guard(table);
     let words = compiled.len().div_ceil(64);
-    let chunks = crate::runtime::lookup::chunk_count(&compiled);
+    let carries =
+        crate::runtime::lookup::carries_block(compiled.len(), words, guarded.iter().any(|&g| g));
+    let chunks = crate::runtime::lookup::chunk_count(&compiled, carries);
     out.push_str(
         "use lrc_runtime::lookup::Lookup;\n\
          use lrc_runtime::{CompiledRule, Controller, Label, WindowKey};\n\
@@ -316,7 +318,9 @@ fn lookup(out: &mut String, table: &Table) {
     out.push_str(
         "/// For each 8-bit chunk of the key a rule constrains, the set of rules\n\
          /// each of its values admits, built by the compiler from `RULES`; bit i\n\
-         /// of the last argument: rule i's move passes the runtime's guard.\n",
+         /// of the last argument: rule i's move passes the runtime's guard (a\n\
+         /// one-word lookup with such a rule also covers the 3×3 block around\n\
+         /// the centre, which the guard reads first).\n",
     );
     let _ = writeln!(
         out,

@@ -46,7 +46,7 @@ fn parse(text: &str) -> Table {
 }
 
 /// The C compiler (`$CC`, else `cc`), or `None` after a loud message.
-fn cc(test: &str) -> Option<String> {
+pub(crate) fn cc(test: &str) -> Option<String> {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
     let works = Command::new(&cc)
         .arg("--version")
@@ -66,7 +66,7 @@ fn cc(test: &str) -> Option<String> {
 }
 
 /// The flags the issue names, then stricter ones firmware builds use.
-const STRICT: &[&str] = &[
+pub(crate) const STRICT: &[&str] = &[
     "-std=c99",
     "-Wall",
     "-Wextra",
@@ -81,7 +81,7 @@ const STRICT: &[&str] = &[
     "-Wundef",
 ];
 
-fn run(cmd: &mut Command) -> std::process::Output {
+pub(crate) fn run(cmd: &mut Command) -> std::process::Output {
     let out = cmd.output().expect("the command runs");
     assert!(
         out.status.success(),

@@ -12,6 +12,7 @@ mod demos;
 mod docs;
 mod emit_c;
 mod emit_rust;
+mod guard;
 mod learn_cli;
 mod learn_reference;
 mod minimise_espresso;

@@ -12,9 +12,15 @@
 //! A key design decision is to guard in the runtime rather than only in the
 //! patterns: every table lrc writes, interprets or emits then keeps the
 //! robot connected in every world, windows no episode ever reached
-//! included, at the cost of one flood fill over 24 bits for each decided
-//! move (STAY costs nothing). A table opts out only by saying so in its
-//! header (`meta unguarded`).
+//! included, at the cost of one table bit for each decided move (STAY
+//! costs nothing), and a flood fill over 24 bits where the mover's ring
+//! does not settle it. A table opts out only by saying so in its header
+//! (`meta unguarded`).
+//!
+//! The flood is written for a processor that guesses branches: it takes
+//! several steps between tests, since a test per step is a branch that
+//! follows the window and is mispredicted as often as windows differ,
+//! which costs more than the steps it saves.
 //!
 //! This is the criterion of `lrc check`'s hazards (a petgraph search there);
 //! the two are compared on random windows by the `lrc` tests.
@@ -51,19 +57,8 @@ const fn spread(x: u32) -> u32 {
 
 /// The ring's cells clockwise from north, as cell indices k = 5c + r: N,
 /// NE, E, SE, S, SW, W, NW. Consecutive ones (and NW, N) share an edge.
+#[cfg(test)]
 const RING: [usize; 8] = [11, 16, 17, 18, 13, 8, 7, 6];
-
-/// The ring's modules as 8 bits, bit i for `RING[i]`.
-#[inline]
-const fn ring_index(others: u32) -> u32 {
-    let mut out = 0;
-    let mut i = 0;
-    while i < 8 {
-        out |= ((others >> RING[i]) & 1) << i;
-        i += 1;
-    }
-    out
-}
 
 /// For each ring of 8 bits: whether its edge neighbours (bits 0, 2, 4, 6)
 /// all lie in one run of present cells around the cycle (trivially, when
@@ -111,6 +106,55 @@ const fn ring_table() -> [u32; 8] {
     table
 }
 
+/// The 3×3 block around the centre as 9 bits, bit 3c + r for the cell of
+/// column c + 1 and row r + 1 (the centre, bit 4, is clear in `others`):
+/// three shifts of `others`' consecutive column bits, no per-cell work.
+#[inline]
+const fn block(others: u32) -> u32 {
+    (others >> 6) & 0o7 | (others >> 8) & 0o70 | (others >> 10) & 0o700
+}
+
+/// The block bit (see [`block`]) of each ring cell, clockwise from north:
+/// N, NE, E, SE, S, SW, W, NW.
+const BLOCK_OF_RING: [u32; 8] = [3, 6, 7, 8, 5, 2, 1, 0];
+
+/// The cell index k = 5c + r of each bit of a block (the centre's, bit 4,
+/// included): what a lookup that carries the block reads.
+pub const BLOCK_CELLS: [usize; 9] = [6, 7, 8, 11, 12, 13, 16, 17, 18];
+
+/// Whether the ring of a 9-bit block (bit 3c + r: the cell of column
+/// c + 1 and row r + 1 of the window, bit 4 the centre and ignored) joins
+/// the mover's edge neighbours, so that [`proves_connected`] holds: at
+/// most one of them is a module, or one run of ring cells holds them all.
+/// The lookup shape reads the block off its tables and calls this first.
+#[inline]
+pub const fn block_joins(block: u32) -> bool {
+    let b = block & 0o777;
+    BLOCK_JOINS[(b >> 5) as usize] & (1 << (b & 31)) != 0
+}
+
+/// [`ring_joins`] for every 9-bit block: bit b of the table is whether
+/// block b's ring joins its edge neighbours (zero or one of them included).
+const BLOCK_JOINS: [u32; 16] = block_table();
+
+const fn block_table() -> [u32; 16] {
+    let mut table = [0u32; 16];
+    let mut b = 0u32;
+    while b < 512 {
+        let mut ring = 0u32;
+        let mut i = 0;
+        while i < 8 {
+            ring |= ((b >> BLOCK_OF_RING[i]) & 1) << i;
+            i += 1;
+        }
+        if ring_joins(ring as u8) {
+            table[(b >> 5) as usize] |= 1 << (b & 31);
+        }
+        b += 1;
+    }
+    table
+}
+
 /// Whether the window proves that the modules other than the centre stay
 /// one group when the centre leaves: its edge neighbours (those that are
 /// modules) are joined by a path of modules inside the window that avoids
@@ -118,28 +162,43 @@ const fn ring_table() -> [u32; 8] {
 #[inline]
 pub const fn proves_connected(key: WindowKey) -> bool {
     let others = modules(key) & !(1 << CENTRE);
-    let edge = others & EDGE;
-    if edge & edge.wrapping_sub(1) == 0 {
-        return true; // zero or one edge neighbour
-    }
-    // Most windows are decided by the mover's 8-cell ring alone: its cells
-    // in clockwise order form a cycle of edge-adjacent cells, and the edge
-    // neighbours are joined there when one run of present ring cells holds
-    // them all.
-    if ring_joins(ring_index(others) as u8) {
+    // Most windows are decided by the mover's 8-cell ring alone (at most
+    // one edge neighbour, or one run of ring cells holding them all): one
+    // bit of a 64-byte table indexed by the 3×3 block.
+    if block_joins(block(others)) {
         return true;
     }
-    // Else flood from the lowest edge neighbour through the other modules.
+    floods_join(others)
+}
+
+/// How many steps the flood takes with no test between them: nearly every
+/// flood of a window whose ring does not join its edge neighbours reaches
+/// them all or stops growing by then (the longest, round the window's
+/// border, take more).
+const FLOOD_STEPS: usize = 6;
+
+/// Whether a flood from the lowest edge neighbour through `others` (the
+/// modules but the centre) reaches every edge neighbour. It takes
+/// [`FLOOD_STEPS`] steps before it tests anything, so that the window
+/// decides the one branch that follows in all but a few cases: a branch
+/// on the number of steps would be mispredicted as often as windows
+/// differ, and costs more than the steps it saves.
+#[inline]
+const fn floods_join(others: u32) -> bool {
+    let edge = others & EDGE;
     let mut reach = edge & edge.wrapping_neg();
     loop {
-        if reach & edge == edge {
-            return true;
+        let mut before = reach;
+        let mut step = 0;
+        while step < FLOOD_STEPS {
+            before = reach;
+            reach = spread(reach) & others;
+            step += 1;
         }
-        let next = spread(reach) & others;
-        if next == reach {
-            return false;
+        let joined = reach & edge == edge;
+        if joined | (reach == before) {
+            return joined;
         }
-        reach = next;
     }
 }
 
@@ -204,6 +263,66 @@ mod tests {
         assert!(proves_connected(tip));
         // STAY is never touched.
         assert_eq!(guard(bridge, Label::Stay), Label::Stay);
+    }
+
+    /// The guard as it was before the block table (kept as the reference
+    /// the new one must equal): at most one edge neighbour, else the ring
+    /// gathered cell by cell, else the flood fill.
+    fn reference(key: WindowKey) -> bool {
+        let others = modules(key) & !(1 << CENTRE);
+        let edge = others & EDGE;
+        if edge & edge.wrapping_sub(1) == 0 {
+            return true;
+        }
+        let mut ring = 0u32;
+        for (i, &k) in RING.iter().enumerate() {
+            ring |= ((others >> k) & 1) << i;
+        }
+        if ring_joins(ring as u8) {
+            return true;
+        }
+        let mut reach = edge & edge.wrapping_neg();
+        loop {
+            if reach & edge == edge {
+                return true;
+            }
+            let next = spread(reach) & others;
+            if next == reach {
+                return false;
+            }
+            reach = next;
+        }
+    }
+
+    /// The key whose robot bits are `robots` (bit k: cell k, the centre
+    /// set whatever bit 12 says) and whose other cells are empty.
+    fn robots_key(robots: u32) -> WindowKey {
+        let mut bits = 0u64;
+        for k in 0..25 {
+            if (robots >> k) & 1 != 0 || k == CENTRE {
+                bits |= 1 << (2 * k);
+            }
+        }
+        WindowKey::from_bits(bits).expect("a valid key")
+    }
+
+    #[test]
+    fn the_guard_equals_the_reference_on_every_arrangement_of_modules() {
+        // The guard reads the robot bits alone (obstacles are not modules,
+        // which `the_modules_bits_are_the_cells_robot_bits` pins), so the
+        // 2^24 arrangements of the 24 cells around the centre are all its
+        // inputs.
+        let (mut differ, mut first) = (0u32, None);
+        for robots in 0..1u32 << 24 {
+            // Bits 0..11 are cells 0..11, bits 12..23 cells 13..24.
+            let robots = (robots & 0xfff) | (robots >> 12) << 13;
+            let key = robots_key(robots);
+            if proves_connected(key) != reference(key) {
+                differ += 1;
+                first = first.or(Some(key));
+            }
+        }
+        assert_eq!(differ, 0, "the guard differs, first on\n{}", first.unwrap());
     }
 
     /// The plain flood fill, without the ring's shortcut.

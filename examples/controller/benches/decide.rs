@@ -174,14 +174,22 @@ fn sizes(subjects: &[Subject]) {
     for s in subjects {
         let (table, _) = common::interpreted(s.path);
         let rules = table.compile();
-        let chunks = lrc::runtime::lookup::chunk_count(&rules);
         let words = rules.len().div_ceil(64);
+        let guarded = table.header().guarded()
+            && table
+                .self_guarded()
+                .iter()
+                .zip(&rules)
+                .any(|(&proved, r)| !proved && r.action != Label::Stay);
+        let carries = lrc::runtime::lookup::carries_block(rules.len(), words, guarded);
+        let chunks = lrc::runtime::lookup::chunk_count(&rules, carries);
         println!(
-            "{}: {} rules, {} constrained key bits in {chunks} chunks; Rust lookup tables {} bytes",
+            "{}: {} rules, {} constrained key bits in {chunks} chunks{}; Rust lookup tables {} bytes",
             s.name,
             rules.len(),
             lrc::runtime::lookup::constrained_bits(&rules).count_ones(),
-            chunks * 256 * words * 8 + words * 80 + chunks * 4
+            if carries { " (with the guard's 3x3 block)" } else { "" },
+            chunks * 256 * words * 8 + words * 88 + chunks * 4
         );
         for (shape, shape_name) in [(CShape::Chain, "chain"), (CShape::Lookup, "lookup")] {
             let settings = CSettings::builder().shape(shape).build().expect("valid");
