@@ -322,11 +322,21 @@ fn lookup(out: &mut String, table: &Table) {
          /// one-word lookup with such a rule also covers the 3×3 block around\n\
          /// the centre, which the guard reads first).\n",
     );
-    let _ = writeln!(
-        out,
-        "static LOOKUP: Lookup<{words}, {chunks}> = Lookup::new(&RULES, [{}]);",
-        guard_words.join(", ")
-    );
+    // Laid out as rustfmt lays it out (lines of at most 100 columns).
+    let head = format!("static LOOKUP: Lookup<{words}, {chunks}> = Lookup::new(");
+    let array = format!("[{}]", guard_words.join(", "));
+    let one_line = format!("{head}&RULES, {array});");
+    if one_line.len() <= 100 {
+        let _ = writeln!(out, "{one_line}");
+    } else if array.len() + 5 <= 100 {
+        let _ = writeln!(out, "{head}\n    &RULES,\n    {array},\n);");
+    } else {
+        let _ = writeln!(out, "{head}\n    &RULES,\n    [");
+        for w in &guard_words {
+            let _ = writeln!(out, "        {w},");
+        }
+        let _ = writeln!(out, "    ],\n);");
+    }
     out.push('\n');
     decide_doc(out, table);
     let _ = writeln!(

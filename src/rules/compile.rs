@@ -67,13 +67,15 @@ impl Table {
     }
 
     /// Per rule, whether its pattern alone proves its move safe: every
-    /// window it matches where the move is legal proves the robot stays
-    /// connected ([`super::counterexample`] finds none), so the guard never
-    /// changes its answer. STAY rules are trivially so.
+    /// window it matches proves the robot stays connected
+    /// ([`super::unproved_window`] finds none; where the move is blocked
+    /// too, or the guard would turn a blocked move into STAY and emitted
+    /// code without it would decide otherwise), so the guard never changes
+    /// its answer. STAY rules are trivially so.
     pub fn self_guarded(&self) -> Vec<bool> {
         self.compile()
             .iter()
-            .map(|r| super::counterexample(r, |_| true).is_none())
+            .map(|r| super::unproved_window(r).is_none())
             .collect()
     }
 

@@ -28,7 +28,7 @@ use crate::runtime::{Label, SIDE};
 
 pub use compile::TableController;
 pub use print::print;
-pub use proof::counterexample;
+pub use proof::{counterexample, unproved_window};
 pub use read::parse;
 
 /// The meta key by which a table opts out of the runtime's guard

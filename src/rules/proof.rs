@@ -48,6 +48,23 @@ fn admitted(rule: &CompiledRule, k: usize) -> Vec<Cell> {
 /// `fires` holds (the rule decides there, no earlier rule matching first),
 /// else the first.
 pub fn counterexample(rule: &CompiledRule, fires: impl Fn(WindowKey) -> bool) -> Option<WindowKey> {
+    find_unproved(rule, true, fires)
+}
+
+/// A window `rule` matches that cannot prove the robot stays connected,
+/// its move legal there or not, or `None` when every window it matches
+/// proves it (or the rule is STAY): then the runtime's guard never changes
+/// the rule's answer, not even where the move is blocked, and emitted code
+/// may leave the guard out and still decide as the interpreter does.
+pub fn unproved_window(rule: &CompiledRule) -> Option<WindowKey> {
+    find_unproved(rule, false, |_| true)
+}
+
+fn find_unproved(
+    rule: &CompiledRule,
+    legal_only: bool,
+    fires: impl Fn(WindowKey) -> bool,
+) -> Option<WindowKey> {
     if rule.action == Label::Stay {
         return None;
     }
@@ -84,7 +101,7 @@ pub fn counterexample(rule: &CompiledRule, fires: impl Fn(WindowKey) -> bool) ->
         for (i, &k) in ring.iter().enumerate() {
             key = key.with_cell(k, choices[i][index[i]]);
         }
-        if legal(key, rule.action) && !proves_connected(key) {
+        if (!legal_only || legal(key, rule.action)) && !proves_connected(key) {
             if fires(key) {
                 return Some(key);
             }

@@ -95,6 +95,10 @@ fn seen(run: &Run<'_>, controller: &dyn Controller) -> Seen {
     }
 }
 
+/// A candidate judged: its index, its gain in successes, and the new
+/// outcome of each episode that reads its window.
+type Judged = (usize, i64, Vec<(usize, Seen)>);
+
 /// The configuration a failing episode ends in, and the modules to
 /// relabel there: every module when it is stuck, the livelock's movers on
 /// a timeout.
@@ -201,7 +205,7 @@ pub fn repair_lessons(
         });
         // A candidate must first mend the episode it comes from; then only
         // the episodes that read its window can change.
-        let judged: Vec<(usize, i64, Vec<(usize, Seen)>)> = cands
+        let judged: Vec<Judged> = cands
             .par_iter()
             .enumerate()
             .filter_map(|(j, &(key, _, dir))| {

@@ -250,84 +250,49 @@ fn the_obstacle_demonstration_is_pinned() {
     assert!(end.modules().iter().eq(shifted.iter()));
 }
 
-/// `taught/obstacles/` (written by `lrc teach --teacher
-/// rules/eastward-obstacles.lr --worlds courses`, README "Evaluation")
-/// checks like any demonstration, and every label in it is what its
-/// teacher decides in that window (a blocked move counts as STAY): the
-/// files say they are the teacher's answers, and they are.
+/// The main job's `demos/` and the terrain gait's `terrain/` learn from
+/// people and the planners only: every file is people's (no header, at the
+/// top of its folder) or taught by `builtin:repair` or `builtin:planner`
+/// (under `FOLDER/taught/`); no hand-written table teaches either, and the
+/// taught files hold labels.
 #[test]
-fn the_obstacle_lessons_are_the_obstacle_teachers_answers() {
-    use lrc::lattice::check_local;
-    use lrc::runtime::{Cell, Controller, Label};
-    let set = lrc::demo::load(&[root().join("taught/obstacles")]).unwrap();
-    assert_eq!(set.demos.len(), 405);
-    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
-    assert_eq!(samples.len(), 405);
-    let teacher =
-        lrc::controllers::load(root().join("rules/eastward-obstacles.lr").to_str().unwrap())
-            .unwrap();
-    let mut moves = 0;
-    for s in &samples {
-        let decided = teacher.decide(s.key);
-        let effective = if decided != Label::Stay
-            && check_local(|dx, dy| s.key.at(dx, dy).unwrap_or(Cell::Empty), decided).is_ok()
-        {
-            decided
-        } else {
-            Label::Stay
-        };
-        assert_eq!(s.label, effective, "{}", s.key);
-        moves += usize::from(effective != Label::Stay);
-    }
-    assert!(moves > 100, "{moves} of the lessons are moves");
-    // Some of them see an obstacle: the lessons are about the courses.
-    assert!(samples
-        .iter()
-        .any(|s| (0..25).any(|k| s.key.bits() >> (2 * k + 1) & 1 == 1)));
-}
-
-/// The terrain gait (issue 19: tunnels and platforms) learns from people and
-/// the planner only: every file in `terrain/` is people's (no header, at the
-/// top of `terrain/`) or was taught by `builtin:planner` (in
-/// `terrain/taught/`); no hand-written table teaches it, and the taught
-/// files hold labels. (It joins the main job's `demos/` once its table walks
-/// the flat floor as well as the hand-taught one does.)
-#[test]
-fn terrain_is_written_by_people_or_taught_by_the_planner() {
+fn demos_and_terrain_are_written_by_people_or_taught_by_the_planners() {
     use lrc::demo::Author;
-    let set = lrc::demo::load(&[root().join("terrain")]).unwrap();
-    let (mut people, mut taught) = (0, 0);
-    for f in &set.files {
-        let rel = std::path::Path::new(&f.path)
-            .strip_prefix(root())
-            .map(|p| p.display().to_string())
-            .unwrap_or_else(|_| f.path.clone());
-        match &f.author {
-            Author::People => {
-                people += 1;
-                assert_eq!(
-                    std::path::Path::new(&rel).parent(),
-                    Some(std::path::Path::new("terrain")),
-                    "{rel}: people's files sit at the top of terrain/"
-                );
-            }
-            Author::Taught(t) => {
-                taught += 1;
-                assert!(
-                    t.teacher.starts_with("builtin:planner"),
-                    "{rel} is taught by {}",
-                    t.teacher
-                );
-                assert!(rel.starts_with("terrain/taught/"), "{rel}");
+    for folder in ["demos", "terrain"] {
+        let set = lrc::demo::load(&[root().join(folder)]).unwrap();
+        let (mut people, mut taught) = (0, 0);
+        for f in &set.files {
+            let rel = std::path::Path::new(&f.path)
+                .strip_prefix(root())
+                .map(|p| p.display().to_string())
+                .unwrap_or_else(|_| f.path.clone());
+            match &f.author {
+                Author::People => {
+                    people += 1;
+                    assert_eq!(
+                        std::path::Path::new(&rel).parent(),
+                        Some(std::path::Path::new(folder)),
+                        "{rel}: people's files sit at the top of {folder}/"
+                    );
+                }
+                Author::Taught(t) => {
+                    taught += 1;
+                    assert!(
+                        t.teacher.starts_with("builtin:planner") || t.teacher == "builtin:repair",
+                        "{rel} is taught by {}",
+                        t.teacher
+                    );
+                    assert!(rel.starts_with(&format!("{folder}/taught/")), "{rel}");
+                }
             }
         }
+        assert!(
+            people >= 2 && taught >= 1,
+            "{folder}: {people} people's, {taught} taught"
+        );
+        let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
+        assert!(samples.iter().any(|s| !set.by_people(s.origin.demo)));
     }
-    assert!(
-        people >= 2 && taught >= 1,
-        "{people} people's, {taught} taught"
-    );
-    let samples = lrc::dataset::TrainingSet::from_demos(&set).samples;
-    assert!(samples.iter().any(|s| !set.by_people(s.origin.demo)));
 }
 
 /// Every start in a folder of world files, with its goal.

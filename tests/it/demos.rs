@@ -155,14 +155,14 @@ fn demos_check_exits_0_and_prints_the_report() {
         out.contains("obstacle-4x4 (demos/obstacle-4x4.demo): moves 184"),
         "{out}"
     );
-    // The teacher's recorded base and its lessons (`demos/taught/flat/`).
+    // The repair teacher's lessons (`demos/taught/flat/`).
     assert!(
-        out.contains("3x3-sequential (demos/taught/flat/base-3x3-sequential.demo): moves "),
+        out.contains("taught-1-1 (demos/taught/flat/round-01.demo): moves 0, "),
         "{out}"
     );
     // Labels counted by who wrote them, told by the files' headers.
     assert!(
-        out.contains("\nlabels by author: people 755, people (reviewed corrections from rules/eastward.lr) 9, rules/eastward.lr (round 0) 692, "),
+        out.contains("\nlabels by author: people 864, builtin:repair (round 1) 11, builtin:repair (round 2) 6\n"),
         "{out}"
     );
     assert!(out.contains("\ntotal: demonstrations "), "{out}");
@@ -189,7 +189,6 @@ fn samples_to_stdout_and_to_a_file_are_the_same_bytes() {
     let (_, stdout, _) = lrc(&["samples", "demos/"]);
     let (_, again, _) = lrc(&[
         "samples",
-        "demos/corrections/eastward.demo",
         "demos/east-4x4.demo",
         "demos/east-narrow.demo",
         "demos/east-small.demo",

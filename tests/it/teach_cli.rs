@@ -333,7 +333,7 @@ fn teaching_records_a_base_verifies_small_starts_and_writes_the_last_table() {
     assert!(code == 0 || code == 1, "{stderr}");
     assert!(stdout.contains("verified  yielded"), "{stdout}");
     assert!(stdout.contains(" clean "), "{stdout}");
-    assert!(stdout.contains("(the last round's table)"), "{stdout}");
+    assert!(stdout.contains("(the last kept round's table)"), "{stdout}");
     let base = std::fs::read_to_string(taught.join("base-2x2-sequential.demo")).unwrap();
     assert!(base.contains("  decisions only\n"), "{base}");
     // The table names the taught files it learned from, where they are.

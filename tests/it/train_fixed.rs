@@ -60,8 +60,20 @@ fn no_loo_writes_the_same_model_file_as_the_counted_run() {
 #[test]
 fn rls_at_fixed_parameters_trains_beyond_the_leave_one_out_limit() {
     let dir = tempfile::tempdir().unwrap();
+    // The main job's samples three times over: beyond the limit.
+    let (code, samples, err) = lrc(&["samples", "demos/", "--format", "libsvm"]);
+    assert_eq!(code, 0, "{err}");
+    let big = dir.path().join("big.libsvm");
+    std::fs::write(&big, samples.repeat(3)).unwrap();
+    let big = big.display().to_string();
     let fixed = [
-        "demos/", "--model", "rls", "--lambda", "0.001", "--gamma", "0.05",
+        big.as_str(),
+        "--model",
+        "rls",
+        "--lambda",
+        "0.001",
+        "--gamma",
+        "0.05",
     ];
     let ((code, text, err), model) = train(&dir, "rls.json", &fixed);
     assert_eq!(code, 0, "{err}");
@@ -78,7 +90,7 @@ fn rls_at_fixed_parameters_trains_beyond_the_leave_one_out_limit() {
     assert!(!out.is_empty());
     // The same set with a λ grid still needs the leave-one-out: refused.
     let grid = [
-        "demos/",
+        big.as_str(),
         "--model",
         "rls",
         "--lambda-grid",

@@ -144,7 +144,11 @@ pub(super) fn choose(points: &[GridPoint]) -> usize {
         if p.loocv_errors as f64 > within {
             continue;
         }
-        if best.is_none_or(|b| key(p).partial_cmp(&key(&points[b])) == Some(std::cmp::Ordering::Less)) {
+        let better = match best {
+            None => true,
+            Some(b) => key(p).partial_cmp(&key(&points[b])) == Some(std::cmp::Ordering::Less),
+        };
+        if better {
             best = Some(i);
         }
     }
