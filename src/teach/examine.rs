@@ -188,19 +188,8 @@ pub fn examine(
         .par_iter()
         .map(|run| {
             let start = run.start;
-            let (scheduler, seed) = (run.sim.scheduler(), run.sim.seed());
-            let episode = match scheduler {
-                Scheduler::Sequential => format!("{} sequential", start.name),
-                Scheduler::Random => format!("{} random seed {seed}", start.name),
-            };
-            let cfg = start
-                .sim_config(
-                    SimConfig::builder()
-                        .scheduler(scheduler)
-                        .seed(seed)
-                        .record_trace(true),
-                )
-                .expect("the default budget and the start's goal are valid");
+            let scheduler = run.sim.scheduler();
+            let (episode, cfg) = traced(run);
             let mut windows = BTreeSet::new();
             let mut lessons = Vec::new();
             let mut asked = BTreeSet::new();
@@ -293,6 +282,25 @@ pub fn examine(
         .map(Vec::len)
         .sum();
     Ok(ex)
+}
+
+/// A run's episode name (`4x4 random seed 3`) and its settings with the
+/// trace recorded, as the examination runs it.
+pub(super) fn traced(run: &crate::sim::Run<'_>) -> (String, SimConfig) {
+    let (start, scheduler, seed) = (run.start, run.sim.scheduler(), run.sim.seed());
+    let episode = match scheduler {
+        Scheduler::Sequential => format!("{} sequential", start.name),
+        Scheduler::Random => format!("{} random seed {seed}", start.name),
+    };
+    let cfg = start
+        .sim_config(
+            SimConfig::builder()
+                .scheduler(scheduler)
+                .seed(seed)
+                .record_trace(true),
+        )
+        .expect("the default budget and the start's goal are valid");
+    (episode, cfg)
 }
 
 /// The first wrong decision of a failing episode, from its trace.

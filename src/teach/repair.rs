@@ -103,21 +103,11 @@ type Judged = (usize, i64, Vec<(usize, Seen)>);
 /// relabel there: every module when it is stuck, the livelock's movers on
 /// a timeout.
 fn failure_end(run: &Run<'_>, controller: &dyn Controller) -> Option<(World, Vec<Pos>, String)> {
-    let sim = run.start.sim_config(
-        SimConfig::builder()
-            .scheduler(run.sim.scheduler())
-            .seed(run.sim.seed())
-            .record_trace(true),
-    );
-    let sim = sim.ok()?;
+    let (episode, sim) = traced(run);
     let report = run_episode(&run.start.world, controller, &sim);
     if report.outcome.is_success() {
         return None;
     }
-    let episode = match run.sim.scheduler() {
-        Scheduler::Sequential => format!("{} sequential", run.start.name),
-        Scheduler::Random => format!("{} random seed {}", run.start.name, run.sim.seed()),
-    };
     let failure = first_failure(
         &episode,
         &run.start.world,
