@@ -1,6 +1,6 @@
 // Generates the C of every table in rules/ (`lrc::emit::c`, as `lrc emit
-// --c` does) under OUT_DIR in both shapes, the chain and the lookup, and
-// compiles each with the cc crate. Each file's names carry their own
+// --c` does) under OUT_DIR in every shape, the chain, the lookup and the
+// packed byte string, and compiles each with the cc crate. Each file's names carry their own
 // prefix (`lrc emit --c --prefix`: `demos_lookup_decide`, …), so all of
 // them link into one binary.
 use std::path::PathBuf;
@@ -21,7 +21,11 @@ fn main() {
         println!("cargo:rerun-if-changed={path}");
         let source = lrc::io::read_source(path.as_ref()).unwrap_or_else(|e| fail(&e));
         let table = lrc::rules::parse(&source).unwrap_or_else(|e| fail(&e));
-        for (shape, shape_name) in [(CShape::Chain, "chain"), (CShape::Lookup, "lookup")] {
+        for (shape, shape_name) in [
+            (CShape::Chain, "chain"),
+            (CShape::Lookup, "lookup"),
+            (CShape::Packed, "packed"),
+        ] {
             let prefix = format!("{name}_{shape_name}");
             let settings = CSettings::builder()
                 .shape(shape)

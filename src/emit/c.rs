@@ -22,9 +22,11 @@
 //! (`tests/emit_c.rs` compiles it, and checks its decisions against the
 //! interpreter).
 //!
-//! Two shapes ([`CShape`]): the chain (default), one `if` per rule in table
-//! order, the smallest code (what a Cortex-M0 gets: `.ci/run` holds
-//! `rules/demos.lr`'s within 2 KB); and the lookup, the rules as bit sets
+//! Three shapes ([`CShape`]): the chain (default), one `if` per rule in
+//! table order, small for a few dozen rules; the packed byte string, a
+//! byte per tested cell read by one loop, the smallest for many rules (what
+//! a Cortex-M0 with little flash takes: `.ci/run` reports
+//! `rules/demos.lr`'s against 2 KB) and the slowest; and the lookup, the rules as bit sets
 //! in `const` tables, one table per 8-bit chunk of the key a rule
 //! constrains, ANDed, the first match found by a de Bruijn multiply (the
 //! layout of `lrc_runtime::lookup`, on 32-bit words): a fixed number of
@@ -69,6 +71,9 @@ pub enum CShape {
     /// Bit sets of rules from one `const` table per 8-bit chunk of the key:
     /// the fastest, and larger.
     Lookup,
+    /// The rules as one `const` byte string read by a loop, a byte per
+    /// tested cell: the smallest, and the slowest.
+    Packed,
 }
 
 /// How to generate C: the shape and the prefix of the names.
@@ -352,6 +357,7 @@ fn source(table: &Table, origin: &str, header_name: &str, shape: CShape) -> Stri
             out.push_str("}\n");
         }
         CShape::Lookup => lookup(&mut out, table, &needs_guard),
+        CShape::Packed => packed(&mut out, table, &needs_guard),
     }
     out
 }
@@ -386,6 +392,138 @@ fn chain(out: &mut String, table: &Table, needs_guard: &[bool]) {
         out.push_str("    (void)window;\n");
     }
     out.push_str("    return LRC_STAY;\n");
+}
+
+/// The tests a byte of the packed shape can make on one cell, by the code in
+/// its top three bits, each as `mask << 2 | value` over the cell's two bits
+/// (bit 0 a module, bit 1 an obstacle): every (mask, value) with value
+/// within a non-zero mask. `x`, `o`, `+`, `#` and `.` are the first five.
+const PACKED_TESTS: [u8; 8] = [
+    0b01_00, 0b01_01, 0b10_00, 0b10_10, 0b11_00, 0b11_01, 0b11_10, 0b11_11,
+];
+
+/// The first value of a packed byte's low five bits that is not a cell
+/// (cells are 0..24): 25.. mark a rule's start.
+const PACKED_FIRST_HEAD: u8 = 25;
+
+/// A rule's first byte in the packed shape: its answer `a` (the label, plus
+/// 9 when its move passes the guard; [`PACKED_END`] after the last rule) as
+/// `25 + a / 8` in the low five bits and `a % 8` in the top three.
+fn packed_head(answer: u8) -> u8 {
+    debug_assert!(answer <= PACKED_END);
+    (PACKED_FIRST_HEAD + answer / 8) | (answer % 8) << 5
+}
+
+/// The answer of the head after the last rule.
+const PACKED_END: u8 = 18;
+
+/// The packed shape: the rules in table order as one byte string, each a
+/// head byte (its answer) and a byte per tested cell (the cell's number in
+/// the low five bits, the test's code in [`PACKED_TESTS`] in the top three),
+/// read by one loop: about one byte per tested cell in all, the smallest
+/// code for a table of many rules, at the price of reading every rule up
+/// to the first that matches.
+fn packed(out: &mut String, table: &Table, needs_guard: &[bool]) {
+    let compiled = table.compile();
+    let any_guard = needs_guard.iter().any(|&g| g);
+    let mut bytes: Vec<(String, Vec<u8>)> = Vec::new();
+    for ((rule, c), &guard) in table.rules().iter().zip(&compiled).zip(needs_guard) {
+        let answer = c.action.index() + if guard { 9 } else { 0 };
+        let mut code = vec![packed_head(answer)];
+        for cell in 0..25u8 {
+            let mask = (c.mask >> (2 * cell)) & 3;
+            if mask == 0 {
+                continue;
+            }
+            let value = (c.value >> (2 * cell)) & 3;
+            let test = PACKED_TESTS
+                .iter()
+                .position(|&t| u64::from(t) == mask << 2 | value)
+                .expect("a value lies within its mask") as u8;
+            code.push(cell | test << 5);
+        }
+        let last = c.mask == 0;
+        let shown = format!(
+            "{} -> {}{}",
+            comment_text(&rule.name),
+            c.action.name(),
+            if guard { ", guarded" } else { "" }
+        );
+        bytes.push((shown, code));
+        if last {
+            // It matches every window: the rules after it are never read.
+            break;
+        }
+    }
+    let total = bytes.iter().map(|(_, b)| b.len()).sum::<usize>() + 1;
+    out.push_str(
+        "// The rules in table order, each a head byte, then a byte per cell it\n\
+         // tests. A head's low five bits are 25 + a / 8 and its top three a % 8,\n\
+         // for its answer a: the label, plus 9 when its move passes the guard\n\
+         // (18 after the last rule). A cell byte's low five bits are the cell\n\
+         // (0..24), its top three the test's code in lrc_cell_tests.\n",
+    );
+    let _ = writeln!(out, "static const uint8_t lrc_rules[{total}] = {{");
+    for (name, code) in &bytes {
+        let _ = writeln!(out, "{RAW}    // {name}");
+        for row in code.chunks(12) {
+            let cells: Vec<String> = row.iter().map(|b| format!("0x{b:02x}")).collect();
+            let _ = writeln!(out, "    {},", cells.join(", "));
+        }
+    }
+    let _ = writeln!(out, "    0x{:02x}\n}};\n", packed_head(PACKED_END));
+    out.push_str(
+        "// A cell test by its code: (mask << 2) | value over the cell's two bits\n\
+         // (bit 0 a module, bit 1 an obstacle).\n",
+    );
+    let tests: Vec<String> = PACKED_TESTS.iter().map(|t| t.to_string()).collect();
+    let _ = writeln!(
+        out,
+        "static const uint8_t lrc_cell_tests[8] = {{{}}};\n",
+        tests.join(", ")
+    );
+    out.push_str(
+        "lrc_label lrc_decide(uint64_t window)\n\
+         {\n\
+         \x20   // Two 32-bit halves: a Cortex-M0 shifts 64 bits by a library call.\n\
+         \x20   uint32_t low = (uint32_t)window;\n\
+         \x20   uint32_t high = (uint32_t)(window >> 32);\n\
+         \x20   const uint8_t *at = lrc_rules;\n\
+         \x20   uint32_t answer;\n\
+         \x20   uint32_t matches;\n\
+         \x20   uint32_t cell;\n\
+         \x20   uint32_t test;\n\
+         \x20   for (;;) {\n\
+         \x20       answer = ((((uint32_t)*at & 31u) - 25u) << 3) | ((uint32_t)*at >> 5);\n\
+         \x20       ++at;\n\
+         \x20       if (answer == 18u) {\n\
+         \x20           return LRC_STAY;\n\
+         \x20       }\n\
+         \x20       matches = 1u;\n\
+         \x20       while (((uint32_t)*at & 31u) < 25u) {\n\
+         \x20           cell = (uint32_t)*at & 31u;\n\
+         \x20           cell = (cell < 16u ? low >> (2u * cell) : high >> (2u * cell - 32u)) & 3u;\n\
+         \x20           test = lrc_cell_tests[*at >> 5];\n\
+         \x20           if ((cell & (test >> 2)) != (test & 3u)) {\n\
+         \x20               matches = 0u;\n\
+         \x20           }\n\
+         \x20           ++at;\n\
+         \x20       }\n\
+         \x20       if (matches != 0u) {\n",
+    );
+    if any_guard {
+        out.push_str(
+            "            if (answer >= 9u) {\n\
+             \x20               return lrc_guarded(window, (lrc_label)(answer - 9u));\n\
+             \x20           }\n",
+        );
+    }
+    out.push_str(
+        "            return (lrc_label)answer;\n\
+         \x20       }\n\
+         \x20   }\n\
+         }\n",
+    );
 }
 
 /// The multiplier of the de Bruijn sequence B(2, 5): `(x * DE_BRUIJN) >> 27`

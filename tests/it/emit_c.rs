@@ -13,7 +13,8 @@
 //! built with `make` for both gaits and its episodes' traces are lrc's
 //! simulator's.
 //!
-//! Every check runs on both shapes, the chain and the lookup; a prefix
+//! Every check runs on every shape, the chain, the lookup and the packed
+//! byte string; a prefix
 //! (`--prefix`) renames what the files define, and two tables so renamed
 //! link into one program that decides as both interpreters.
 //!
@@ -288,8 +289,8 @@ fn defines_alone(dir: &Path, object: &str, external_names: &[&str]) {
 }
 
 /// The shapes every table's C is checked in.
-fn shapes() -> [(CShape, CSettings); 2] {
-    [CShape::Chain, CShape::Lookup]
+fn shapes() -> [(CShape, CSettings); 3] {
+    [CShape::Chain, CShape::Lookup, CShape::Packed]
         .map(|shape| (shape, CSettings::builder().shape(shape).build().unwrap()))
 }
 
@@ -423,7 +424,7 @@ fn the_c_decides_as_the_interpreter_on_every_probe() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 18);
+    assert_eq!(checked, 27);
 }
 
 #[test]
@@ -495,6 +496,14 @@ fn the_c_of_eastward_is_pinned() {
     let code = lrc::emit::c::generate(&table("rules/eastward.lr"), "rules/eastward.lr", "rules.h");
     insta::assert_snapshot!("eastward_c", code.source);
     insta::assert_snapshot!("eastward_h", code.header);
+    let packed = CSettings::builder().shape(CShape::Packed).build().unwrap();
+    let packed_code = lrc::emit::c::generate_with(
+        &table("rules/eastward.lr"),
+        "rules/eastward.lr",
+        "rules.h",
+        &packed,
+    );
+    insta::assert_snapshot!("eastward_packed_c", packed_code.source);
     // Deterministic, and what `lrc emit --c` writes.
     let again = lrc::emit::c::generate(&table("rules/eastward.lr"), "rules/eastward.lr", "rules.h");
     assert_eq!(code, again);
@@ -624,9 +633,13 @@ fn emit_c_refuses_bad_input_and_writes_nothing() {
         assert_eq!(code, 2, "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
-    // A prefix is for C.
+    // A prefix is for C, and so is the packed shape.
     let (code, _, stderr) = lrc(&["emit", "rules/eastward.lr", "--rust", "--prefix", "x"]);
     assert_eq!(code, 2, "{stderr}");
+    let (code, stdout, stderr) = lrc(&["emit", "rules/eastward.lr", "--rust", "--shape", "packed"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--shape packed is for --c"), "{stderr}");
+    assert!(stdout.is_empty());
     // --rust and --c together: one target at a time.
     let (code, _, _) = lrc(&[
         "emit",
@@ -862,7 +875,7 @@ fn two_prefixed_tables_link_into_one_program() {
 /// `a_hostile_input_path_still_gives_c_that_compiles`). The line and
 /// paragraph separators and NEL it does accept, with bidi controls, `*/`,
 /// `??/` and a final backslash, in a name and a comment made through the
-/// API, give printable ASCII C that compiles, in both shapes and with a
+/// API, give printable ASCII C that compiles, in every shape and with a
 /// prefix.
 #[test]
 fn line_breaks_are_refused_and_line_separators_give_c_that_compiles() {

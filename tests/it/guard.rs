@@ -6,7 +6,7 @@
 //! NE on every window asks the guard everything: its decision is NE
 //! exactly where the guard proves the move safe. It is run through the
 //! runtime's lookup (which reads the ring off its own tables) and through
-//! the C of `lrc emit --c`, chain and lookup, compiled by the host's `cc`.
+//! the C of `lrc emit --c`, chain, lookup and packed, compiled by the host's `cc`.
 
 use std::process::Command;
 
@@ -140,7 +140,7 @@ fn the_c_guard_is_the_runtimes_on_every_arrangement() {
     };
     let table = lrc::rules::parse(&lrc::Source::new("always-ne.lr", ALWAYS_NE)).unwrap();
     let want = proved();
-    for shape in [CShape::Chain, CShape::Lookup] {
+    for shape in [CShape::Chain, CShape::Lookup, CShape::Packed] {
         let settings = CSettings::builder().shape(shape).build().unwrap();
         let code = lrc::emit::c::generate_with(&table, "always-ne.lr", "rules.h", &settings);
         assert!(code.source.contains("lrc_proves_connected"), "{shape:?}");

@@ -1,11 +1,11 @@
 //! The C that `lrc emit --c` generates for every table in `rules/`, in
-//! both shapes (the chain and the lookup), compiled by `build.rs` (the cc
+//! every shape (the chain, the lookup and the packed byte string), compiled by `build.rs` (the cc
 //! crate, C99, warnings as errors) and linked into Rust, so that the
 //! controller benchmark (`examples/controller/benches/decide.rs`) measures
 //! C beside the generated Rust and the interpreter. `tests/emit_c.rs`
 //! checks the same C against the interpreter through the host's `cc`; here
 //! each file was generated with its own prefix (`lrc emit --c --prefix`),
-//! so all six `*_decide` functions link into one binary.
+//! so all nine `*_decide` functions link into one binary.
 //!
 //! The step function and the Makefile of a C firmware are the `.c` files
 //! beside this crate (`make`); this crate is only how Rust calls the C.
@@ -40,8 +40,11 @@ macro_rules! linked {
 linked! {
     eastward_chain_decide => eastward: "`rules/eastward.lr`, the chain.",
     eastward_lookup_decide => eastward_lookup: "`rules/eastward.lr`, the lookup.",
+    eastward_packed_decide => eastward_packed: "`rules/eastward.lr`, the packed bytes.",
     demos_chain_decide => demos: "`rules/demos.lr`, the chain.",
     demos_lookup_decide => demos_lookup: "`rules/demos.lr`, the lookup.",
+    demos_packed_decide => demos_packed: "`rules/demos.lr`, the packed bytes.",
     obstacles_chain_decide => obstacles: "`rules/eastward-obstacles.lr`, the chain.",
     obstacles_lookup_decide => obstacles_lookup: "`rules/eastward-obstacles.lr`, the lookup.",
+    obstacles_packed_decide => obstacles_packed: "`rules/eastward-obstacles.lr`, the packed bytes.",
 }

@@ -2,7 +2,7 @@
 //! episodes of 2..8 × 2..8 meet (both schedulers, every decision in the
 //! order the episodes make it) and on 100,000 uniform random valid keys:
 //! the generated Rust (the chain, the lookup, and for the two gaits the
-//! tree at most three cells deep), the C of `lrc emit --c` in both shapes
+//! tree at most three cells deep), the C of `lrc emit --c` in every shape
 //! (compiled by the cc crate in `examples/c-controller`'s build script,
 //! called through FFI), lrc's interpreter (`TableController` over the
 //! parsed `.lr` file) and, for the compiled table, the SVM it was compiled
@@ -191,7 +191,11 @@ fn sizes(subjects: &[Subject]) {
             if carries { " (with the guard's 3x3 block)" } else { "" },
             chunks * 256 * words * 8 + words * 88 + chunks * 4
         );
-        for (shape, shape_name) in [(CShape::Chain, "chain"), (CShape::Lookup, "lookup")] {
+        for (shape, shape_name) in [
+            (CShape::Chain, "chain"),
+            (CShape::Lookup, "lookup"),
+            (CShape::Packed, "packed"),
+        ] {
             let settings = CSettings::builder().shape(shape).build().expect("valid");
             let code = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings);
             std::fs::write(dir.join("rules.h"), &code.header).expect("writable");
@@ -240,6 +244,7 @@ fn decisions(c: &mut Criterion) {
         Some(eastward_tree3::decide),
         c::eastward,
         c::eastward_lookup,
+        c::eastward_packed,
     );
     table(
         c,
@@ -249,6 +254,7 @@ fn decisions(c: &mut Criterion) {
         Some(demos_tree3::decide),
         c::demos,
         c::demos_lookup,
+        c::demos_packed,
     );
     table(
         c,
@@ -258,10 +264,14 @@ fn decisions(c: &mut Criterion) {
         None::<fn(WindowKey) -> Label>,
         c::obstacles,
         c::obstacles_lookup,
+        c::obstacles_packed,
     );
 }
 
-/// One table's groups (episodes, uniform) and their summaries.
+/// One table's groups (episodes, uniform) and their summaries. Each
+/// subject is its own generic argument, so every call is as direct as a
+/// firmware's.
+#[allow(clippy::too_many_arguments)]
 fn table(
     c: &mut Criterion,
     s: &Subject,
@@ -270,6 +280,7 @@ fn table(
     tree3: Option<impl Decide>,
     c_chain: impl Decide,
     c_lookup: impl Decide,
+    c_packed: impl Decide,
 ) {
     let (table, interpreted) = common::interpreted(s.path);
     let svm = (table.header().meta("model") == Some("svm")).then(|| svm_of(&table));
@@ -283,6 +294,7 @@ fn table(
             ("generated lookup", &lookup),
             ("generated C chain", &c_chain),
             ("generated C lookup", &c_lookup),
+            ("generated C packed", &c_packed),
         ];
         if let Some(tree3) = &tree3 {
             generated.push(("generated tree depth 3", tree3));
@@ -301,6 +313,7 @@ fn table(
         group.bench_function("generated lookup", |b| b.iter(|| run(lookup, &windows)));
         group.bench_function("generated C chain", |b| b.iter(|| run(c_chain, &windows)));
         group.bench_function("generated C lookup", |b| b.iter(|| run(c_lookup, &windows)));
+        group.bench_function("generated C packed", |b| b.iter(|| run(c_packed, &windows)));
         if let Some(tree3) = tree3 {
             group.bench_function("generated tree depth 3", |b| {
                 b.iter(|| run(tree3, &windows))
@@ -326,6 +339,7 @@ fn table(
             ("generated lookup", rate(lookup, &windows)),
             ("generated C chain", rate(c_chain, &windows)),
             ("generated C lookup", rate(c_lookup, &windows)),
+            ("generated C packed", rate(c_packed, &windows)),
         ];
         if let Some(tree3) = tree3 {
             rates.push(("generated tree depth 3", rate(tree3, &windows)));

@@ -7,8 +7,8 @@
 //! rule and overlapping rules; the small tables in the default shape (the
 //! chain) and the two gaits in both shapes (the tree unbounded and at most
 //! three cells deep), and every table in `rules/` and the small tables in
-//! the lookup shape; the generated C (the chain and the lookup of every
-//! table in `rules/`) on the episode windows.
+//! the lookup shape; the generated C (the chain, the lookup and the packed
+//! string of every table in `rules/`) on the episode windows.
 
 mod common;
 
@@ -269,13 +269,16 @@ fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
     // the same C through the host's cc on 100,000-window probes.
     use lrc_example_c_controller as c;
     type Decide = fn(WindowKey) -> Label;
-    let linked: [(&str, Decide); 6] = [
+    let linked: [(&str, Decide); 9] = [
         ("rules/eastward.lr", c::eastward),
         ("rules/eastward.lr", c::eastward_lookup),
+        ("rules/eastward.lr", c::eastward_packed),
         ("rules/demos.lr", c::demos),
         ("rules/demos.lr", c::demos_lookup),
+        ("rules/demos.lr", c::demos_packed),
         ("rules/eastward-obstacles.lr", c::obstacles),
         ("rules/eastward-obstacles.lr", c::obstacles_lookup),
+        ("rules/eastward-obstacles.lr", c::obstacles_packed),
     ];
     for (path, decide) in linked {
         let (_, interpreted) = common::interpreted(path);

@@ -13,6 +13,7 @@ enum ShapeArg {
     Tree,
     Chain,
     Lookup,
+    Packed,
 }
 
 /// Generate code from a rule file (.lr): with --rust, a self-contained
@@ -38,7 +39,9 @@ pub struct Args {
     /// The shape of `decide`: `chain`, one test per rule in table order
     /// (the default, the smallest); `lookup`, the rules as bit sets from
     /// one table per 8-bit chunk of the key (the fastest, larger); with
-    /// --rust also `tree`, a decision tree over the tested cells.
+    /// --rust also `tree`, a decision tree over the tested cells; with --c
+    /// also `packed`, the rules as a byte string read by a loop (the
+    /// smallest code, the slowest).
     #[arg(long, value_enum)]
     shape: Option<ShapeArg>,
     /// With --c, the prefix of every name the files define
@@ -60,6 +63,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         Some(ShapeArg::Tree) => Shape::Tree,
         Some(ShapeArg::Lookup) => Shape::Lookup,
         Some(ShapeArg::Chain) | None => Shape::Chain,
+        Some(ShapeArg::Packed) => {
+            return Err(lrc::Error::usage(
+                "--shape packed is for --c; the Rust shapes are chain, lookup and tree",
+            ))
+        }
     };
     let mut settings = RustSettings::builder().shape(shape);
     if let Some(depth) = args.max_depth {
@@ -89,11 +97,12 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
 fn run_c(args: &Args) -> lrc::Result<ExitCode> {
     if args.max_depth.is_some() || args.shape == Some(ShapeArg::Tree) {
         return Err(lrc::Error::usage(
-            "--shape tree and --max-depth are for --rust; the C shapes are chain and lookup",
+            "--shape tree and --max-depth are for --rust; the C shapes are chain, lookup and packed",
         ));
     }
     let shape = match args.shape {
         Some(ShapeArg::Lookup) => CShape::Lookup,
+        Some(ShapeArg::Packed) => CShape::Packed,
         _ => CShape::Chain,
     };
     let mut settings = CSettings::builder().shape(shape);
