@@ -504,10 +504,14 @@ fn packed(out: &mut String, table: &Table, needs_guard: &[bool]) {
          \x20           cell = (uint32_t)*at & 31u;\n\
          \x20           cell = (cell < 16u ? low >> (2u * cell) : high >> (2u * cell - 32u)) & 3u;\n\
          \x20           test = lrc_cell_tests[*at >> 5];\n\
+         \x20           ++at;\n\
          \x20           if ((cell & (test >> 2)) != (test & 3u)) {\n\
+         \x20               // The rule fails: pass its other cells untested.\n\
+         \x20               while (((uint32_t)*at & 31u) < 25u) {\n\
+         \x20                   ++at;\n\
+         \x20               }\n\
          \x20               matches = 0u;\n\
          \x20           }\n\
-         \x20           ++at;\n\
          \x20       }\n\
          \x20       if (matches != 0u) {\n",
     );
