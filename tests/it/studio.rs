@@ -7,7 +7,10 @@
 //! browser (`/usr/bin/chromium` and `/usr/bin/chromedriver`, or
 //! `LRC_CHROMIUM` and `LRC_CHROMEDRIVER`) the browser tests say so loudly
 //! and pass; the HTTP tests always run. The browser tests write a
-//! screenshot of each view to `docs/studio-*.png` for a person to look at.
+//! screenshot of each view to `target/screenshots/studio-*.png` for a
+//! person to look at, and with `LRC_SCREENSHOTS=docs` to `docs/` too (the
+//! committed pictures the guide shows), so that a test run leaves the
+//! working tree as it was.
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -483,12 +486,18 @@ impl Browser {
         self.idle();
     }
 
-    /// A PNG of the page, written to `docs/NAME`.
+    /// A PNG of the page, written to `target/screenshots/NAME` and, with
+    /// `LRC_SCREENSHOTS=docs`, to `docs/NAME`.
     fn screenshot(&self, name: &str) {
         let v = self.call("GET", "/screenshot", None);
         let png = base64_decode(v.as_str().expect("base64 text"));
         assert!(png.starts_with(b"\x89PNG"), "a PNG");
-        std::fs::write(repo("docs").join(name), png).expect("docs/ is writable");
+        let shots = repo("target").join("screenshots");
+        std::fs::create_dir_all(&shots).expect("target/ is writable");
+        std::fs::write(shots.join(name), &png).expect("target/screenshots is writable");
+        if std::env::var_os("LRC_SCREENSHOTS").is_some_and(|v| v == "docs") {
+            std::fs::write(repo("docs").join(name), png).expect("docs/ is writable");
+        }
     }
 
     /// The modules drawn on a board, sorted.
