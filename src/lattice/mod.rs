@@ -16,7 +16,7 @@ mod moves;
 mod picture;
 mod world;
 
-pub use moves::{check_local, check_move, movable, Illegal};
+pub use moves::{check_local, check_move, legal_directions, movable, Illegal};
 pub use picture::{render_around, render_box};
 pub use world::{Pos, World, WorldError};
 

@@ -7,8 +7,9 @@
 //! `blocked` move (any local reason) from a `disconnected` one.
 
 use std::fmt;
+use std::sync::OnceLock;
 
-use super::{Cell, Label, Pos, World};
+use super::{Cell, Label, Pos, WindowKey, World};
 
 /// Why a move is not legal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -99,6 +100,39 @@ pub fn check_local(cell: impl Fn(i32, i32) -> Cell, dir: Label) -> Result<(), Il
     }
 }
 
+/// The directions that pass the local rules in the window `key` (bit i for
+/// `Label::DIRECTIONS[i]`): one lookup in a table filled by
+/// [`check_local`] itself, indexed by the key's 18 bits of the 3×3 block
+/// (its three middle columns' middle rows lie at bits 12..18, 22..28 and
+/// 32..38 of the key), so the planner and the verifier ask it per module
+/// for the price of three shifts.
+pub fn legal_directions(key: WindowKey) -> u8 {
+    static TABLE: OnceLock<Vec<u8>> = OnceLock::new();
+    let table = TABLE.get_or_init(|| {
+        (0..1usize << 18)
+            .map(|block| {
+                // Column dx + 1 of the block, row 1 − dy (north first),
+                // two bits a cell: robot, then obstacle.
+                let cell = |dx: i32, dy: i32| -> Cell {
+                    match block >> (6 * (dx + 1) + 2 * (1 - dy)) & 3 {
+                        1 => Cell::Module,
+                        2 => Cell::Obstacle,
+                        _ => Cell::Empty,
+                    }
+                };
+                Label::DIRECTIONS
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &d)| check_local(cell, d).is_ok())
+                    .fold(0u8, |acc, (i, _)| acc | 1 << i)
+            })
+            .collect()
+    });
+    let bits = key.bits();
+    let block = (bits >> 12 & 63) | (bits >> 22 & 63) << 6 | (bits >> 32 & 63) << 12;
+    table[block as usize]
+}
+
 /// The modules of `world` that have at least one legal move (every rule of
 /// `MODEL.md`, connectivity included), in the world's module order: who
 /// could have moved where a robot is stuck or trapped.
@@ -153,6 +187,24 @@ mod tests {
 
     use super::super::test_world;
     use super::*;
+
+    proptest::proptest! {
+        /// The block table answers what `check_local` answers on the
+        /// window, for every direction.
+        #[test]
+        fn legal_directions_are_check_locals(cells in proptest::collection::vec(0u8..3, 24)) {
+            let mut key = WindowKey::LONE;
+            let mut it = cells.iter();
+            for k in (0..25).filter(|&k| k != 12) {
+                let cell = [Cell::Empty, Cell::Module, Cell::Obstacle][*it.next().unwrap() as usize];
+                key = key.with_cell(k, cell);
+            }
+            let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
+            for (i, &d) in Label::DIRECTIONS.iter().enumerate() {
+                proptest::prop_assert_eq!(legal_directions(key) >> i & 1 == 1, check_local(cell, d).is_ok());
+            }
+        }
+    }
 
     /// The module drawn as `A` in a test picture.
     fn a(w: &str) -> (World, Pos) {

@@ -50,7 +50,8 @@ use crate::sim::{Decider, Grid, Turns};
 use crate::verify::Config;
 
 pub use cover::{consistent_labels, CoverReport, Covered, Labelling, Witness};
-pub use search::{legal_directions, Bounds, Plan, FAR};
+pub use crate::lattice::legal_directions;
+pub use search::{Bounds, Plan, FAR};
 
 /// The bound on configurations searched per start by default.
 pub const DEFAULT_MAX_STATES: usize = 4_000_000;

@@ -14,10 +14,9 @@
 //! and one distance each: `Plan::bytes_per_state` measures it.
 
 use std::hash::BuildHasher;
-use std::sync::OnceLock;
 
-use crate::lattice::{check_local, Pos, World};
-use crate::runtime::{Cell, Label, WindowKey};
+use crate::lattice::{legal_directions, Pos, World};
+use crate::runtime::Label;
 use crate::verify::{Config, QuickHasher, Space};
 
 use super::{PlanError, PlanSettings};
@@ -280,52 +279,6 @@ fn bounding(modules: &[Pos]) -> (Pos, Pos) {
     );
     (lo, hi)
 }
-
-/// The directions that pass `MODEL.md`'s local rules in the window `key`
-/// (bit i for `Label::DIRECTIONS[i]`): one lookup in a table over the 3×3
-/// ring's cells, filled by `lattice::check_local` itself.
-pub fn legal_directions(key: WindowKey) -> u8 {
-    static TABLE: OnceLock<Vec<u8>> = OnceLock::new();
-    let table = TABLE.get_or_init(|| {
-        (0..1usize << 16)
-            .map(|ring| {
-                let cell = |dx: i32, dy: i32| -> Cell {
-                    match RING.iter().position(|&o| o == (dx, dy)) {
-                        Some(i) => match ring >> (2 * i) & 3 {
-                            1 => Cell::Module,
-                            2 => Cell::Obstacle,
-                            _ => Cell::Empty,
-                        },
-                        None => Cell::Module,
-                    }
-                };
-                Label::DIRECTIONS
-                    .iter()
-                    .enumerate()
-                    .filter(|&(_, &d)| check_local(cell, d).is_ok())
-                    .fold(0u8, |acc, (i, _)| acc | 1 << i)
-            })
-            .collect()
-    });
-    let mut ring = 0usize;
-    for (i, &(dx, dy)) in RING.iter().enumerate() {
-        let k = WindowKey::offset_index(dx, dy).expect("the ring lies in the window");
-        ring |= (key.cell_bits(k) as usize) << (2 * i);
-    }
-    table[ring]
-}
-
-/// The 8-neighbourhood, as offsets.
-const RING: [(i32, i32); 8] = [
-    (0, 1),
-    (1, 1),
-    (1, 0),
-    (1, -1),
-    (0, -1),
-    (-1, -1),
-    (-1, 0),
-    (-1, 1),
-];
 
 /// An open-addressing set of state indices (linear probing), hashed by the
 /// state they name: 4 bytes a slot, at most three quarters full.

@@ -14,6 +14,8 @@
 use crate::lattice::{Pos, World};
 use crate::runtime::{Cell, Label, WindowKey};
 
+use super::explore::Decided;
+
 /// The most modules a start world may have: the largest robot whose every
 /// connected configuration fits the 128-bit encoding.
 pub const MAX_MODULES: usize = 18;
@@ -157,8 +159,20 @@ impl Config {
         }
     }
 
-    /// The configuration with the module at `from` moved to `to`.
+    /// The configuration with the module at `from` moved to `to`: two bits
+    /// flipped when `to` lies in the box and the box stays the bounding
+    /// one (its bottom row, west and east columns keep a module), else
+    /// encoded afresh.
     pub fn moved(self, from: Pos, to: Pos) -> Result<Config, TooWide> {
+        if let (Some(f), Some(t)) = (self.bit(from), self.bit(to)) {
+            let cells = self.cells() & !(1u128 << f) | 1u128 << t;
+            let w = self.w as u32;
+            let west = COLUMNS[self.stride() as usize];
+            if cells & ((1u128 << w) - 1) != 0 && cells & west != 0 && cells & west << (w - 1) != 0
+            {
+                return Ok(Config::from_cells(cells, self.x0, self.y0, self.w));
+            }
+        }
         let mut modules = [Pos::new(0, 0); 128];
         let mut n = 0;
         for p in self.positions() {
@@ -337,6 +351,22 @@ impl Space {
     }
 }
 
+/// `COLUMNS[stride]`: the bits of a box's west column (bit 0 of each row
+/// of `stride` bits that fits 128 bits).
+const COLUMNS: [u128; 130] = {
+    let mut t = [0u128; 130];
+    let mut stride = 1;
+    while stride < 130 {
+        let mut b = 0;
+        while b < 128 {
+            t[stride] |= 1 << b;
+            b += stride;
+        }
+        stride += 1;
+    }
+    t
+};
+
 /// `ROBOT_ROWS[r][m]`: the key bits of row r (north to south) whose module
 /// cells are the set bits of m (bit c for column c, west to east): cell
 /// k = 5c + r, robot bit 2k.
@@ -379,20 +409,26 @@ pub enum Turn {
 
 /// Every turn that changes something in `c`: for each module (in bit
 /// order), its decision if it is a move that passes the local rules.
-/// `decide` gives the locally legal move of a window, if any. A move past
+/// `decide` gives the locally legal move of a window, if any, and whether
+/// the window proves it connected (then the global flood fill is skipped:
+/// a path inside the window is a path in the robot). A move past
 /// the coordinate limit is a turn of its own ([`Turn::BeyondLimit`]); the
 /// other modules' turns are listed all the same.
 pub fn turns(
     space: &Space,
     c: Config,
-    mut decide: impl FnMut(WindowKey) -> Option<Label>,
+    mut decide: impl FnMut(WindowKey) -> Option<Decided>,
     out: &mut Vec<Turn>,
 ) {
     for p in c.positions() {
-        let Some(dir) = decide(space.window(c, p)) else {
+        let Some(Decided {
+            dir,
+            proved_connected,
+        }) = decide(space.window(c, p))
+        else {
             continue;
         };
-        if !c.connected_without(p) {
+        if !proved_connected && !c.connected_without(p) {
             out.push(Turn::Disconnects { from: p, dir });
             continue;
         }

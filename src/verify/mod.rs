@@ -49,7 +49,7 @@ pub use config::{Config, Space, MAX_MODULES};
 pub use counterexample::{Counterexample, Kind};
 pub use config::Key;
 pub use explore::{
-    explore, explore_within, BeyondLimit, Bounds, Decisions, Disconnection, Explored, QuickHasher,
+    explore, explore_within, BeyondLimit, Bounds, Decided, Decisions, Disconnection, Explored, QuickHasher,
     Stop, ANALYSIS_BYTES_PER_STATE,
 };
 pub use properties::{properties, Properties, Trap, TrapKind};
