@@ -60,10 +60,10 @@ impl Plan {
         if n == 0 {
             return Err(PlanError::NoModules);
         }
-        if n > crate::verify::MAX_MODULES {
+        if n > crate::verify::MAX_NARROW_MODULES {
             return Err(PlanError::Modules {
                 modules: n,
-                max: crate::verify::MAX_MODULES,
+                max: crate::verify::MAX_NARROW_MODULES,
             });
         }
         if !world.is_connected() {

@@ -19,6 +19,29 @@ pub struct Verified {
     pub teacher_silent: usize,
 }
 
+/// Checks the starts the teacher verifies on: what `lrc verify` accepts
+/// ([`crate::verify::check_starts`]), and at most
+/// [`crate::verify::NARROW_MODULES`] modules (the lessons read
+/// configurations off a 128-bit search).
+pub fn check_verify_starts(starts: &[crate::sim::Start]) -> Result<()> {
+    crate::verify::check_starts(starts)?;
+    if let Some(big) = starts
+        .iter()
+        .find(|s| s.world.modules().len() > crate::verify::NARROW_MODULES)
+    {
+        return Err(crate::diag::Diagnostic::file(
+            &big.name,
+            format!(
+                "the start world has {} modules: teach verifies starts of at most {}",
+                big.world.modules().len(),
+                crate::verify::NARROW_MODULES
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// Every turn order on `starts` (as `lrc verify`): the verdicts, and the
 /// teacher's answers for every module of each configuration where the table
 /// goes wrong first: one from which success is still reachable but a
@@ -33,7 +56,7 @@ pub fn verify_lessons(
     max_states: usize,
 ) -> Result<Verified> {
     use crate::verify::{explore, properties, Decisions, TrapKind};
-    crate::verify::check_starts(starts)?;
+    check_verify_starts(starts)?;
     let controller = table.controller();
     let decisions = Decisions::new(&controller);
     // Per start: clean, the lessons, the teacher's cuts and silences.

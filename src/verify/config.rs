@@ -3,51 +3,53 @@
 //!
 //! A key design decision is the encoding: a configuration is the robot's
 //! bounding box (its south-west corner and width) and one bit per cell of
-//! that box, row by row with one always-empty guard column, in a `u128`.
-//! Reached configurations are connected (every legal move keeps them so), and
-//! a connected robot of n modules has width + height ≤ n + 1, so with the
-//! guard column the box holds at most 100 bits for n ≤ [`MAX_MODULES`]. The
-//! value is canonical (equal robots, equal values), hashes in a few
-//! instructions, and the connectivity rule is a flood fill by shifts and
-//! masks on the same bits.
+//! that box, row by row with one always-empty guard column, in a fixed-width
+//! bit set ([`Cells`]: `u128`, or 256 bits for a robot of more than
+//! [`NARROW_MODULES`]). Reached configurations are connected (every legal
+//! move keeps them so), and a connected robot of n modules has width +
+//! height ≤ n + 1, so with the guard column the box holds at most 100 bits
+//! for n ≤ 18 and 225 for n ≤ [`MAX_MODULES`]. The value is canonical
+//! (equal robots, equal values), hashes in a few instructions, and the
+//! connectivity rule is a flood fill by shifts and masks on the same bits.
 
 use crate::lattice::{Pos, World};
 use crate::runtime::{Cell, Label, WindowKey};
 
+use super::cells::{Cells, NARROW_MODULES, WIDE_MODULES};
 use super::explore::Decided;
 
 /// The most modules a start world may have: the largest robot whose every
-/// connected configuration fits the 128-bit encoding.
-pub const MAX_MODULES: usize = 18;
+/// connected configuration fits the widest encoding (256 bits).
+pub const MAX_MODULES: usize = WIDE_MODULES;
 
-/// A configuration: where the modules are, absolutely.
+/// A configuration: where the modules are, absolutely. `B` is the width of
+/// its cells and key ([`Cells`]); `Config` alone is the 128-bit one, what
+/// robots of at most [`NARROW_MODULES`] modules use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Config {
-    /// Bit `(y − y0) · (w + 1) + (x − x0)` for a module at (x, y), as two
-    /// halves (so the value is 24 bytes, not a `u128`'s 16-aligned 32).
-    lo: u64,
-    hi: u64,
+pub struct Config<B: Cells = u128> {
+    /// Bit `(y − y0) · (w + 1) + (x − x0)` for a module at (x, y), as
+    /// 8-byte words (so the 128-bit value is 24 bytes, not 32).
+    cells: B::Stored,
     x0: i16,
     y0: i16,
     /// Width of the bounding box.
     w: u8,
 }
 
-/// A configuration as stored by the search: [`Config::key`], 16 bytes.
+/// A configuration as stored by the search: [`Config::key`], 16 bytes (a
+/// wide configuration's key is its 256-bit [`Cells`], 32).
 pub type Key = u128;
 
-/// Bits of a [`Key`] before its cells: x0, y0 (16 each) and the width (5).
+/// Bits of a key before its cells: x0, y0 (16 each) and the width (5).
 const KEY_HEADER_BITS: u32 = 37;
-/// Bits of a [`Key`] left for the cells.
-const KEY_CELL_BITS: u32 = 128 - KEY_HEADER_BITS;
 
 /// Why a set of positions is not an encodable configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TooWide;
 
-impl Config {
+impl<B: Cells> Config<B> {
     /// Encodes positions (in any order, no duplicates).
-    pub fn encode(modules: &[Pos]) -> Result<Config, TooWide> {
+    pub fn encode(modules: &[Pos]) -> Result<Config<B>, TooWide> {
         let (mut lo_x, mut lo_y, mut hi_x, mut hi_y) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
         for p in modules {
             lo_x = lo_x.min(p.x);
@@ -56,35 +58,34 @@ impl Config {
             hi_y = hi_y.max(p.y);
         }
         if modules.is_empty() {
-            return Ok(Config::from_cells(0, 0, 0, 0));
+            return Ok(Config::from_cells(B::ZERO, 0, 0, 0));
         }
-        let w = hi_x - lo_x + 1;
-        let h = hi_y - lo_y + 1;
-        let fits_box = w < 64 && (w + 1) as i64 * h as i64 <= 128;
+        let w = hi_x as i64 - lo_x as i64 + 1;
+        let h = hi_y as i64 - lo_y as i64 + 1;
+        let fits_box = w < 64 && (w + 1) * h <= B::BITS as i64;
         let fits_origin = i16::try_from(lo_x).is_ok() && i16::try_from(lo_y).is_ok();
         if !fits_box || !fits_origin {
             return Err(TooWide);
         }
-        let stride = w + 1;
-        let mut cells = 0u128;
+        let stride = w as i32 + 1;
+        let mut cells = B::ZERO;
         for p in modules {
-            cells |= 1u128 << ((p.y - lo_y) * stride + (p.x - lo_x));
+            cells = cells | B::ONE << ((p.y - lo_y) * stride + (p.x - lo_x)) as u32;
         }
         Ok(Config::from_cells(cells, lo_x as i16, lo_y as i16, w as u8))
     }
 
-    fn from_cells(cells: u128, x0: i16, y0: i16, w: u8) -> Config {
+    fn from_cells(cells: B, x0: i16, y0: i16, w: u8) -> Config<B> {
         Config {
-            lo: cells as u64,
-            hi: (cells >> 64) as u64,
+            cells: cells.store(),
             x0,
             y0,
             w,
         }
     }
 
-    fn cells(self) -> u128 {
-        self.lo as u128 | (self.hi as u128) << 64
+    fn cells(self) -> B {
+        B::load(self.cells)
     }
 
     fn stride(self) -> i32 {
@@ -97,13 +98,13 @@ impl Config {
     }
 
     pub fn is_empty(self) -> bool {
-        self.cells() == 0
+        self.cells() == B::ZERO
     }
 
     /// The bit of `p`, if it lies in the box.
     fn bit(self, p: Pos) -> Option<u32> {
         let (dx, dy) = (p.x - self.x0 as i32, p.y - self.y0 as i32);
-        let rows = 128 / self.stride();
+        let rows = B::BITS as i32 / self.stride();
         if dx < 0 || dx >= self.w as i32 || dy < 0 || dy >= rows {
             return None;
         }
@@ -112,7 +113,8 @@ impl Config {
 
     /// Whether a module stands at `p`.
     pub fn has(self, p: Pos) -> bool {
-        self.bit(p).is_some_and(|b| self.cells() >> b & 1 == 1)
+        self.bit(p)
+            .is_some_and(|b| self.cells() >> b & B::ONE == B::ONE)
     }
 
     /// The modules, sorted by y then x (bit order).
@@ -120,11 +122,12 @@ impl Config {
         let stride = self.stride();
         let mut rest = self.cells();
         std::iter::from_fn(move || {
-            if rest == 0 {
+            if rest == B::ZERO {
                 return None;
             }
-            let b = rest.trailing_zeros() as i32;
-            rest &= rest - 1;
+            let b = rest.trailing_zeros();
+            rest = rest & !(B::ONE << b);
+            let b = b as i32;
             Some(Pos::new(
                 self.x0 as i32 + b % stride,
                 self.y0 as i32 + b / stride,
@@ -142,14 +145,14 @@ impl Config {
     /// column stops a row's east end from leaking into the next row).
     pub fn connected_without(self, without: Pos) -> bool {
         let rest = match self.bit(without) {
-            Some(b) => self.cells() & !(1u128 << b),
+            Some(b) => self.cells() & !(B::ONE << b),
             None => self.cells(),
         };
-        if rest == 0 {
+        if rest == B::ZERO {
             return true;
         }
         let stride = self.stride() as u32;
-        let mut seen = rest & rest.wrapping_neg();
+        let mut seen = B::ONE << rest.trailing_zeros();
         loop {
             let grown = (seen | seen << 1 | seen >> 1 | seen << stride | seen >> stride) & rest;
             if grown == seen {
@@ -163,17 +166,27 @@ impl Config {
     /// flipped when `to` lies in the box and the box stays the bounding
     /// one (its bottom row, west and east columns keep a module), else
     /// encoded afresh.
-    pub fn moved(self, from: Pos, to: Pos) -> Result<Config, TooWide> {
+    pub fn moved(self, from: Pos, to: Pos) -> Result<Config<B>, TooWide> {
         if let (Some(f), Some(t)) = (self.bit(from), self.bit(to)) {
-            let cells = self.cells() & !(1u128 << f) | 1u128 << t;
+            let cells = self.cells() & !(B::ONE << f) | B::ONE << t;
             let w = self.w as u32;
-            let west = COLUMNS[self.stride() as usize];
-            if cells & ((1u128 << w) - 1) != 0 && cells & west != 0 && cells & west << (w - 1) != 0
+            let west = B::west_column(self.stride() as u32);
+            let bottom = !(!B::ZERO << w);
+            if cells & bottom != B::ZERO
+                && cells & west != B::ZERO
+                && cells & west << (w - 1) != B::ZERO
             {
                 return Ok(Config::from_cells(cells, self.x0, self.y0, self.w));
             }
         }
-        let mut modules = [Pos::new(0, 0); 128];
+        let mut modules = [Pos::new(0, 0); 64];
+        if self.len() > modules.len() {
+            let all: Vec<Pos> = self
+                .positions()
+                .map(|p| if p == from { to } else { p })
+                .collect();
+            return Config::encode(&all);
+        }
         let mut n = 0;
         for p in self.positions() {
             modules[n] = if p == from { to } else { p };
@@ -187,10 +200,10 @@ impl Config {
     fn row_bits(self, x: i32, y: i32) -> u64 {
         let dy = y - self.y0 as i32;
         let stride = self.stride();
-        if dy < 0 || (dy + 1) * stride > 128 {
+        if dy < 0 || (dy + 1) * stride > B::BITS as i32 {
             return 0;
         }
-        let row = (self.cells() >> (dy * stride)) as u64 & ((1u64 << self.w) - 1);
+        let row = (self.cells() >> (dy * stride) as u32).low_u64() & ((1u64 << self.w) - 1);
         let dx = x - self.x0 as i32;
         let bits = if dx >= 0 {
             if dx >= 64 {
@@ -206,52 +219,49 @@ impl Config {
         bits & 31
     }
 
-    /// The configuration as a fixed-width [`Key`]: the corner (16 bits
-    /// each), the width (5 bits), then the cells row by row *without* the
-    /// guard column, so that the widest connected robot of [`MAX_MODULES`]
-    /// (w·h ≤ 90 cells, since w + h ≤ 19) fits 128 bits. `None` for a
+    /// The configuration as a fixed-width key of its own width: the corner
+    /// (16 bits each), the width (5 bits), then the cells row by row
+    /// *without* the guard column, so that the widest connected robot of
+    /// `B::MODULES` (w·h ≤ 90 cells for 18, 210 for 28) fits. `None` for a
     /// configuration whose box does not fit (never a connected one).
-    pub fn key(self) -> Option<Key> {
+    pub fn key(self) -> Option<B> {
         let (w, stride) = (self.w as u32, self.stride() as u32);
         if w > 31 {
             return None;
         }
         let mut rest = self.cells();
-        let mut packed = 0u128;
+        let mut packed = B::ZERO;
         let mut at = 0u32;
-        let row_mask = (1u128 << w) - 1;
-        while rest != 0 {
+        let row_mask = !(!B::ZERO << w);
+        while rest != B::ZERO {
             let row = rest & row_mask;
-            if row != 0 {
-                if at + w > KEY_CELL_BITS {
+            if row != B::ZERO {
+                if at + w > B::BITS - KEY_HEADER_BITS {
                     return None;
                 }
-                packed |= row << at;
+                packed = packed | row << at;
             }
             at += w;
-            rest = if stride >= 128 { 0 } else { rest >> stride };
+            rest = rest >> stride;
         }
-        Some(
-            (self.x0 as u16 as u128)
-                | (self.y0 as u16 as u128) << 16
-                | (w as u128) << 32
-                | packed << KEY_HEADER_BITS,
-        )
+        let header = (self.x0 as u16 as u64) | (self.y0 as u16 as u64) << 16 | (w as u64) << 32;
+        Some(B::from_u64(header) | packed << KEY_HEADER_BITS)
     }
 
     /// The configuration a [`Config::key`] stands for.
-    pub fn from_key(key: Key) -> Config {
-        let x0 = key as u16 as i16;
-        let y0 = (key >> 16) as u16 as i16;
-        let w = (key >> 32) as u32 & 31;
+    pub fn from_key(key: B) -> Config<B> {
+        let header = key.low_u64();
+        let x0 = header as u16 as i16;
+        let y0 = (header >> 16) as u16 as i16;
+        let w = (header >> 32) as u32 & 31;
         let mut packed = key >> KEY_HEADER_BITS;
-        let mut cells = 0u128;
+        let mut cells = B::ZERO;
         let mut at = 0u32;
         if w > 0 {
-            let row_mask = (1u128 << w) - 1;
-            while packed != 0 {
-                cells |= (packed & row_mask) << at;
-                packed >>= w;
+            let row_mask = !(!B::ZERO << w);
+            while packed != B::ZERO {
+                cells = cells | (packed & row_mask) << at;
+                packed = packed >> w;
                 at += w + 1;
             }
         }
@@ -268,6 +278,10 @@ impl Config {
         .expect("a reached configuration stands on no obstacle")
     }
 }
+
+/// The 128-bit configurations' limit, named where only they are used (the
+/// planner).
+pub const MAX_NARROW_MODULES: usize = NARROW_MODULES;
 
 /// The fixed part of a world (floor, listed obstacles) that every
 /// configuration of one start shares.
@@ -317,7 +331,7 @@ impl Space {
     }
 
     /// What the cell at `p` holds in configuration `c`.
-    pub fn cell(&self, c: Config, p: Pos) -> Cell {
+    pub fn cell<B: Cells>(&self, c: Config<B>, p: Pos) -> Cell {
         if c.has(p) {
             Cell::Module
         } else if self.obstacle(p) {
@@ -330,7 +344,7 @@ impl Space {
     /// The window of the module at `p` in `c`, packed as `MODEL.md` says:
     /// five rows of five cells each, every row's module and obstacle bits
     /// spread to their key positions by a table.
-    pub fn window(&self, c: Config, p: Pos) -> WindowKey {
+    pub fn window<B: Cells>(&self, c: Config<B>, p: Pos) -> WindowKey {
         let mut bits = 0u64;
         for r in 0..5 {
             let y = p.y + 2 - r as i32;
@@ -350,22 +364,6 @@ impl Space {
         WindowKey::from_bits(bits).expect("a window read off a configuration is a key")
     }
 }
-
-/// `COLUMNS[stride]`: the bits of a box's west column (bit 0 of each row
-/// of `stride` bits that fits 128 bits).
-const COLUMNS: [u128; 130] = {
-    let mut t = [0u128; 130];
-    let mut stride = 1;
-    while stride < 130 {
-        let mut b = 0;
-        while b < 128 {
-            t[stride] |= 1 << b;
-            b += stride;
-        }
-        stride += 1;
-    }
-    t
-};
 
 /// `ROBOT_ROWS[r][m]`: the key bits of row r (north to south) whose module
 /// cells are the set bits of m (bit c for column c, west to east): cell
@@ -396,9 +394,9 @@ const fn row_tables(offset: u32) -> [[u64; 32]; 5] {
 
 /// What a module's turn does in a configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Turn {
+pub enum Turn<B: Cells = u128> {
     /// A legal move to the new configuration.
-    Move { from: Pos, dir: Label, to: Config },
+    Move { from: Pos, dir: Label, to: Config<B> },
     /// A move legal but for connectivity.
     Disconnects { from: Pos, dir: Label },
     /// A legal move whose configuration does not encode: the robot would
@@ -414,11 +412,11 @@ pub enum Turn {
 /// a path inside the window is a path in the robot). A move past
 /// the coordinate limit is a turn of its own ([`Turn::BeyondLimit`]); the
 /// other modules' turns are listed all the same.
-pub fn turns(
+pub fn turns<B: Cells>(
     space: &Space,
-    c: Config,
+    c: Config<B>,
     mut decide: impl FnMut(WindowKey) -> Option<Decided>,
-    out: &mut Vec<Turn>,
+    out: &mut Vec<Turn<B>>,
 ) {
     for p in c.positions() {
         let Some(Decided {
@@ -441,6 +439,7 @@ pub fn turns(
 
 #[cfg(test)]
 mod tests {
+    use super::super::cells::U256;
     use super::*;
     use proptest::prelude::*;
 
@@ -450,29 +449,41 @@ mod tests {
 
     #[test]
     fn encoding_is_canonical_and_round_trips() {
-        let a = Config::encode(&[Pos::new(3, 0), Pos::new(4, 0), Pos::new(4, 1)]).unwrap();
-        let b = Config::encode(&[Pos::new(4, 1), Pos::new(3, 0), Pos::new(4, 0)]).unwrap();
+        let a = Config::<u128>::encode(&[Pos::new(3, 0), Pos::new(4, 0), Pos::new(4, 1)]).unwrap();
+        let b = Config::<u128>::encode(&[Pos::new(4, 1), Pos::new(3, 0), Pos::new(4, 0)]).unwrap();
         assert_eq!(a, b);
         let back: Vec<Pos> = a.positions().collect();
         assert_eq!(back, [Pos::new(3, 0), Pos::new(4, 0), Pos::new(4, 1)]);
         assert_eq!(a.sum_x(), 11);
         assert!(a.has(Pos::new(4, 1)) && !a.has(Pos::new(3, 1)) && !a.has(Pos::new(9, 9)));
         // Translates differ: configurations are absolute.
-        let shifted = Config::encode(&[Pos::new(4, 0), Pos::new(5, 0), Pos::new(5, 1)]).unwrap();
+        let shifted = Config::<u128>::encode(&[Pos::new(4, 0), Pos::new(5, 0), Pos::new(5, 1)]).unwrap();
         assert_ne!(a, shifted);
+    }
+
+    /// An L of `n` modules with the worst box: `w` wide, n + 1 − w high.
+    fn ell(n: i32, w: i32) -> Vec<Pos> {
+        let mut l: Vec<Pos> = (0..w).map(|x| Pos::new(x, 0)).collect();
+        l.extend((1..=n - w).map(|y| Pos::new(0, y)));
+        l
     }
 
     #[test]
     fn the_widest_connected_robots_fit() {
         // An L of 18 modules: 10 wide, 9 high, the worst box.
-        let mut l: Vec<Pos> = (0..10).map(|x| Pos::new(x, 0)).collect();
-        l.extend((1..9).map(|y| Pos::new(0, y)));
-        assert_eq!(l.len(), MAX_MODULES);
-        assert!(Config::encode(&l).is_ok());
+        let l = ell(18, 10);
+        assert_eq!(l.len(), MAX_NARROW_MODULES);
+        assert!(Config::<u128>::encode(&l).is_ok());
         let row: Vec<Pos> = (0..18).map(|x| Pos::new(x, 0)).collect();
-        assert!(Config::encode(&row).is_ok());
+        assert!(Config::<u128>::encode(&row).is_ok());
         let scattered = [Pos::new(0, 0), Pos::new(40, 40)];
-        assert_eq!(Config::encode(&scattered), Err(TooWide));
+        assert_eq!(Config::<u128>::encode(&scattered), Err(TooWide));
+        // 28 modules in 256 bits, every width; 29 may not fit.
+        for w in 1..=28 {
+            let c = Config::<U256>::encode(&ell(MAX_MODULES as i32, w)).unwrap();
+            assert_eq!(Config::from_key(c.key().expect("fits")), c, "width {w}");
+        }
+        assert!(Config::<U256>::encode(&ell(29, 15)).ok().and_then(|c| c.key()).is_none());
     }
 
     #[test]
@@ -489,7 +500,7 @@ mod tests {
         )
         .unwrap();
         let space = Space::of(&w);
-        let c = Config::encode(&w.modules().iter().copied().collect::<Vec<_>>()).unwrap();
+        let c = Config::<u128>::encode(&w.modules().iter().copied().collect::<Vec<_>>()).unwrap();
         for &p in w.modules() {
             assert_eq!(space.window(c, p), w.window(p), "{p}");
         }
@@ -503,9 +514,12 @@ mod tests {
         let row: Vec<Pos> = (-3..15).map(|x| Pos::new(x, -7)).collect();
         let column: Vec<Pos> = (0..18).map(|y| Pos::new(5, y)).collect();
         for modules in [l, row, column, vec![Pos::new(-32768, 32767)]] {
-            let c = Config::encode(&modules).unwrap();
+            let c = Config::<u128>::encode(&modules).unwrap();
             let key = c.key().expect("a connected robot of at most 18 modules has a key");
             assert_eq!(Config::from_key(key), c);
+            let wide = Config::<U256>::encode(&modules).unwrap();
+            assert_eq!(Config::from_key(wide.key().unwrap()), wide);
+            assert!(wide.positions().eq(c.positions()));
         }
     }
 
@@ -518,11 +532,13 @@ mod tests {
                 .filter(|i| bits >> i & 1 == 1)
                 .map(|i| (i % 5 - 2, i / 5))
                 .collect();
-            prop_assume!(!cells.is_empty() && cells.len() <= MAX_MODULES);
+            prop_assume!(!cells.is_empty() && cells.len() <= MAX_NARROW_MODULES);
             let world = world_of(&cells, floor);
-            let c = Config::encode(&world.modules().iter().copied().collect::<Vec<_>>()).unwrap();
+            let c = Config::<u128>::encode(&world.modules().iter().copied().collect::<Vec<_>>()).unwrap();
             for &p in world.modules() {
                 prop_assert_eq!(c.connected_without(p), world.connected_without(Some(p)));
+                let wide = Config::<U256>::encode(&world.modules().iter().copied().collect::<Vec<_>>()).unwrap();
+                prop_assert_eq!(wide.connected_without(p), world.connected_without(Some(p)));
             }
             prop_assert_eq!(c.connected_without(Pos::new(99, 99)), world.is_connected());
         }
@@ -539,9 +555,11 @@ mod tests {
             prop_assume!(!cells.is_empty() && !cells.contains(&(o.x, o.y)));
             let world = World::new(floor, cells.iter().map(|&(x, y)| Pos::new(x, y)), [o]).unwrap();
             let space = Space::of(&world);
-            let c = Config::encode(&world.modules().iter().copied().collect::<Vec<_>>()).unwrap();
+            let c = Config::<u128>::encode(&world.modules().iter().copied().collect::<Vec<_>>()).unwrap();
+            let wide = Config::<U256>::encode(&world.modules().iter().copied().collect::<Vec<_>>()).unwrap();
             for &p in world.modules() {
                 prop_assert_eq!(space.window(c, p), world.window(p));
+                prop_assert_eq!(space.window(wide, p), world.window(p));
             }
         }
     }

@@ -15,6 +15,7 @@ use crate::runtime::{Controller, Label};
 use crate::sim::{Outcome, Trace, TraceMove};
 use crate::svg::Svg;
 
+use super::cells::Cells;
 use super::explore::Explored;
 
 /// What went wrong.
@@ -225,8 +226,8 @@ fn step(a: &World, b: &World) -> (Pos, Pos, Label) {
 }
 
 /// Builds the trace along `states` (from the start), ending as `end` says.
-fn trace_along(
-    ex: &Explored,
+fn trace_along<B: Cells>(
+    ex: &Explored<B>,
     states: &[u32],
     last: Option<(Pos, Label)>,
     outcome: Outcome,
@@ -266,8 +267,8 @@ fn letters(positions: impl IntoIterator<Item = Pos>) -> Vec<(Pos, char)> {
 }
 
 /// The counterexample of a disconnecting decision at `state`.
-pub fn disconnection(
-    ex: &Explored,
+pub fn disconnection<B: Cells>(
+    ex: &Explored<B>,
     start: &str,
     rank: usize,
     state: u32,
@@ -332,8 +333,8 @@ pub fn disconnection(
 }
 
 /// The counterexample of a deadlock at `state`.
-pub fn deadlock(
-    ex: &Explored,
+pub fn deadlock<B: Cells>(
+    ex: &Explored<B>,
     controller: &dyn Controller,
     start: &str,
     rank: usize,
@@ -387,8 +388,8 @@ pub fn deadlock(
 
 /// The counterexample of a cycle: the path to its shallowest state `entry`
 /// and once round `cycle` (the states after `entry`, ending with it).
-pub fn cycle(
-    ex: &Explored,
+pub fn cycle<B: Cells>(
+    ex: &Explored<B>,
     kind: Kind,
     start: &str,
     rank: usize,

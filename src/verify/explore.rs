@@ -14,7 +14,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 
 use hashbrown::hash_table::{Entry, HashTable};
-use std::hash::{BuildHasherDefault, Hasher};
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::RwLock;
 
@@ -24,7 +24,8 @@ use crate::lattice::{check_local, legal_directions, Pos, World};
 use crate::runtime::guard::proves_connected;
 use crate::runtime::{Cell, Controller, Label, WindowKey};
 
-use super::config::{turns, Config, Key, Space, TooWide, Turn, MAX_MODULES};
+use super::cells::Cells;
+use super::config::{turns, Config, Space, TooWide, Turn};
 
 /// States expanded per parallel block: large enough that rayon's overhead
 /// is small, small enough that the state bound is not overshot by much.
@@ -332,13 +333,14 @@ impl Bounds {
 /// can-succeed, a component's answer: 1 each).
 pub const ANALYSIS_BYTES_PER_STATE: u64 = 4 + 4 + 4 + 4 + 8 + 3;
 
-/// The explored graph of one start.
+/// The explored graph of one start, its states as keys of `B` bits
+/// ([`Cells`]; 128 unless the robot needs more).
 #[derive(Clone, Debug)]
-pub struct Explored {
+pub struct Explored<B: Cells = u128> {
     pub space: Space,
     /// States in the order found, as fixed-width keys ([`Config::key`]);
     /// state 0 is the start.
-    pub states: Vec<Key>,
+    pub states: Vec<B>,
     /// The state each was first reached from (`u32::MAX` for the start).
     pub parent: Vec<u32>,
     /// Whether the state is a success (expanded no further).
@@ -368,7 +370,7 @@ pub struct Explored {
     pub graph_bytes: u64,
 }
 
-impl Explored {
+impl<B: Cells> Explored<B> {
     /// Whether every reachable state was expanded and every move followed.
     pub fn complete(&self) -> bool {
         !self.bound_hit() && self.beyond_limit.is_empty()
@@ -425,7 +427,7 @@ impl Explored {
     }
 
     /// The configuration of state `i`.
-    pub fn config(&self, i: u32) -> Config {
+    pub fn config(&self, i: u32) -> Config<B> {
         Config::from_key(self.states[i as usize])
     }
 
@@ -436,9 +438,9 @@ impl Explored {
 
 /// The hash of a key: splitmix64's finaliser over both halves (see
 /// [`QuickHasher`]).
-fn hash_key(key: Key) -> u64 {
+fn hash_key<B: Hash>(key: B) -> u64 {
     let mut h = QuickHasher::default();
-    h.write_u128(key);
+    key.hash(&mut h);
     h.finish()
 }
 
@@ -449,9 +451,9 @@ const CHUNK: usize = 256;
 /// it stood before the block (`known`), so the sequential merge only
 /// inserts what is new.
 #[derive(Clone, Copy)]
-enum Found {
+enum Found<B> {
     Move {
-        key: Key,
+        key: B,
         hash: u64,
         known: u32,
         success: bool,
@@ -492,11 +494,28 @@ pub fn explore_within(
     decisions: &Decisions,
     goal_dx: u32,
     bounds: Bounds,
-    mut on_block: impl FnMut(usize),
+    on_block: impl FnMut(usize),
 ) -> Result<Explored, TooWide> {
+    explore_as(start, decisions, goal_dx, bounds, on_block)
+}
+
+/// [`explore_within`] with keys of `B` bits: 128 for a robot of at most
+/// [`super::cells::NARROW_MODULES`] modules, [`super::cells::U256`] up to
+/// [`super::MAX_MODULES`] (a start whose configurations may not fit `B` is
+/// `TooWide`).
+pub fn explore_as<B: Cells>(
+    start: &World,
+    decisions: &Decisions,
+    goal_dx: u32,
+    bounds: Bounds,
+    mut on_block: impl FnMut(usize),
+) -> Result<Explored<B>, TooWide> {
+    if start.modules().len() > B::MODULES {
+        return Err(TooWide);
+    }
     let space = Space::of(start);
     let modules: Vec<Pos> = start.modules().iter().copied().collect();
-    let first = Config::encode(&modules)?;
+    let first = Config::<B>::encode(&modules)?;
     let first_key = first.key().ok_or(TooWide)?;
     let goal_sum = first.sum_x() + goal_dx as i64 * modules.len() as i64;
     let mut ex = Explored {
@@ -516,6 +535,7 @@ pub fn explore_within(
         store_bytes: 0,
         graph_bytes: 0,
     };
+    let most_turns = modules.len();
     let mut table: HashTable<u32> = HashTable::new();
     table.insert_unique(hash_key(first_key), 0, |_| hash_key(first_key));
     // The depth of the state being merged, and where the next level begins.
@@ -530,7 +550,7 @@ pub fn explore_within(
         // overshot by a whole block.
         let room = bounds.max_states - ex.states.len();
         let hi = ex.states.len().min(lo + BLOCK.min(room.max(1)));
-        if peak_after_block(&ex, &table, hi - lo) > bounds.max_memory {
+        if peak_after_block(&ex, &table, hi - lo, most_turns) > bounds.max_memory {
             ex.stop = Some(Stop::Memory);
             break;
         }
@@ -572,7 +592,7 @@ pub fn explore_within(
             }
             (found, ends)
         };
-        let results: Vec<(Vec<Found>, Vec<usize>)> = if hi - lo > 64 {
+        let results: Vec<(Vec<Found<B>>, Vec<usize>)> = if hi - lo > 64 {
             (lo..hi)
                 .step_by(CHUNK)
                 .collect::<Vec<_>>()
@@ -646,9 +666,9 @@ pub fn explore_within(
 }
 
 /// The bytes of the explored graph's lists (their capacity).
-fn graph_bytes(ex: &Explored) -> u64 {
+fn graph_bytes<B: Cells>(ex: &Explored<B>) -> u64 {
     use std::mem::size_of;
-    (ex.states.capacity() * size_of::<Key>()
+    (ex.states.capacity() * size_of::<B>()
         + ex.parent.capacity() * 4
         + ex.success.capacity()
         + ex.offsets.capacity() * 4
@@ -662,9 +682,14 @@ fn graph_bytes(ex: &Explored) -> u64 {
 /// once a block of `block` states is merged: each list that may have to
 /// grow counted at its old and its doubled capacity at once (the moment of
 /// the copy), the hash table likewise, and the analysis of every state.
-fn peak_after_block(ex: &Explored, table: &HashTable<u32>, block: usize) -> u64 {
+fn peak_after_block<B: Cells>(
+    ex: &Explored<B>,
+    table: &HashTable<u32>,
+    block: usize,
+    modules: usize,
+) -> u64 {
     // Successors per state: at most one turn per module.
-    let most = block * MAX_MODULES;
+    let most = block * modules;
     let list = |len: usize, cap: usize, add: usize, size: usize| -> u64 {
         let bytes = (cap * size) as u64;
         if len + add > cap {
@@ -674,7 +699,7 @@ fn peak_after_block(ex: &Explored, table: &HashTable<u32>, block: usize) -> u64 
         }
     };
     let states = ex.states.len() + most;
-    let lists = list(ex.states.len(), ex.states.capacity(), most, 16)
+    let lists = list(ex.states.len(), ex.states.capacity(), most, std::mem::size_of::<B>())
         + list(ex.parent.len(), ex.parent.capacity(), most, 4)
         + list(ex.success.len(), ex.success.capacity(), most, 1)
         + list(ex.offsets.len(), ex.offsets.capacity(), block, 4)

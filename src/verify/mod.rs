@@ -32,6 +32,7 @@
 //! set; the verdicts are exact when a search completes, and a search that hit
 //! the state bound is never reported safe.
 
+mod cells;
 mod config;
 mod counterexample;
 mod explore;
@@ -45,11 +46,12 @@ use crate::progress::Progress;
 use crate::runtime::Controller;
 use crate::sim::Start;
 
-pub use config::{Config, Space, MAX_MODULES};
+pub use cells::{Cells, NARROW_MODULES, U256};
+pub use config::{Config, Space, MAX_MODULES, MAX_NARROW_MODULES};
 pub use counterexample::{Counterexample, Kind};
 pub use config::Key;
 pub use explore::{
-    explore, explore_within, BeyondLimit, Bounds, Decided, Decisions, Disconnection, Explored, QuickHasher,
+    explore, explore_as, explore_within, BeyondLimit, Bounds, Decided, Decisions, Disconnection, Explored, QuickHasher,
     Stop, ANALYSIS_BYTES_PER_STATE,
 };
 pub use properties::{properties, Properties, Trap, TrapKind};
@@ -297,7 +299,7 @@ pub fn check_starts(starts: &[Start]) -> Result<()> {
             return Err(Diagnostic::file(
                 &s.name,
                 format!(
-                    "the start world has {n} modules: lrc verify handles at most {MAX_MODULES} (every configuration of a larger robot does not fit the 128-bit encoding, and its state space outgrows any bound)"
+                    "the start world has {n} modules: lrc verify handles at most {MAX_MODULES} (every configuration of a larger robot does not fit the 256-bit encoding, and its state space outgrows any bound)"
                 ),
             )
             .into());
@@ -308,7 +310,7 @@ pub fn check_starts(starts: &[Start]) -> Result<()> {
             );
         }
         let modules: Vec<_> = s.world.modules().iter().copied().collect();
-        if Config::encode(&modules).is_err() {
+        if Config::<U256>::encode(&modules).is_err() {
             return Err(Diagnostic::file(
                 &s.name,
                 "the start world lies too far from the origin to encode (x, y must fit 16 bits)",
@@ -357,14 +359,28 @@ fn analysis_bytes(states: usize) -> u64 {
     states as u64 * (4 + 4 + 4 + 3)
 }
 
-/// The search, the properties and the counterexamples of one start.
+/// The search, the properties and the counterexamples of one start, with
+/// 128-bit keys when the robot is small enough ([`NARROW_MODULES`]) and
+/// 256-bit ones otherwise.
 fn verify_start(decisions: &Decisions, start: &Start, settings: &VerifySettings) -> StartReport {
+    if start.world.modules().len() <= NARROW_MODULES {
+        verify_start_as::<u128>(decisions, start, settings)
+    } else {
+        verify_start_as::<U256>(decisions, start, settings)
+    }
+}
+
+fn verify_start_as<B: Cells>(
+    decisions: &Decisions,
+    start: &Start,
+    settings: &VerifySettings,
+) -> StartReport {
     let clock = Instant::now();
     let bounds = Bounds {
         max_states: settings.max_states,
         max_memory: settings.max_memory,
     };
-    let ex = explore_within(&start.world, decisions, start.goal_dx, bounds, |_| {})
+    let ex = explore_as::<B>(&start.world, decisions, start.goal_dx, bounds, |_| {})
         .expect("check_starts refused starts that do not encode");
     let props = properties(&ex);
     let peak_bytes = ex

@@ -29,3 +29,5 @@ mod teach_ask;
 mod teach_cli;
 mod train_fixed;
 mod verify;
+mod verify_stubborn;
+mod verify_wide;

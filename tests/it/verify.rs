@@ -20,7 +20,7 @@ use lrc::sim::Start;
 use lrc::verify::{self, Counterexample, Kind, Verdict, VerifySettings};
 use serde_json::Value;
 
-fn table(path: &str) -> TableController {
+pub(crate) fn table(path: &str) -> TableController {
     let source = lrc::io::read_source(std::path::Path::new(path)).expect("reads");
     lrc::rules::parse(&source).expect("parses").controller()
 }
@@ -30,7 +30,7 @@ fn world(picture: &str) -> World {
     lrc::demo::load_world(&source).expect("a world").world
 }
 
-fn plain_of(w: &World) -> Plain {
+pub(crate) fn plain_of(w: &World) -> Plain {
     Plain {
         floor: w.has_floor(),
         modules: w.modules().iter().map(|p| (p.x, p.y)).collect(),
@@ -367,7 +367,10 @@ fn verify_on_the_command_line() {
 #[test]
 fn bad_input_exits_2() {
     let cases: [(&[&str], &str); 10] = [
-        (&["verify", "builtin:roll", "--rect", "4x5"], "20 modules"),
+        (
+            &["verify", "builtin:roll", "--rect", "5x6"],
+            "30 modules: lrc verify handles at most 28",
+        ),
         // A bound no machine holds is refused before any search grows
         // memory, naming the memory it would need (10^12 states of 120
         // bytes is 109 TiB; 2^31 states 240 GiB).
@@ -561,7 +564,7 @@ fn a_move_past_the_coordinate_limit_is_its_own_reason_and_keeps_the_other_moves(
 /// The configurations a plain breadth-first search over `tests/plain`'s
 /// model reaches from `start`, per depth (success a sink, as the verifier
 /// has it), at most `levels` levels.
-fn plain_levels(c: &dyn Controller, start: &Plain, levels: usize) -> Vec<usize> {
+pub(crate) fn plain_levels(c: &dyn Controller, start: &Plain, levels: usize) -> Vec<usize> {
     let n = start.modules.len() as i64;
     let goal = start.sum_x() + 5 * n;
     let mut seen: BTreeSet<BTreeSet<P>> = BTreeSet::from([start.modules.clone()]);

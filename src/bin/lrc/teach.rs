@@ -349,7 +349,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         verify.add_rects(*r)?;
     }
     if !verify.is_empty() {
-        lrc::verify::check_starts(&verify)?;
+        lrc::teach::check_verify_starts(&verify)?;
     }
     if args.verify_max_states == 0 {
         return Err(lrc::Error::usage("--verify-max-states must be at least 1"));
