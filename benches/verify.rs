@@ -14,8 +14,9 @@
 //!   `LRC_BENCH_MAX_STATES` states (default 2 000 000; 0 skips the table)
 //!   within `LRC_BENCH_MAX_MEMORY` bytes (default 8 GiB): states, whether
 //!   complete, the proved depth, seconds, states per second on the threads
-//!   rayon has, and bytes per state at the peak. Starts past
-//!   `lrc::verify::MAX_MODULES` are listed as out of reach.
+//!   rayon has, and bytes per state at the peak (16-byte keys up to 18
+//!   modules, 32-byte ones past them). Starts past
+//!   `lrc::verify::MAX_MODULES` (28) are listed as out of reach.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use lrc::lattice::World;
@@ -129,8 +130,11 @@ fn scale(_: &mut Criterion) {
         starts.push((k, 2));
     }
     println!(
-        "scale: at most {max_states} states and {max_memory} bytes per start, {} threads",
-        rayon::current_num_threads()
+        "scale: at most {max_states} states and {max_memory} bytes per start, {} threads, load average {}",
+        rayon::current_num_threads(),
+        std::fs::read_to_string("/proc/loadavg")
+            .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+            .unwrap_or_else(|_| "unknown".to_string())
     );
     println!("table     start  modules      states  complete  proved depth  seconds   states/s  bytes/state");
     for name in TABLES {
