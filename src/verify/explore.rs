@@ -14,16 +14,18 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 
 use hashbrown::hash_table::{Entry, HashTable};
-use std::hash::{BuildHasherDefault, Hasher};
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::RwLock;
 
 use rayon::prelude::*;
 
-use crate::lattice::{check_local, Pos, World};
+use crate::lattice::{check_local, legal_directions, Pos, World};
+use crate::runtime::guard::proves_connected;
 use crate::runtime::{Cell, Controller, Label, WindowKey};
 
-use super::config::{turns, Config, Key, Space, TooWide, Turn, MAX_MODULES};
+use super::cells::Cells;
+use super::config::{turns, Config, Space, TooWide, Turn};
 
 /// States expanded per parallel block: large enough that rayon's overhead
 /// is small, small enough that the state bound is not overshot by much.
@@ -69,9 +71,19 @@ impl Hasher for QuickHasher {
 pub type QuickMap<K, V> = HashMap<K, V, BuildHasherDefault<QuickHasher>>;
 
 /// Decisions memoised per window: the controller's label if it is a move
-/// that passes the local rules (`None`: STAY or blocked, nothing changes).
-/// A shared map, sharded so parallel expansion rarely waits on a lock, with
-/// a per-thread map in front of it, so a repeated window costs no lock.
+/// that passes the local rules (`None`: STAY or blocked, nothing changes),
+/// and whether the window alone proves the move keeps the robot connected
+/// (`lrc_runtime::guard::proves_connected`), so that the search skips the
+/// global connectivity test for it. A shared map, sharded so parallel
+/// expansion rarely waits on a lock, with a per-thread table in front of it,
+/// so a repeated window costs no lock.
+///
+/// The per-thread table is open addressing over plain `u64`s, the window's
+/// 50 bits and its answer packed in one word: a lookup reads one slot, where
+/// a map of (key, value) pairs with control bytes reads two places, and on
+/// a large start nearly every lookup misses the caches (the memo of a 4×4
+/// robot holds some 300 000 windows), so the search's speed is the number
+/// of memory reads per module.
 pub struct Decisions<'a> {
     controller: &'a dyn Controller,
     /// Tells this memo's entries in the per-thread maps from another's.
@@ -83,12 +95,99 @@ const SHARDS: usize = 16;
 
 /// No move: STAY, or a move a local rule blocks.
 const NO_MOVE: u8 = 0;
+/// Set in a stored answer whose window proves the move connected.
+const PROVED: u8 = 0x80;
+
+/// A decided move that passes the local rules.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Decided {
+    pub dir: Label,
+    /// The window alone proves that the other modules stay one group
+    /// (`lrc_runtime::guard::proves_connected`): no global test is needed.
+    pub proved_connected: bool,
+}
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
+/// The per-thread front of a memo: open addressing, linear probing, each
+/// slot `key bits | answer << 56` (0 is free: a window's centre bit is
+/// always set), at most half full.
+struct WindowTable {
+    slots: Vec<u64>,
+    len: usize,
+    /// A direct-mapped cache of recent answers in front of the slots
+    /// (512 KiB, within the core's own cache): on 4×4 some 85 % of the
+    /// lookups hit it, since a few thousand windows (straight edges,
+    /// corners) make most of them.
+    recent: Vec<u64>,
+}
+
+/// Slots of [`WindowTable::recent`].
+const RECENT: usize = 1 << 16;
+
+const KEY_MASK: u64 = (1 << 50) - 1;
+
+impl WindowTable {
+    fn new() -> WindowTable {
+        WindowTable {
+            slots: vec![0; 1 << 12],
+            len: 0,
+            recent: vec![0; RECENT],
+        }
+    }
+
+    fn slot(&self, bits: u64) -> usize {
+        (Self::hash(bits) >> (64 - self.slots.len().trailing_zeros())) as usize
+    }
+
+    fn hash(bits: u64) -> u64 {
+        (bits ^ bits >> 25).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+    }
+
+    fn get(&mut self, bits: u64) -> Option<u8> {
+        let h = Self::hash(bits);
+        let r = (h >> 20) as usize & (RECENT - 1);
+        let s = self.recent[r];
+        if s & KEY_MASK == bits {
+            return Some((s >> 56) as u8);
+        }
+        let mask = self.slots.len() - 1;
+        let mut i = self.slot(bits);
+        loop {
+            let s = self.slots[i];
+            if s == 0 {
+                return None;
+            }
+            if s & KEY_MASK == bits {
+                self.recent[r] = s;
+                return Some((s >> 56) as u8);
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    fn insert(&mut self, bits: u64, code: u8) {
+        if 2 * (self.len + 1) > self.slots.len() {
+            let grown = vec![0; 2 * self.slots.len()];
+            let old = std::mem::replace(&mut self.slots, grown);
+            self.len = 0;
+            for s in old.into_iter().filter(|&s| s != 0) {
+                self.insert(s & KEY_MASK, (s >> 56) as u8);
+            }
+        }
+        let mask = self.slots.len() - 1;
+        let mut i = self.slot(bits);
+        while self.slots[i] != 0 {
+            i = (i + 1) & mask;
+        }
+        self.slots[i] = bits | (code as u64) << 56;
+        self.len += 1;
+    }
+}
+
 thread_local! {
     /// The per-thread front of the memo whose id it holds.
-    static LOCAL: RefCell<(u64, QuickMap<u64, u8>)> = RefCell::new((0, QuickMap::default()));
+    static LOCAL: RefCell<(u64, WindowTable)> = RefCell::new((0, WindowTable::new()));
 }
 
 impl<'a> Decisions<'a> {
@@ -104,20 +203,34 @@ impl<'a> Decisions<'a> {
 
     /// The locally legal move the controller decides in `key`, if any.
     pub fn legal_move(&self, key: WindowKey) -> Option<Label> {
+        self.decided(key).map(|d| d.dir)
+    }
+
+    /// The locally legal move the controller decides in `key`, if any, and
+    /// whether the window proves it connected. A window where no move is
+    /// locally legal (`lattice::legal_directions`, a table over its 3×3
+    /// block) is answered without the memo.
+    pub fn decided(&self, key: WindowKey) -> Option<Decided> {
+        if legal_directions(key) == 0 {
+            return None;
+        }
         let bits = key.bits();
         let code = LOCAL.with(|local| {
             let mut local = local.borrow_mut();
             if local.0 != self.id {
-                *local = (self.id, QuickMap::default());
+                *local = (self.id, WindowTable::new());
             }
-            if let Some(&code) = local.1.get(&bits) {
+            if let Some(code) = local.1.get(bits) {
                 return code;
             }
             let code = self.shared(key);
             local.1.insert(bits, code);
             code
         });
-        (code != NO_MOVE).then(|| Label::from_index(code).expect("a stored label"))
+        (code != NO_MOVE).then(|| Decided {
+            dir: Label::from_index(code & !PROVED).expect("a stored label"),
+            proved_connected: code & PROVED != 0,
+        })
     }
 
     /// The shared memo's answer, deciding the window if it is new.
@@ -130,7 +243,13 @@ impl<'a> Decisions<'a> {
         let dir = self.controller.decide(key);
         let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
         let legal = dir != Label::Stay && check_local(cell, dir).is_ok();
-        let code = if legal { dir.index() } else { NO_MOVE };
+        let code = if !legal {
+            NO_MOVE
+        } else if proves_connected(key) {
+            dir.index() | PROVED
+        } else {
+            dir.index()
+        };
         shard
             .write()
             .unwrap_or_else(|e| e.into_inner())
@@ -214,13 +333,14 @@ impl Bounds {
 /// can-succeed, a component's answer: 1 each).
 pub const ANALYSIS_BYTES_PER_STATE: u64 = 4 + 4 + 4 + 4 + 8 + 3;
 
-/// The explored graph of one start.
+/// The explored graph of one start, its states as keys of `B` bits
+/// ([`Cells`]; 128 unless the robot needs more).
 #[derive(Clone, Debug)]
-pub struct Explored {
+pub struct Explored<B: Cells = u128> {
     pub space: Space,
     /// States in the order found, as fixed-width keys ([`Config::key`]);
     /// state 0 is the start.
-    pub states: Vec<Key>,
+    pub states: Vec<B>,
     /// The state each was first reached from (`u32::MAX` for the start).
     pub parent: Vec<u32>,
     /// Whether the state is a success (expanded no further).
@@ -250,7 +370,7 @@ pub struct Explored {
     pub graph_bytes: u64,
 }
 
-impl Explored {
+impl<B: Cells> Explored<B> {
     /// Whether every reachable state was expanded and every move followed.
     pub fn complete(&self) -> bool {
         !self.bound_hit() && self.beyond_limit.is_empty()
@@ -307,7 +427,7 @@ impl Explored {
     }
 
     /// The configuration of state `i`.
-    pub fn config(&self, i: u32) -> Config {
+    pub fn config(&self, i: u32) -> Config<B> {
         Config::from_key(self.states[i as usize])
     }
 
@@ -318,9 +438,9 @@ impl Explored {
 
 /// The hash of a key: splitmix64's finaliser over both halves (see
 /// [`QuickHasher`]).
-fn hash_key(key: Key) -> u64 {
+fn hash_key<B: Hash>(key: B) -> u64 {
     let mut h = QuickHasher::default();
-    h.write_u128(key);
+    key.hash(&mut h);
     h.finish()
 }
 
@@ -331,9 +451,9 @@ const CHUNK: usize = 256;
 /// it stood before the block (`known`), so the sequential merge only
 /// inserts what is new.
 #[derive(Clone, Copy)]
-enum Found {
+enum Found<B> {
     Move {
-        key: Key,
+        key: B,
         hash: u64,
         known: u32,
         success: bool,
@@ -374,11 +494,28 @@ pub fn explore_within(
     decisions: &Decisions,
     goal_dx: u32,
     bounds: Bounds,
-    mut on_block: impl FnMut(usize),
+    on_block: impl FnMut(usize),
 ) -> Result<Explored, TooWide> {
+    explore_as(start, decisions, goal_dx, bounds, on_block)
+}
+
+/// [`explore_within`] with keys of `B` bits: 128 for a robot of at most
+/// [`super::cells::NARROW_MODULES`] modules, [`super::cells::U256`] up to
+/// [`super::MAX_MODULES`] (a start whose configurations may not fit `B` is
+/// `TooWide`).
+pub fn explore_as<B: Cells>(
+    start: &World,
+    decisions: &Decisions,
+    goal_dx: u32,
+    bounds: Bounds,
+    mut on_block: impl FnMut(usize),
+) -> Result<Explored<B>, TooWide> {
+    if start.modules().len() > B::MODULES {
+        return Err(TooWide);
+    }
     let space = Space::of(start);
     let modules: Vec<Pos> = start.modules().iter().copied().collect();
-    let first = Config::encode(&modules)?;
+    let first = Config::<B>::encode(&modules)?;
     let first_key = first.key().ok_or(TooWide)?;
     let goal_sum = first.sum_x() + goal_dx as i64 * modules.len() as i64;
     let mut ex = Explored {
@@ -398,6 +535,7 @@ pub fn explore_within(
         store_bytes: 0,
         graph_bytes: 0,
     };
+    let most_turns = modules.len();
     let mut table: HashTable<u32> = HashTable::new();
     table.insert_unique(hash_key(first_key), 0, |_| hash_key(first_key));
     // The depth of the state being merged, and where the next level begins.
@@ -412,7 +550,7 @@ pub fn explore_within(
         // overshot by a whole block.
         let room = bounds.max_states - ex.states.len();
         let hi = ex.states.len().min(lo + BLOCK.min(room.max(1)));
-        if peak_after_block(&ex, &table, hi - lo) > bounds.max_memory {
+        if peak_after_block(&ex, &table, hi - lo, most_turns) > bounds.max_memory {
             ex.stop = Some(Stop::Memory);
             break;
         }
@@ -425,7 +563,7 @@ pub fn explore_within(
                     let c = Config::from_key(ex.states[i]);
                     let sum = c.sum_x();
                     turns_here.clear();
-                    turns(&ex.space, c, |k| decisions.legal_move(k), &mut turns_here);
+                    turns(&ex.space, c, |k| decisions.decided(k), &mut turns_here);
                     for turn in &turns_here {
                         found.push(match *turn {
                             Turn::Move { from, dir, to } => match to.key() {
@@ -454,7 +592,7 @@ pub fn explore_within(
             }
             (found, ends)
         };
-        let results: Vec<(Vec<Found>, Vec<usize>)> = if hi - lo > 64 {
+        let results: Vec<(Vec<Found<B>>, Vec<usize>)> = if hi - lo > 64 {
             (lo..hi)
                 .step_by(CHUNK)
                 .collect::<Vec<_>>()
@@ -528,9 +666,9 @@ pub fn explore_within(
 }
 
 /// The bytes of the explored graph's lists (their capacity).
-fn graph_bytes(ex: &Explored) -> u64 {
+fn graph_bytes<B: Cells>(ex: &Explored<B>) -> u64 {
     use std::mem::size_of;
-    (ex.states.capacity() * size_of::<Key>()
+    (ex.states.capacity() * size_of::<B>()
         + ex.parent.capacity() * 4
         + ex.success.capacity()
         + ex.offsets.capacity() * 4
@@ -544,9 +682,14 @@ fn graph_bytes(ex: &Explored) -> u64 {
 /// once a block of `block` states is merged: each list that may have to
 /// grow counted at its old and its doubled capacity at once (the moment of
 /// the copy), the hash table likewise, and the analysis of every state.
-fn peak_after_block(ex: &Explored, table: &HashTable<u32>, block: usize) -> u64 {
+fn peak_after_block<B: Cells>(
+    ex: &Explored<B>,
+    table: &HashTable<u32>,
+    block: usize,
+    modules: usize,
+) -> u64 {
     // Successors per state: at most one turn per module.
-    let most = block * MAX_MODULES;
+    let most = block * modules;
     let list = |len: usize, cap: usize, add: usize, size: usize| -> u64 {
         let bytes = (cap * size) as u64;
         if len + add > cap {
@@ -556,7 +699,7 @@ fn peak_after_block(ex: &Explored, table: &HashTable<u32>, block: usize) -> u64 
         }
     };
     let states = ex.states.len() + most;
-    let lists = list(ex.states.len(), ex.states.capacity(), most, 16)
+    let lists = list(ex.states.len(), ex.states.capacity(), most, std::mem::size_of::<B>())
         + list(ex.parent.len(), ex.parent.capacity(), most, 4)
         + list(ex.success.len(), ex.success.capacity(), most, 1)
         + list(ex.offsets.len(), ex.offsets.capacity(), block, 4)
