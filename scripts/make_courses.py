@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Writes the tunnel and platform courses (`courses/tunnels/`,
-`courses/platforms/`, held out: nothing is taught on them) and the small
-worlds the planner teaches on (`courses/teach/{obstacles,tunnels,platforms}/`). A throwaway generator:
+"""Writes the tunnel and platform courses (`courses/tunnels/`, 7 and 10
+long, and `courses/platforms/`, held out: nothing is taught on them) and
+the worlds the teachers examine on (`courses/teach/{obstacles,tunnels,platforms}/`:
+small robots, and every robot through tunnels 3 and 5 long). A throwaway generator:
 the files it writes are committed, nothing in the build runs it.
 
     python3 scripts/make_courses.py
@@ -134,7 +135,10 @@ def main():
             for l in (3, 5, 7, 10):
                 if (r, c, h, l) in teach_tunnels:
                     continue
-                write(f"courses/tunnels/tunnel-{r}x{c}-h{h}-l{l:02}.world", *tunnel(r, c, h, l))
+                # Tunnels 3 and 5 long are the repair teacher's examination
+                # (courses/teach/tunnels/); 7 and 10 long are held out.
+                folder = "courses/teach/tunnels" if l in (3, 5) else "courses/tunnels"
+                write(f"{folder}/tunnel-{r}x{c}-h{h}-l{l:02}.world", *tunnel(r, c, h, l))
         for p in (1, 2, 3):
             if (r, c) in small and p < 3:
                 continue

@@ -1,6 +1,7 @@
 //! The repair teacher (`builtin:repair`): where the table's episodes fail,
 //! the one label that makes the most of the examination's episodes
-//! succeed.
+//! succeed, or, where no one label mends a failure, a chain of labels
+//! judged together.
 //!
 //! The exact planner answers from a search over every configuration of a
 //! start, which stops at a dozen modules; a robot of 5×5 or 8×8 is beyond
@@ -14,6 +15,14 @@
 //! examination succeed, if it makes more succeed than before. Then the next
 //! failure, with the labels kept so far in the overlay, until the round's
 //! lesson budget or the failures run out.
+//!
+//! A gait the table lacks altogether (a robot lying down to pass under a
+//! tunnel) takes several new labels before its episode succeeds, and no
+//! one of them mends it alone. Where no single label mends a failure, the
+//! teacher builds a chain: the label under which the episode's robot ends
+//! furthest east, then the next one from where that episode now fails, up
+//! to [`MAX_CHAIN`] labels, until the episode succeeds. The chain is then
+//! judged as one repair on the whole examination, kept or refused whole.
 //!
 //! A key design decision is that the judge is the whole examination, not
 //! the one episode: a label changes the decision of its window in every
@@ -34,15 +43,14 @@ use crate::sim::{run_episode, Run};
 struct Overlay<'a> {
     base: &'a dyn Controller,
     labels: &'a HashMap<WindowKey, Label>,
-    extra: Option<(WindowKey, Label)>,
+    /// Labels tried on top of `labels` (a candidate, a chain), first match.
+    extra: &'a [(WindowKey, Label)],
 }
 
 impl Controller for Overlay<'_> {
     fn decide(&self, key: WindowKey) -> Label {
-        if let Some((k, l)) = self.extra {
-            if k == key {
-                return guard(key, l);
-            }
+        if let Some(&(_, l)) = self.extra.iter().find(|(k, _)| *k == key) {
+            return guard(key, l);
         }
         match self.labels.get(&key) {
             Some(&l) => guard(key, l),
@@ -76,11 +84,16 @@ impl Decider for Repair {
     }
 }
 
+/// The most labels a chain repair adds for one failure.
+pub const MAX_CHAIN: usize = 8;
+
 /// One episode's outcome and the windows its decisions read: a label
 /// changes the outcome only of the episodes that read its window.
 #[derive(Clone)]
 struct Seen {
     success: bool,
+    /// The centre of mass's advance at the end (how far a failure got).
+    com_dx: f64,
     windows: HashSet<WindowKey>,
 }
 
@@ -91,8 +104,33 @@ fn seen(run: &Run<'_>, controller: &dyn Controller) -> Seen {
     });
     Seen {
         success: report.outcome.is_success(),
+        com_dx: report.com_dx,
         windows,
     }
+}
+
+/// Runs again, under `controller`, every episode but `own` that reads one
+/// of `keys`: the gain in successes over `state` (counting `own`'s
+/// change from `own_before`) and the new outcomes.
+fn rejudge(
+    runs: &[Run<'_>],
+    state: &[Seen],
+    own: (usize, Seen),
+    keys: &[WindowKey],
+    controller: &dyn Controller,
+) -> (i64, Vec<(usize, Seen)>) {
+    let i = own.0;
+    let mut gain = i64::from(own.1.success) - i64::from(state[i].success);
+    let mut changed = vec![own];
+    for (k, s) in state.iter().enumerate() {
+        if k == i || !keys.iter().any(|key| s.windows.contains(key)) {
+            continue;
+        }
+        let now = seen(&runs[k], controller);
+        gain += i64::from(now.success) - i64::from(s.success);
+        changed.push((k, now));
+    }
+    (gain, changed)
 }
 
 /// A candidate judged: its index, its gain in successes, and the new
@@ -157,6 +195,98 @@ fn candidates(
     out
 }
 
+/// One label of a repair: its window, the configuration and module it was
+/// found at, the table's decision there, and the label.
+struct Relabel {
+    key: WindowKey,
+    world: World,
+    at: Pos,
+    table: Label,
+    dir: Label,
+}
+
+/// A repair: its labels, its gain in successes, the new outcomes of the
+/// episodes it changes, and the failing episode it comes from.
+type Repaired = (Vec<Relabel>, i64, Vec<(usize, Seen)>, String);
+
+/// Labels for failing episode `i` that no one label mends: from where the
+/// episode fails, the label under which it succeeds, else the one under
+/// which its robot ends furthest east (further than before), then again
+/// from where the episode now fails, at most `room` (and [`MAX_CHAIN`])
+/// labels. `None` when no label takes the robot further before the
+/// episode succeeds. The chain is judged whole, on every episode that
+/// reads one of its windows.
+fn chain_repair(
+    runs: &[Run<'_>],
+    state: &[Seen],
+    i: usize,
+    base: &dyn Controller,
+    labels: &HashMap<WindowKey, Label>,
+    human: &BTreeSet<WindowKey>,
+    room: usize,
+) -> Option<Repaired> {
+    let mut chain: Vec<(WindowKey, Label)> = Vec::new();
+    let mut found = Vec::new();
+    let mut reach = state[i].com_dx;
+    let mut from = None;
+    while chain.len() < room.min(MAX_CHAIN) {
+        let current = Overlay {
+            base,
+            labels,
+            extra: &chain,
+        };
+        let (end, at, episode) = failure_end(&runs[i], &current)?;
+        from.get_or_insert(episode);
+        let cands = candidates(&end, &at, &current, |k| {
+            human.contains(&k) || labels.contains_key(&k) || chain.iter().any(|c| c.0 == k)
+        });
+        let tried: Vec<Seen> = cands
+            .par_iter()
+            .map(|&(key, _, dir)| {
+                let mut extra = chain.clone();
+                extra.push((key, dir));
+                let c = Overlay {
+                    base,
+                    labels,
+                    extra: &extra,
+                };
+                seen(&runs[i], &c)
+            })
+            .collect();
+        let pick = tried.iter().position(|s| s.success).or_else(|| {
+            tried
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.com_dx > reach)
+                .max_by(|a, b| a.1.com_dx.total_cmp(&b.1.com_dx).then(b.0.cmp(&a.0)))
+                .map(|(j, _)| j)
+        })?;
+        let (key, at, dir) = cands[pick];
+        let table = effective(key, current.decide(key));
+        found.push(Relabel {
+            key,
+            world: end,
+            at,
+            table,
+            dir,
+        });
+        chain.push((key, dir));
+        let own = tried.into_iter().nth(pick).expect("a picked candidate");
+        if own.success {
+            let keys: Vec<WindowKey> = chain.iter().map(|c| c.0).collect();
+            let c = Overlay {
+                base,
+                labels,
+                extra: &chain,
+            };
+            let (gain, changed) = rejudge(runs, state, (i, own), &keys, &c);
+            return Some((found, gain, changed, from.expect("set above")));
+        }
+        reach = own.com_dx;
+    }
+    None
+}
+
 /// The repair teacher's lessons on `table` for the examination `matrix`:
 /// at most `max` labels, each the one that makes the most episodes
 /// succeed, found failure by failure. Windows in `human` are never
@@ -184,7 +314,7 @@ pub fn repair_lessons(
         let current = Overlay {
             base: &base,
             labels: &labels,
-            extra: None,
+            extra: &[],
         };
         let Some((end, at, episode)) = failure_end(&runs[i], &current) else {
             hopeless[i] = true;
@@ -199,61 +329,129 @@ pub fn repair_lessons(
             .par_iter()
             .enumerate()
             .filter_map(|(j, &(key, _, dir))| {
+                let extra = [(key, dir)];
                 let c = Overlay {
                     base: &base,
                     labels: &labels,
-                    extra: Some((key, dir)),
+                    extra: &extra,
                 };
                 let own = seen(&runs[i], &c);
                 if !own.success {
                     return None;
                 }
-                let mut changed = vec![(i, own)];
-                let mut gain = 1i64;
-                for (k, s) in state.iter().enumerate() {
-                    if k == i || !s.windows.contains(&key) {
-                        continue;
-                    }
-                    let now = seen(&runs[k], &c);
-                    gain += i64::from(now.success) - i64::from(s.success);
-                    changed.push((k, now));
-                }
+                let (gain, changed) = rejudge(&runs, &state, (i, own), &[key], &c);
                 Some((j, gain, changed))
             })
             .collect();
+        let none_mends = judged.is_empty();
         let best = judged
             .into_iter()
-            .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)));
+            .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+            .map(|(j, gain, changed)| {
+                let (key, at, dir) = cands[j];
+                let table = effective(key, current.decide(key));
+                let world = end.clone();
+                let found = vec![Relabel { key, world, at, table, dir }];
+                (found, gain, changed, episode.clone())
+            });
+        // No one label mends it: a chain, judged as one repair.
+        let best = if none_mends {
+            let room = max - lessons.len();
+            chain_repair(&runs, &state, i, &base, &labels, human, room)
+        } else {
+            best
+        };
         match best {
-            Some((j, gain, changed)) if gain > 0 => {
-                let (key, p, dir) = cands[j];
-                let mine = effective(key, current.decide(key));
+            Some((found, gain, changed, episode)) if gain > 0 => {
                 let before = score;
                 score = (score as i64 + gain) as usize;
-                labels.insert(key, dir);
                 for (k, s) in changed {
                     state[k] = s;
                 }
-                lessons.push(Lesson {
-                    key,
-                    world: end,
-                    at: p,
-                    table: mine,
-                    teacher: if dir == Label::Stay {
-                        Step::Stay { at: p }
-                    } else {
-                        Step::Decide { at: p, dir }
-                    },
-                    episode: format!(
-                        "{episode} (then {score} of {} episodes succeed, {before} before)",
-                        runs.len()
-                    ),
-                    moves: 0,
-                });
-                bar.inc(1);
+                let of = if found.len() > 1 {
+                    format!(", one of a chain of {}", found.len())
+                } else {
+                    String::new()
+                };
+                for r in found {
+                    labels.insert(r.key, r.dir);
+                    lessons.push(Lesson {
+                        key: r.key,
+                        world: r.world,
+                        at: r.at,
+                        table: r.table,
+                        teacher: if r.dir == Label::Stay {
+                            Step::Stay { at: r.at }
+                        } else {
+                            Step::Decide { at: r.at, dir: r.dir }
+                        },
+                        episode: format!(
+                            "{episode} (then {score} of {} episodes succeed, {before} before{of})",
+                            runs.len()
+                        ),
+                        moves: 0,
+                    });
+                    bar.inc(1);
+                }
             }
             _ => hopeless[i] = true,
         }
     }
     lessons
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{Start, StartSet};
+
+    /// A line of two modules rolls east only with two labels (swing NE
+    /// onto the other, then SE down beyond it): no one label mends its
+    /// episode, the chain of both does, and a budget of one label finds
+    /// nothing.
+    #[test]
+    fn a_failure_no_one_label_mends_is_repaired_by_a_chain_judged_whole() {
+        let table = crate::rules::Table::new(crate::rules::Header::new("no rules"), vec![]).unwrap();
+        let mut starts = StartSet::new();
+        starts.push(Start::rectangle(1, 2));
+        let matrix = RunMatrix::builder(starts).build().unwrap();
+        let none = BTreeSet::new();
+        let silent = crate::progress::Silent;
+        assert!(repair_lessons(&matrix, &table, &none, 1, &silent).is_empty());
+        let lessons = repair_lessons(&matrix, &table, &none, 10, &silent);
+        let taught: Vec<Label> = lessons
+            .iter()
+            .map(|l| match l.teacher {
+                Step::Decide { dir, .. } => dir,
+                _ => Label::Stay,
+            })
+            .collect();
+        assert_eq!(taught, vec![Label::NE, Label::SE]);
+        assert!(lessons.iter().all(|l| l.table == Label::Stay));
+        assert!(lessons[0].episode.contains("one of a chain of 2"), "{}", lessons[0].episode);
+        // The two labels together make the episode succeed.
+        let labels: HashMap<WindowKey, Label> = lessons
+            .iter()
+            .zip(&taught)
+            .map(|(l, &d)| (l.key, d))
+            .collect();
+        let base = table.controller();
+        let c = Overlay {
+            base: &base,
+            labels: &labels,
+            extra: &[],
+        };
+        let run = &matrix.runs()[0];
+        assert!(run_episode(&run.start.world, &c, &run.sim).outcome.is_success());
+        // Either label alone does not.
+        for l in &lessons {
+            let one = HashMap::from([(l.key, labels[&l.key])]);
+            let c = Overlay {
+                base: &base,
+                labels: &one,
+                extra: &[],
+            };
+            assert!(!run_episode(&run.start.world, &c, &run.sim).outcome.is_success());
+        }
+    }
 }
