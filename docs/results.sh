@@ -71,13 +71,22 @@ for table in rules/demos.lr rules/eastward-obstacles.lr; do
     $lrc eval "$table" --generated 100 --generated-seed 1 --scheduler sequential,random --seeds 5
 done
 
-echo "## Tunnels and platforms (courses/tunnels, courses/platforms: nothing was taught on them)" >>"$tmp"; echo >>"$tmp"
+echo "## Tunnels and platforms (courses/tunnels: the tunnels 7 and 10 long, held out; courses/platforms; the main job taught on neither)" >>"$tmp"; echo >>"$tmp"
 for table in rules/demos.lr rules/eastward-obstacles.lr; do
   for task in tunnels platforms; do
     figure "$table, courses/$task, both schedulers, 10 seeds" "^success|^(sequential|random):" \
       $lrc eval "$table" --worlds "courses/$task" --scheduler sequential,random --seeds 10
   done
 done
+
+echo "## The terrain gait (terrain/, beside the main job: people, the planner and the repair teacher)" >>"$tmp"; echo >>"$tmp"
+figure "the terrain table (docs/guide/teaching.md)" "^(model|rules|windows) " \
+  $lrc compile demos/east-4x4.demo demos/east-narrow.demo demos/east-small.demo demos/obstacle-4x4.demo \
+  demos/taught terrain/ --c 1000 --gamma 0.05 --rect 2..8x2..8 --worlds courses/teach -o "$work/terrain.lr"
+figure "the terrain table, courses/tunnels (held out), both schedulers, 10 seeds" "^success|^(sequential|random):" \
+  $lrc eval "$work/terrain.lr" --worlds courses/tunnels --scheduler sequential,random --seeds 10
+figure "the terrain table, flat 2..16 x 2..16, sequential" "^success|^sequential:" \
+  $lrc eval "$work/terrain.lr" --rect 2..16x2..16
 
 echo "## Checks" >>"$tmp"; echo >>"$tmp"
 for table in rules/demos.lr rules/eastward.lr rules/eastward-obstacles.lr; do
@@ -88,11 +97,13 @@ figure "lrc verify rules/demos.lr on 2..3 × 2..4" "" $lrc verify rules/demos.lr
 echo "## Emitted C" >>"$tmp"; echo >>"$tmp"
 if command -v arm-none-eabi-gcc >/dev/null; then
   for table in demos eastward; do
-    $lrc emit "rules/$table.lr" --c -o "$work/$table.c" >/dev/null
-    arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -mcpu=cortex-m0 -mthumb -Os \
-      -c "$work/$table.c" -o "$work/$table.o"
-    figure "rules/$table.lr on a Cortex-M0 (-Os): lrc_decide's size in bytes" "lrc_decide" \
-      arm-none-eabi-nm --size-sort -S -t d "$work/$table.o"
+    for shape in chain packed; do
+      $lrc emit "rules/$table.lr" --c --shape "$shape" -o "$work/$table-$shape.c" >/dev/null
+      arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -mcpu=cortex-m0 -mthumb -Os \
+        -c "$work/$table-$shape.c" -o "$work/$table-$shape.o"
+      figure "rules/$table.lr as a $shape on a Cortex-M0 (-Os): the object's text in bytes" "" \
+        arm-none-eabi-size "$work/$table-$shape.o"
+    done
   done
 else
   echo "(arm-none-eabi-gcc is not installed here: the Cortex-M0 sizes were not measured.)" >>"$tmp"
