@@ -96,12 +96,12 @@ impl Counterexample {
     pub fn demo_stub(&self) -> String {
         let mut out = String::new();
         out.push_str(&format!(
-            "// lrc verify: {} on start {}, {} moves from the start{}.\n",
+            "// lrc verify: {} on start {}, {} from the start{}.\n",
             self.kind.name(),
             self.start,
-            self.depth,
+            super::report::plural(self.depth, "move"),
             if self.cycle > 0 {
-                format!(", then a cycle of {} moves", self.cycle)
+                format!(", then a cycle of {}", super::report::plural(self.cycle, "move"))
             } else {
                 String::new()
             }

@@ -108,7 +108,7 @@ fn goals(starts: &[StartReport]) -> String {
 }
 
 /// `1 deadlock`, `2 deadlocks`.
-fn plural(n: usize, word: &str) -> String {
+pub(super) fn plural(n: usize, word: &str) -> String {
     if n == 1 {
         format!("1 {word}")
     } else {
@@ -238,12 +238,12 @@ impl Report {
         examples.sort_by_key(|c| (c.kind == Kind::UnfairCycle, c.depth + c.cycle));
         for c in examples.into_iter().take(show) {
             out.push_str(&format!(
-                "\n{} {}: {} moves from the start{}\n",
+                "\n{} {}: {} from the start{}\n",
                 c.start,
                 c.kind.name(),
-                c.depth,
+                plural(c.depth, "move"),
                 if c.cycle > 0 {
-                    format!(", then a cycle of {} moves", c.cycle)
+                    format!(", then a cycle of {}", plural(c.cycle, "move"))
                 } else {
                     String::new()
                 }

@@ -457,7 +457,7 @@ async function runVerify() {
     const li = document.createElement("li");
     const b = document.createElement("button");
     b.id = "counterexample-" + i;
-    b.textContent = `${c.kind} #${c.rank}: ${c.depth} moves` + (c.cycle ? `, then a cycle of ${c.cycle}` : "");
+    b.textContent = `${c.kind} #${c.rank}: ${c.depth} move${c.depth === 1 ? "" : "s"}` + (c.cycle ? `, then a cycle of ${c.cycle}` : "");
     b.addEventListener("click", () => showCounterexample(world, body.controller, c));
     li.appendChild(b);
     $("verify-list").appendChild(li);
