@@ -417,6 +417,10 @@ fn packed_head(answer: u8) -> u8 {
 /// The answer of the head after the last rule.
 const PACKED_END: u8 = 18;
 
+/// What a rule's answer adds to its label when its move passes the guard
+/// (labels are 0..8).
+const PACKED_GUARDED: u8 = 9;
+
 /// The packed shape: the rules in table order as one byte string, each a
 /// head byte (its answer) and a byte per tested cell (the cell's number in
 /// the low five bits, the test's code in [`PACKED_TESTS`] in the top three),
@@ -428,7 +432,7 @@ fn packed(out: &mut String, table: &Table, needs_guard: &[bool]) {
     let any_guard = needs_guard.iter().any(|&g| g);
     let mut bytes: Vec<(String, Vec<u8>)> = Vec::new();
     for ((rule, c), &guard) in table.rules().iter().zip(&compiled).zip(needs_guard) {
-        let answer = c.action.index() + if guard { 9 } else { 0 };
+        let answer = c.action.index() + if guard { PACKED_GUARDED } else { 0 };
         let mut code = vec![packed_head(answer)];
         for cell in 0..25u8 {
             let mask = (c.mask >> (2 * cell)) & 3;
@@ -456,11 +460,13 @@ fn packed(out: &mut String, table: &Table, needs_guard: &[bool]) {
         }
     }
     let total = bytes.iter().map(|(_, b)| b.len()).sum::<usize>() + 1;
-    out.push_str(
+    let (head, end, guarded) = (PACKED_FIRST_HEAD, PACKED_END, PACKED_GUARDED);
+    let _ = write!(
+        out,
         "// The rules in table order, each a head byte, then a byte per cell it\n\
-         // tests. A head's low five bits are 25 + a / 8 and its top three a % 8,\n\
-         // for its answer a: the label, plus 9 when its move passes the guard\n\
-         // (18 after the last rule). A cell byte's low five bits are the cell\n\
+         // tests. A head's low five bits are {head} + a / 8 and its top three a % 8,\n\
+         // for its answer a: the label, plus {guarded} when its move passes the guard\n\
+         // ({end} after the last rule). A cell byte's low five bits are the cell\n\
          // (0..24), its top three the test's code in lrc_cell_tests.\n",
     );
     let _ = writeln!(out, "static const uint8_t lrc_rules[{total}] = {{");
@@ -482,9 +488,10 @@ fn packed(out: &mut String, table: &Table, needs_guard: &[bool]) {
         "static const uint8_t lrc_cell_tests[8] = {{{}}};\n",
         tests.join(", ")
     );
-    out.push_str(
+    let _ = write!(
+        out,
         "lrc_label lrc_decide(uint64_t window)\n\
-         {\n\
+         {{\n\
          \x20   // Two 32-bit halves: a Cortex-M0 shifts 64 bits by a library call.\n\
          \x20   uint32_t low = (uint32_t)window;\n\
          \x20   uint32_t high = (uint32_t)(window >> 32);\n\
@@ -493,33 +500,34 @@ fn packed(out: &mut String, table: &Table, needs_guard: &[bool]) {
          \x20   uint32_t matches;\n\
          \x20   uint32_t cell;\n\
          \x20   uint32_t test;\n\
-         \x20   for (;;) {\n\
-         \x20       answer = ((((uint32_t)*at & 31u) - 25u) << 3) | ((uint32_t)*at >> 5);\n\
+         \x20   for (;;) {{\n\
+         \x20       answer = ((((uint32_t)*at & 31u) - {head}u) << 3) | ((uint32_t)*at >> 5);\n\
          \x20       ++at;\n\
-         \x20       if (answer == 18u) {\n\
+         \x20       if (answer == {end}u) {{\n\
          \x20           return LRC_STAY;\n\
-         \x20       }\n\
+         \x20       }}\n\
          \x20       matches = 1u;\n\
-         \x20       while (((uint32_t)*at & 31u) < 25u) {\n\
+         \x20       while (((uint32_t)*at & 31u) < {head}u) {{\n\
          \x20           cell = (uint32_t)*at & 31u;\n\
          \x20           cell = (cell < 16u ? low >> (2u * cell) : high >> (2u * cell - 32u)) & 3u;\n\
          \x20           test = lrc_cell_tests[*at >> 5];\n\
          \x20           ++at;\n\
-         \x20           if ((cell & (test >> 2)) != (test & 3u)) {\n\
+         \x20           if ((cell & (test >> 2)) != (test & 3u)) {{\n\
          \x20               // The rule fails: pass its other cells untested.\n\
-         \x20               while (((uint32_t)*at & 31u) < 25u) {\n\
+         \x20               while (((uint32_t)*at & 31u) < {head}u) {{\n\
          \x20                   ++at;\n\
-         \x20               }\n\
+         \x20               }}\n\
          \x20               matches = 0u;\n\
-         \x20           }\n\
-         \x20       }\n\
-         \x20       if (matches != 0u) {\n",
+         \x20           }}\n\
+         \x20       }}\n\
+         \x20       if (matches != 0u) {{\n",
     );
     if any_guard {
-        out.push_str(
-            "            if (answer >= 9u) {\n\
-             \x20               return lrc_guarded(window, (lrc_label)(answer - 9u));\n\
-             \x20           }\n",
+        let _ = write!(
+            out,
+            "            if (answer >= {guarded}u) {{\n\
+             \x20               return lrc_guarded(window, (lrc_label)(answer - {guarded}u));\n\
+             \x20           }}\n",
         );
     }
     out.push_str(
