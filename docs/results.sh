@@ -81,12 +81,13 @@ done
 
 echo "## The terrain gait (terrain/, beside the main job: people, the planner and the repair teacher)" >>"$tmp"; echo >>"$tmp"
 figure "the terrain table (docs/guide/teaching.md)" "^(model|rules|windows) " \
-  $lrc compile demos/east-4x4.demo demos/east-narrow.demo demos/east-small.demo demos/obstacle-4x4.demo \
-  demos/taught terrain/ --c 1000 --gamma 0.05 --rect 2..8x2..8 --worlds courses/teach -o "$work/terrain.lr"
+  $lrc compile demos/ terrain/ --c 1000 --gamma 0.03 --rect 2..8x2..8 --worlds courses/teach -o "$work/terrain.lr"
 figure "the terrain table, courses/tunnels (held out), both schedulers, 10 seeds" "^success|^(sequential|random):" \
   $lrc eval "$work/terrain.lr" --worlds courses/tunnels --scheduler sequential,random --seeds 10
 figure "the terrain table, flat 2..16 x 2..16, sequential" "^success|^sequential:" \
   $lrc eval "$work/terrain.lr" --rect 2..16x2..16
+figure "the terrain table, the obstacle courses at the top of courses/, both schedulers, 10 seeds" "^success|^(sequential|random):" \
+  $lrc eval "$work/terrain.lr" --worlds "$work/obstacles" --scheduler sequential,random --seeds 10
 
 echo "## Checks" >>"$tmp"; echo >>"$tmp"
 for table in rules/demos.lr rules/eastward.lr rules/eastward-obstacles.lr; do

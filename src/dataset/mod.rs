@@ -174,6 +174,17 @@ impl LabelledSet {
         &self.corrections
     }
 
+    /// The windows people label at all, explicitly or by an inferred STAY
+    /// (the rest of the set's windows only a teacher labels).
+    pub fn people_keys(&self) -> std::collections::BTreeSet<WindowKey> {
+        self.set
+            .samples
+            .iter()
+            .filter(|s| self.by_people[s.origin.demo])
+            .map(|s| s.key)
+            .collect()
+    }
+
     /// The windows people label explicitly: by a move made in them (or
     /// the gait-aware rule's next move) or a decision, not only by an
     /// inferred STAY.

@@ -463,6 +463,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let teacher_name = args.teacher.clone().unwrap_or_default();
     let labelled = lrc::dataset::LabelledSet::new(&demos);
     let explicit = labelled.explicit_keys();
+    let people_windows = labelled.people_keys().len();
     let human = labelled.into_training_set();
     // A window controller is asked about every window people labelled; the
     // planner needs a start world and a goal, which a demonstration's
@@ -485,7 +486,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .collect();
     let by_move = explicit_contra.len();
     outln!(
-        "teacher {teacher_name}: contradicts {} of {} human-labelled windows ({by_move} labelled by a move or decision, never taught; {} only by an inferred STAY, which the teacher's decision may override)",
+        "teacher {teacher_name}: contradicts {} of {} labelled windows, {people_windows} of them labelled by people ({by_move} labelled by people by a move or decision, never taught; {} only by an inferred STAY or a teacher, which the teacher's decision may override)",
         contra.len(),
         human
             .samples
