@@ -57,6 +57,12 @@ pub trait Cells:
     fn from_u64(v: u64) -> Self;
     /// Bit 0 of every row of `stride` bits (1 ≤ stride ≤ 129).
     fn west_column(stride: u32) -> Self;
+    /// The 64-bit words it is made of (what crosses a process boundary).
+    const WORDS: usize;
+    /// Word `i`, the lowest first.
+    fn word(self, i: usize) -> u64;
+    /// The value of [`Cells::WORDS`] words, the lowest first.
+    fn from_words(words: &[u64]) -> Self;
 }
 
 impl Cells for u128 {
@@ -85,6 +91,13 @@ impl Cells for u128 {
     }
     fn west_column(stride: u32) -> u128 {
         COLUMNS[stride as usize]
+    }
+    const WORDS: usize = 2;
+    fn word(self, i: usize) -> u64 {
+        self.store()[i]
+    }
+    fn from_words(words: &[u64]) -> u128 {
+        u128::load([words[0], words[1]])
     }
 }
 
@@ -223,6 +236,13 @@ impl Cells for U256 {
             span *= 2;
         }
         m
+    }
+    const WORDS: usize = 4;
+    fn word(self, i: usize) -> u64 {
+        self.store()[i]
+    }
+    fn from_words(words: &[u64]) -> U256 {
+        U256::load([words[0], words[1], words[2], words[3]])
     }
 }
 

@@ -18,6 +18,31 @@ use crate::svg::Svg;
 use super::cells::Cells;
 use super::explore::Explored;
 
+/// What a counterexample is rebuilt from: the path to a state and the
+/// configurations along it. The search in one process answers from its
+/// store; a search in worker processes from the few states it fetched from
+/// their owners (`super::workers`).
+pub trait Recall {
+    /// The states from the start to `i`, the start first.
+    fn path_to(&self, i: u32) -> Vec<u32>;
+    /// The configuration of state `i` as a world.
+    fn world(&self, i: u32) -> World;
+    /// The start's goal distance.
+    fn goal_dx(&self) -> u32;
+}
+
+impl<B: Cells> Recall for Explored<B> {
+    fn path_to(&self, i: u32) -> Vec<u32> {
+        Explored::path_to(self, i)
+    }
+    fn world(&self, i: u32) -> World {
+        Explored::world(self, i)
+    }
+    fn goal_dx(&self) -> u32 {
+        self.goal_dx
+    }
+}
+
 /// What went wrong.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Kind {
@@ -226,14 +251,14 @@ fn step(a: &World, b: &World) -> (Pos, Pos, Label) {
 }
 
 /// Builds the trace along `states` (from the start), ending as `end` says.
-fn trace_along<B: Cells>(
-    ex: &Explored<B>,
+fn trace_along(
+    ex: &dyn Recall,
     states: &[u32],
     last: Option<(Pos, Label)>,
     outcome: Outcome,
 ) -> Trace {
     let worlds: Vec<World> = states.iter().map(|&s| ex.world(s)).collect();
-    let mut trace = Trace::start(&worlds[0], ex.goal_dx);
+    let mut trace = Trace::start(&worlds[0], ex.goal_dx());
     for (k, pair) in worlds.windows(2).enumerate() {
         let (from, to, dir) = step(&pair[0], &pair[1]);
         trace.moves.push(TraceMove {
@@ -267,8 +292,8 @@ fn letters(positions: impl IntoIterator<Item = Pos>) -> Vec<(Pos, char)> {
 }
 
 /// The counterexample of a disconnecting decision at `state`.
-pub fn disconnection<B: Cells>(
-    ex: &Explored<B>,
+pub fn disconnection(
+    ex: &dyn Recall,
     start: &str,
     rank: usize,
     state: u32,
@@ -333,8 +358,8 @@ pub fn disconnection<B: Cells>(
 }
 
 /// The counterexample of a deadlock at `state`.
-pub fn deadlock<B: Cells>(
-    ex: &Explored<B>,
+pub fn deadlock(
+    ex: &dyn Recall,
     controller: &dyn Controller,
     start: &str,
     rank: usize,
@@ -388,8 +413,8 @@ pub fn deadlock<B: Cells>(
 
 /// The counterexample of a cycle: the path to its shallowest state `entry`
 /// and once round `cycle` (the states after `entry`, ending with it).
-pub fn cycle<B: Cells>(
-    ex: &Explored<B>,
+pub fn cycle(
+    ex: &dyn Recall,
     kind: Kind,
     start: &str,
     rank: usize,

@@ -29,7 +29,7 @@ use super::config::{turns, Config, Space, TooWide, Turn};
 
 /// States expanded per parallel block: large enough that rayon's overhead
 /// is small, small enough that the state bound is not overshot by much.
-const BLOCK: usize = 4096;
+pub(super) const BLOCK: usize = 4096;
 
 /// A multiply-rotate hasher with splitmix64's finaliser: the keys are
 /// fixed-size bit patterns (configurations, window keys) that no adversary
@@ -262,6 +262,15 @@ impl<'a> Decisions<'a> {
         self.controller
     }
 
+    /// The windows decided so far (their key bits), in no order.
+    pub fn windows(&self) -> Vec<u64> {
+        let mut out = Vec::with_capacity(self.len());
+        for s in &self.shards {
+            out.extend(s.read().unwrap_or_else(|e| e.into_inner()).keys().copied());
+        }
+        out
+    }
+
     /// Windows decided so far.
     pub fn len(&self) -> usize {
         self.shards
@@ -307,9 +316,9 @@ pub enum Stop {
 /// How far one search may go.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Bounds {
-    /// States stored before the search stops (the states found while
-    /// expanding the last block are kept, so the count may pass the bound
-    /// by one block's successors).
+    /// States stored before the search stops: it stops before expanding
+    /// the first state (in queue order) that finds the store at the bound,
+    /// so the count passes it by at most one state's successors.
     pub max_states: usize,
     /// Bytes the store and its analysis may take ([`ANALYSIS_BYTES_PER_STATE`]
     /// per state counted for the analysis); the search stops before a block
@@ -334,14 +343,18 @@ impl Bounds {
 pub const ANALYSIS_BYTES_PER_STATE: u64 = 4 + 4 + 4 + 4 + 8 + 3;
 
 /// The explored graph of one start, its states as keys of `B` bits
-/// ([`Cells`]; 128 unless the robot needs more).
+/// ([`Cells`]; 128 unless the robot needs more). The graph alone, without
+/// the keys, is an `Explored<()>` (what the coordinator of a search in
+/// worker processes holds: its `states` cost nothing, the keys and the
+/// parents stay with the workers, `super::workers`).
 #[derive(Clone, Debug)]
-pub struct Explored<B: Cells = u128> {
+pub struct Explored<B = u128> {
     pub space: Space,
     /// States in the order found, as fixed-width keys ([`Config::key`]);
     /// state 0 is the start.
     pub states: Vec<B>,
-    /// The state each was first reached from (`u32::MAX` for the start).
+    /// The state each was first reached from (`u32::MAX` for the start;
+    /// empty in a graph without keys).
     pub parent: Vec<u32>,
     /// Whether the state is a success (expanded no further).
     pub success: Vec<bool>,
@@ -363,14 +376,18 @@ pub struct Explored<B: Cells = u128> {
     pub levels: Vec<u32>,
     /// Why the search stopped with states left open, if a bound did.
     pub stop: Option<Stop>,
-    /// The bytes the store held at its end: the capacity of its lists
-    /// and of the hash table (dropped when the search returns).
+    /// The bytes the store held at its peak, as written: its lists' lengths
+    /// (capacity never written is address space, not memory: the pages are
+    /// not touched) and its hash table's allocation (whose slots are
+    /// spread over every page), both tables at the moment it grows. The
+    /// table is dropped when the search returns.
     pub store_bytes: u64,
-    /// The same without the hash table: what stays for the analysis.
+    /// The lists alone at the end (as written): what stays for the
+    /// analysis.
     pub graph_bytes: u64,
 }
 
-impl<B: Cells> Explored<B> {
+impl<B> Explored<B> {
     /// Whether every reachable state was expanded and every move followed.
     pub fn complete(&self) -> bool {
         !self.bound_hit() && self.beyond_limit.is_empty()
@@ -416,16 +433,28 @@ impl<B: Cells> Explored<B> {
     }
 
     /// The states from the start to `i`, the start first.
-    pub fn path_to(&self, mut i: u32) -> Vec<u32> {
-        let mut path = vec![i];
-        while self.parent[i as usize] != u32::MAX {
-            i = self.parent[i as usize];
-            path.push(i);
-        }
-        path.reverse();
-        path
+    pub fn path_to(&self, i: u32) -> Vec<u32> {
+        path_by(i, |s| self.parent[s as usize])
     }
+}
 
+/// The states from the start to `i`, the start first, following `parent`
+/// (`u32::MAX` at the start).
+pub(super) fn path_by(mut i: u32, mut parent: impl FnMut(u32) -> u32) -> Vec<u32> {
+    let mut path = vec![i];
+    loop {
+        let p = parent(i);
+        if p == u32::MAX {
+            break;
+        }
+        i = p;
+        path.push(i);
+    }
+    path.reverse();
+    path
+}
+
+impl<B: Cells> Explored<B> {
     /// The configuration of state `i`.
     pub fn config(&self, i: u32) -> Config<B> {
         Config::from_key(self.states[i as usize])
@@ -438,7 +467,7 @@ impl<B: Cells> Explored<B> {
 
 /// The hash of a key: splitmix64's finaliser over both halves (see
 /// [`QuickHasher`]).
-fn hash_key<B: Hash>(key: B) -> u64 {
+pub(super) fn hash_key<B: Hash>(key: B) -> u64 {
     let mut h = QuickHasher::default();
     key.hash(&mut h);
     h.finish()
@@ -602,10 +631,19 @@ pub fn explore_as<B: Cells>(
         } else {
             vec![expand(lo..hi)]
         };
+        let table_before = table.allocation_size() as u64;
         let mut i = lo as u32;
-        for (found, ends) in results {
+        let mut cut = hi;
+        'merge: for (found, ends) in results {
             let mut at = 0;
             for end in ends {
+                // The bound is checked before each state, not each block:
+                // where the search stops does not depend on the block size,
+                // the thread count or the process count.
+                if ex.states.len() >= bounds.max_states {
+                    cut = i as usize;
+                    break 'merge;
+                }
                 while (depth + 1) < ex.levels.len() && ex.levels[depth + 1] <= i {
                     depth += 1;
                 }
@@ -657,25 +695,37 @@ pub fn explore_as<B: Cells>(
                 i += 1;
             }
         }
-        ex.expanded = hi;
+        ex.expanded = cut;
+        let table_now = table.allocation_size() as u64;
+        // While the table grows, the old one and the new are both held.
+        let grown = if table_now != table_before { table_before } else { 0 };
+        ex.store_bytes = ex
+            .store_bytes
+            .max(graph_bytes(&ex) + table_now + grown);
         on_block(ex.states.len());
+        if cut < hi {
+            ex.stop = Some(Stop::States);
+            break;
+        }
     }
     ex.graph_bytes = graph_bytes(&ex);
-    ex.store_bytes = ex.graph_bytes + table.allocation_size() as u64;
+    ex.store_bytes = ex
+        .store_bytes
+        .max(ex.graph_bytes + table.allocation_size() as u64);
     Ok(ex)
 }
 
-/// The bytes of the explored graph's lists (their capacity).
-fn graph_bytes<B: Cells>(ex: &Explored<B>) -> u64 {
+/// The bytes of the explored graph's lists as written (their lengths).
+pub(super) fn graph_bytes<B>(ex: &Explored<B>) -> u64 {
     use std::mem::size_of;
-    (ex.states.capacity() * size_of::<B>()
-        + ex.parent.capacity() * 4
-        + ex.success.capacity()
-        + ex.offsets.capacity() * 4
-        + ex.targets.capacity() * 4
-        + ex.levels.capacity() * 4
-        + ex.disconnections.capacity() * size_of::<Disconnection>()
-        + ex.beyond_limit.capacity() * size_of::<BeyondLimit>()) as u64
+    (ex.states.len() * size_of::<B>()
+        + ex.parent.len() * 4
+        + ex.success.len()
+        + ex.offsets.len() * 4
+        + ex.targets.len() * 4
+        + ex.levels.len() * 4
+        + ex.disconnections.len() * size_of::<Disconnection>()
+        + ex.beyond_limit.len() * size_of::<BeyondLimit>()) as u64
 }
 
 /// A bound, counted high, on the bytes the store and its analysis may hold
@@ -688,29 +738,44 @@ fn peak_after_block<B: Cells>(
     block: usize,
     modules: usize,
 ) -> u64 {
-    // Successors per state: at most one turn per module.
-    let most = block * modules;
-    let list = |len: usize, cap: usize, add: usize, size: usize| -> u64 {
-        let bytes = (cap * size) as u64;
-        if len + add > cap {
-            bytes + (((len + add).max(2 * cap)) * size) as u64
-        } else {
-            bytes
-        }
-    };
-    let states = ex.states.len() + most;
-    let lists = list(ex.states.len(), ex.states.capacity(), most, std::mem::size_of::<B>())
-        + list(ex.parent.len(), ex.parent.capacity(), most, 4)
-        + list(ex.success.len(), ex.success.capacity(), most, 1)
-        + list(ex.offsets.len(), ex.offsets.capacity(), block, 4)
-        + list(ex.targets.len(), ex.targets.capacity(), most, 4);
-    let table_bytes = table.allocation_size() as u64;
-    let table_peak = if table.len() + most > table.capacity() {
-        3 * table_bytes.max(5 * (table.len() + most) as u64)
+    lists_after_block(ex, block, modules) + table_after(table, block * modules)
+}
+
+/// The bytes, counted high, of a list of `len` items of `size` bytes in
+/// `cap` once `add` more are pushed: its old and its doubled capacity at
+/// once if it has to grow.
+pub(super) fn list_after(len: usize, cap: usize, add: usize, size: usize) -> u64 {
+    let bytes = (cap * size) as u64;
+    if len + add > cap {
+        bytes + (((len + add).max(2 * cap)) * size) as u64
     } else {
-        table_bytes
-    };
-    lists + table_peak + ANALYSIS_BYTES_PER_STATE * states as u64
+        bytes
+    }
+}
+
+/// The graph's lists and the analysis, counted high, once a block of
+/// `block` states is merged (at most one successor per module each).
+pub(super) fn lists_after_block<B>(ex: &Explored<B>, block: usize, modules: usize) -> u64 {
+    let most = block * modules;
+    let states = ex.states.len() + most;
+    list_after(ex.states.len(), ex.states.capacity(), most, std::mem::size_of::<B>())
+        + list_after(ex.parent.len(), ex.parent.capacity(), most, 4)
+        + list_after(ex.success.len(), ex.success.capacity(), most, 1)
+        + list_after(ex.offsets.len(), ex.offsets.capacity(), block, 4)
+        + list_after(ex.targets.len(), ex.targets.capacity(), most, 4)
+        + ANALYSIS_BYTES_PER_STATE * states as u64
+}
+
+/// A hash table of state numbers, counted high, once `add` more are
+/// inserted: while it grows, the old table and a new one at least three
+/// times its size are held at once.
+pub(super) fn table_after(table: &HashTable<u32>, add: usize) -> u64 {
+    let bytes = table.allocation_size() as u64;
+    if table.len() + add > table.capacity() {
+        3 * bytes.max(5 * (table.len() + add) as u64)
+    } else {
+        bytes
+    }
 }
 
 #[cfg(test)]

@@ -38,6 +38,8 @@ mod counterexample;
 mod explore;
 mod properties;
 mod report;
+mod wire;
+pub mod workers;
 
 use std::time::Instant;
 
@@ -48,7 +50,7 @@ use crate::sim::Start;
 
 pub use cells::{Cells, NARROW_MODULES, U256};
 pub use config::{Config, Space, MAX_MODULES, MAX_NARROW_MODULES};
-pub use counterexample::{Counterexample, Kind};
+pub use counterexample::{Counterexample, Kind, Recall};
 pub use config::Key;
 pub use explore::{
     explore, explore_as, explore_within, BeyondLimit, Bounds, Decided, Decisions, Disconnection, Explored, QuickHasher,
@@ -57,7 +59,7 @@ pub use explore::{
 pub use properties::{properties, Properties, Trap, TrapKind};
 
 /// The largest state bound: states are numbered in 32 bits, and a search
-/// may pass its bound by one block's successors.
+/// may pass its bound by one state's successors.
 pub const MAX_STATE_BOUND: usize = 1 << 31;
 
 /// What one stored state may cost at the peak of a search and its analysis,
@@ -215,10 +217,16 @@ pub struct StartReport {
     /// (for an incomplete search, what it proved). `None` when not even
     /// the start was expanded.
     pub proved_depth: Option<usize>,
-    /// The bytes the store and the analysis held at their peak (list and
-    /// table capacities; the shared decision memo and allocator overhead
-    /// not counted).
+    /// The bytes the store and the analysis held at their peak: the
+    /// lists as written, the hash table's allocation (both tables while it
+    /// grows), the analysis's arrays; the shared decision memo and
+    /// allocator overhead not counted. For a search in worker processes,
+    /// the sum of every process's peak.
     pub peak_bytes: u64,
+    /// For a search in worker processes: the coordinator's peak (the
+    /// graph and its analysis), then each worker's (its share of the
+    /// store). Empty for a search in one process.
+    pub process_peak_bytes: Vec<u64>,
     /// Legal moves not followed because they pass lrc's 16-bit
     /// coordinates (a robot without a floor walking away).
     pub beyond_limit: usize,
@@ -354,7 +362,7 @@ pub fn verify(
 
 /// The analysis's arrays for `states` states ([`properties`]), without its
 /// stacks (which are as deep as the search tree's paths, rarely all).
-fn analysis_bytes(states: usize) -> u64 {
+pub(crate) fn analysis_bytes(states: usize) -> u64 {
     // Number, low link, component; open, can-succeed, component answer.
     states as u64 * (4 + 4 + 4 + 3)
 }
@@ -386,12 +394,97 @@ fn verify_start_as<B: Cells>(
     let peak_bytes = ex
         .store_bytes
         .max(ex.graph_bytes + analysis_bytes(ex.states.len()));
+    let picked = Picked::of(&ex, &props, settings.counterexamples);
+    let mut report = summarise(
+        &ex,
+        &props,
+        &picked,
+        &ex,
+        decisions.controller(),
+        start,
+        peak_bytes,
+    );
+    report.seconds = clock.elapsed().as_secs_f64();
+    report
+}
+
+/// The states a start's counterexamples are made of, chosen on the graph
+/// alone: the first disconnections (in state order, so the shallowest),
+/// the shallowest deadlocks, and per livelock and unfair cycle its
+/// shallowest state and the shortest cycle through it.
+pub(crate) struct Picked {
+    disconnections: Vec<Disconnection>,
+    deadlocks: Vec<u32>,
+    /// (entry, the cycle after it, the component's size).
+    livelocks: Vec<(u32, Vec<u32>, usize)>,
+    unfair: Vec<(u32, Vec<u32>, usize)>,
+}
+
+impl Picked {
+    pub(crate) fn of<B>(ex: &Explored<B>, props: &Properties, keep: usize) -> Picked {
+        let deadlocks = props
+            .traps
+            .iter()
+            .filter(|t| t.kind == TrapKind::Deadlock)
+            .take(keep)
+            .map(|t| t.states[0])
+            .collect();
+        let livelocks = props
+            .traps
+            .iter()
+            .filter(|t| t.kind == TrapKind::Livelock)
+            .take(keep)
+            .map(|t| {
+                let entry = t.states[0];
+                (entry, properties::cycle_through(ex, &t.states, entry), t.states.len())
+            })
+            .collect();
+        let unfair = props
+            .unfair_cycles
+            .iter()
+            .take(keep)
+            .map(|c| (c[0], properties::cycle_through(ex, c, c[0]), c.len()))
+            .collect();
+        Picked {
+            disconnections: ex.disconnections.iter().take(keep).copied().collect(),
+            deadlocks,
+            livelocks,
+            unfair,
+        }
+    }
+
+    /// Every state whose path from the start and configuration the
+    /// counterexamples need (their paths' other states come with the paths).
+    pub(crate) fn states(&self) -> Vec<u32> {
+        let mut s: Vec<u32> = self.disconnections.iter().map(|d| d.state).collect();
+        s.extend(&self.deadlocks);
+        for (entry, cycle, _) in self.livelocks.iter().chain(&self.unfair) {
+            s.push(*entry);
+            s.extend(cycle);
+        }
+        s.sort_unstable();
+        s.dedup();
+        s
+    }
+}
+
+/// The report of one searched start from its graph, its properties, the
+/// counterexamples picked and what recalls their paths (`seconds` 0: the
+/// caller times it).
+pub(crate) fn summarise<B>(
+    ex: &Explored<B>,
+    props: &Properties,
+    picked: &Picked,
+    recall: &dyn Recall,
+    controller: &dyn Controller,
+    start: &Start,
+    peak_bytes: u64,
+) -> StartReport {
     let complete = ex.complete();
-    let keep = settings.counterexamples;
     let mut examples = Vec::new();
-    for (rank, d) in ex.disconnections.iter().take(keep).enumerate() {
+    for (rank, d) in picked.disconnections.iter().enumerate() {
         examples.push(counterexample::disconnection(
-            &ex,
+            recall,
             &start.name,
             rank + 1,
             d.state,
@@ -400,19 +493,13 @@ fn verify_start_as<B: Cells>(
         ));
     }
     let count = |kind: TrapKind| props.traps.iter().filter(|t| t.kind == kind).count();
-    for (rank, t) in props
-        .traps
-        .iter()
-        .filter(|t| t.kind == TrapKind::Deadlock)
-        .take(keep)
-        .enumerate()
-    {
+    for (rank, &state) in picked.deadlocks.iter().enumerate() {
         examples.push(counterexample::deadlock(
-            &ex,
-            decisions.controller(),
+            recall,
+            controller,
             &start.name,
             rank + 1,
-            t.states[0],
+            state,
         ));
     }
     let livelocks: Vec<&Trap> = props
@@ -420,30 +507,18 @@ fn verify_start_as<B: Cells>(
         .iter()
         .filter(|t| t.kind == TrapKind::Livelock)
         .collect();
-    for (rank, t) in livelocks.iter().take(keep).enumerate() {
-        let entry = t.states[0];
-        let cycle = properties::cycle_through(&ex, &t.states, entry);
-        examples.push(counterexample::cycle(
-            &ex,
-            Kind::Livelock,
-            &start.name,
-            rank + 1,
-            entry,
-            &cycle,
-            t.states.len(),
-        ));
-    }
-    for (rank, c) in props.unfair_cycles.iter().take(keep).enumerate() {
-        let cycle = properties::cycle_through(&ex, c, c[0]);
-        examples.push(counterexample::cycle(
-            &ex,
-            Kind::UnfairCycle,
-            &start.name,
-            rank + 1,
-            c[0],
-            &cycle,
-            c.len(),
-        ));
+    for (kind, cycles) in [(Kind::Livelock, &picked.livelocks), (Kind::UnfairCycle, &picked.unfair)] {
+        for (rank, (entry, cycle, size)) in cycles.iter().enumerate() {
+            examples.push(counterexample::cycle(
+                recall,
+                kind,
+                &start.name,
+                rank + 1,
+                *entry,
+                cycle,
+                *size,
+            ));
+        }
     }
     let disconnecting_states = {
         let mut s: Vec<u32> = ex.disconnections.iter().map(|d| d.state).collect();
@@ -472,6 +547,7 @@ fn verify_start_as<B: Cells>(
         memory_hit: ex.stop == Some(Stop::Memory),
         proved_depth: ex.proved_depth(),
         peak_bytes,
+        process_peak_bytes: Vec::new(),
         beyond_limit: ex.beyond_limit.len(),
         safety: verdict(!ex.disconnections.is_empty()),
         progress: verdict(props.doomed() > 0),
@@ -485,6 +561,6 @@ fn verify_start_as<B: Cells>(
         unfair_cycles: props.unfair_cycles.len(),
         unfair_states: props.unfair_cycles.iter().map(Vec::len).sum(),
         counterexamples: examples,
-        seconds: clock.elapsed().as_secs_f64(),
+        seconds: 0.0,
     }
 }

@@ -17,7 +17,6 @@
 //! past the coordinate limit) count as "success may be reachable": every
 //! trap reported is then still certain, but its absence proves nothing.
 
-use super::cells::Cells;
 use super::explore::Explored;
 
 /// A trap: a bottom component without success.
@@ -61,7 +60,7 @@ impl Properties {
 }
 
 /// Computes the properties of `ex`.
-pub fn properties<B: Cells>(ex: &Explored<B>) -> Properties {
+pub fn properties<B>(ex: &Explored<B>) -> Properties {
     const NONE: u32 = u32::MAX;
     let n = ex.states.len();
     let open = ex.open();
@@ -171,7 +170,7 @@ pub fn properties<B: Cells>(ex: &Explored<B>) -> Properties {
 
 /// The shortest cycle through `entry` inside the component `states`
 /// (sorted): the states after `entry`, ending with `entry` again.
-pub fn cycle_through<B: Cells>(ex: &Explored<B>, states: &[u32], entry: u32) -> Vec<u32> {
+pub fn cycle_through<B>(ex: &Explored<B>, states: &[u32], entry: u32) -> Vec<u32> {
     use std::collections::{HashMap, VecDeque};
     let inside = |s: u32| states.binary_search(&s).is_ok();
     let mut came_from: HashMap<u32, u32> = HashMap::new();

@@ -209,13 +209,31 @@ impl Report {
             .iter()
             .max_by_key(|s| s.peak_bytes)
             .map_or(0.0, StartReport::bytes_per_state);
+        let mib = |b: u64| format!("{:.1}", b as f64 / (1u64 << 20) as f64);
+        // A search in worker processes: each process's share of the peak.
+        let processes = match self.starts.iter().max_by_key(|s| s.peak_bytes) {
+            Some(s) if !s.process_peak_bytes.is_empty() => {
+                let states = s.states.max(1) as f64;
+                let each: Vec<String> = s.process_peak_bytes[1..]
+                    .iter()
+                    .map(|&b| format!("{} MiB ({:.0})", mib(b), b as f64 / states))
+                    .collect();
+                format!(
+                    "; coordinator {} MiB ({:.0} bytes per state), workers {}",
+                    mib(s.process_peak_bytes[0]),
+                    s.process_peak_bytes[0] as f64 / states,
+                    each.join(", ")
+                )
+            }
+            _ => String::new(),
+        };
         out.push_str(&format!(
-            "total: {} states in {:.2} s ({:.0} states/s), {} windows decided; memory at the peak {:.1} MiB ({:.0} bytes per state)\n",
+            "total: {} states in {:.2} s ({:.0} states/s), {} windows decided; memory at the peak {} MiB ({:.0} bytes per state){processes}\n",
             states,
             self.seconds,
             states as f64 / self.seconds.max(1e-9),
             self.windows,
-            peak as f64 / (1u64 << 20) as f64,
+            mib(peak),
             per_state
         ));
         let failed = self

@@ -108,6 +108,9 @@ enum Command {
     /// Every turn order on small start worlds: disconnections, deadlocks,
     /// livelocks, with the shortest counterexamples.
     Verify(verify::Args),
+    /// One worker process of `lrc verify --workers N` (started by it).
+    #[command(hide = true)]
+    VerifyWorker(verify::WorkerArgs),
 }
 
 /// Runs one subcommand.
@@ -128,6 +131,7 @@ fn run(command: Command) -> lrc::Result<ExitCode> {
         Command::Predict(args) => predict::run(args),
         Command::Svs(args) => svs::run(args),
         Command::Verify(args) => verify::run(args),
+        Command::VerifyWorker(args) => verify::run_worker(args),
     }
 }
 

@@ -25,10 +25,17 @@ pub struct Args {
     /// memory available when the command starts (4G if it cannot tell).
     #[arg(long, value_parser = crate::parse_bytes)]
     pub max_memory: Option<u64>,
-    /// Worker threads of the search (default: one per core). Verdicts,
-    /// counts and counterexamples do not depend on it.
+    /// Worker threads of the search (default: one per core; with
+    /// --workers, per worker process, default the cores shared out).
+    /// Verdicts, counts and counterexamples do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Search in N worker processes on this machine over loopback TCP
+    /// (127.0.0.1), each owning the states whose key hashes to it: the
+    /// prototype of the search past one machine. The report is the same
+    /// as without it, but for the memory figures.
+    #[arg(long, value_name = "N")]
+    pub workers: Option<usize>,
     /// Counterexamples kept per kind and start, shortest first.
     #[arg(long, default_value_t = 3)]
     pub keep: usize,
@@ -66,6 +73,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if args.threads == Some(0) {
         return Err(lrc::Error::usage("--threads must be at least 1"));
     }
+    let max_workers = verify::workers::MAX_WORKERS;
+    if let Some(n) = args.workers {
+        if n == 0 || n > max_workers {
+            return Err(lrc::Error::usage(format!(
+                "--workers {n}: give 1 to {max_workers} worker processes"
+            )));
+        }
+    }
     let settings = VerifySettings::builder()
         .max_states(args.max_states)
         .max_memory(max_memory)
@@ -80,21 +95,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(dir) = &args.counterexamples {
         lrc::io::create_folder(dir)?;
     }
-    let run = || {
-        verify::verify(
-            &controller,
-            &starts,
-            &settings,
-            &crate::bars::Bars::from_env(),
-        )
-    };
-    let report = match args.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| lrc::Error::usage(format!("--threads {n}: {e}")))?
-            .install(run)?,
-        None => run()?,
+    let report = match args.workers {
+        Some(n) => in_workers(&args, n, &controller, &starts, &settings)?,
+        None => in_process(&args, &controller, &starts, &settings)?,
     };
     if let Some(dir) = &args.counterexamples {
         for c in report.counterexamples() {
@@ -114,4 +117,100 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The search in this process, on `--threads` threads.
+fn in_process(
+    args: &Args,
+    controller: &dyn lrc::runtime::Controller,
+    starts: &[lrc::sim::Start],
+    settings: &VerifySettings,
+) -> lrc::Result<verify::Report> {
+    let run = || verify::verify(controller, starts, settings, &crate::bars::Bars::from_env());
+    match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| lrc::Error::usage(format!("--threads {n}: {e}")))?
+            .install(run),
+        None => run(),
+    }
+}
+
+/// The search in `workers` copies of this binary (`lrc verify-worker`),
+/// each given the controller argument and its share of the threads.
+fn in_workers(
+    args: &Args,
+    workers: usize,
+    controller: &dyn lrc::runtime::Controller,
+    starts: &[lrc::sim::Start],
+    settings: &VerifySettings,
+) -> lrc::Result<verify::Report> {
+    let exe = std::env::current_exe()
+        .map_err(|e| lrc::Error::internal(format!("cannot find lrc's own executable: {e}")))?;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = args.threads.unwrap_or((cores / workers).max(1));
+    let command = |coordinator: std::net::SocketAddr| {
+        let mut c = std::process::Command::new(&exe);
+        c.arg("verify-worker")
+            .arg(&args.controller)
+            .arg("--connect")
+            .arg(coordinator.to_string())
+            .arg("--threads")
+            .arg(threads.to_string())
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null());
+        c
+    };
+    verify::workers::verify(
+        controller,
+        starts,
+        settings,
+        &crate::bars::Bars::from_env(),
+        workers,
+        &command,
+    )
+}
+
+/// `lrc verify-worker` (hidden): one worker process of `lrc verify
+/// --workers N`, started by it.
+#[derive(clap::Args)]
+pub struct WorkerArgs {
+    /// The controller, as the coordinator was given it.
+    pub controller: String,
+    /// The coordinator's address (127.0.0.1:PORT).
+    #[arg(long)]
+    pub connect: std::net::SocketAddr,
+    /// Threads of this worker's expansion.
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+}
+
+/// The environment variable that makes a worker exit at its N-th block, as
+/// a crashed worker would: the hook of the test that a dead worker is an
+/// error and not a hang (`tests/it/verify_workers.rs`).
+const EXIT_AT_BLOCK: &str = "LRC_VERIFY_WORKER_EXIT_AT_BLOCK";
+
+pub fn run_worker(args: WorkerArgs) -> lrc::Result<ExitCode> {
+    if !args.connect.ip().is_loopback() {
+        return Err(lrc::Error::usage(format!(
+            "--connect {}: a verify worker connects to 127.0.0.1 only",
+            args.connect
+        )));
+    }
+    let controller = lrc::controllers::load_with_warning(&args.controller)?.controller;
+    let exit_at: Option<u64> = std::env::var(EXIT_AT_BLOCK)
+        .ok()
+        .and_then(|v| v.parse().ok());
+    let mut on_block = |n: u64| {
+        if Some(n) == exit_at {
+            std::process::exit(70);
+        }
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.max(1))
+        .build()
+        .map_err(|e| lrc::Error::usage(format!("--threads {}: {e}", args.threads)))?
+        .install(|| verify::workers::serve(&controller, args.connect, &mut on_block))?;
+    Ok(ExitCode::SUCCESS)
 }
