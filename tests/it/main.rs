@@ -31,3 +31,4 @@ mod train_fixed;
 mod verify;
 mod verify_stubborn;
 mod verify_wide;
+mod verify_workers;
