@@ -361,7 +361,7 @@ pub fn verify(
 }
 
 /// The analysis's arrays for `states` states ([`properties`]), without its
-/// stacks (which are as deep as the search tree's paths, rarely all).
+/// stacks (`Properties::stack_bytes` says how deep they went).
 pub(crate) fn analysis_bytes(states: usize) -> u64 {
     // Number, low link, component; open, can-succeed, component answer.
     states as u64 * (4 + 4 + 4 + 3)
@@ -393,7 +393,7 @@ fn verify_start_as<B: Cells>(
     let props = properties(&ex);
     let peak_bytes = ex
         .store_bytes
-        .max(ex.graph_bytes + analysis_bytes(ex.states.len()));
+        .max(ex.graph_bytes + analysis_bytes(ex.states.len()) + props.stack_bytes);
     let picked = Picked::of(&ex, &props, settings.counterexamples);
     let mut report = summarise(
         &ex,

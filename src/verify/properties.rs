@@ -50,6 +50,9 @@ pub struct Properties {
     /// Components with a cycle that an edge leaves and from which success
     /// is reachable, shallowest first.
     pub unfair_cycles: Vec<Vec<u32>>,
+    /// The bytes Tarjan's two stacks held at their deepest (as deep as the
+    /// longest path the depth-first search followed, often most states).
+    pub stack_bytes: u64,
 }
 
 impl Properties {
@@ -75,6 +78,7 @@ pub fn properties<B>(ex: &Explored<B>) -> Properties {
     let mut stack: Vec<u32> = Vec::new();
     let mut calls: Vec<(u32, u32)> = Vec::new();
     let mut counter = 0u32;
+    let mut deepest = (0usize, 0usize);
     let mut traps = Vec::new();
     let mut unfair_cycles = Vec::new();
     for root in 0..n as u32 {
@@ -97,6 +101,7 @@ pub fn properties<B>(ex: &Explored<B>) -> Properties {
                     counter += 1;
                     stack.push(w);
                     calls.push((w, 0));
+                    deepest = (deepest.0.max(stack.len()), deepest.1.max(calls.len()));
                 } else if component[w as usize] == NONE {
                     low[v as usize] = low[v as usize].min(number[w as usize]);
                 }
@@ -165,6 +170,7 @@ pub fn properties<B>(ex: &Explored<B>) -> Properties {
         can_succeed,
         traps,
         unfair_cycles,
+        stack_bytes: (deepest.0 * 4 + deepest.1 * std::mem::size_of::<(u32, u32)>()) as u64,
     }
 }
 

@@ -689,7 +689,9 @@ impl Coordinator {
             let mut i = In::new(&f[1..]);
             *peak = (*peak).max(i.u64().map_err(|m| malformed(&who, m))?);
         }
-        let own = ex.store_bytes.max(ex.graph_bytes + analysis_bytes(ex.states.len()));
+        let own = ex
+            .store_bytes
+            .max(ex.graph_bytes + analysis_bytes(ex.states.len()) + props.stack_bytes);
         let mut process_peak_bytes = vec![own];
         process_peak_bytes.extend(&worker_peak);
         let mut report = summarise(

@@ -134,8 +134,14 @@ fn the_memory_bound_holds_across_the_workers() {
 #[test]
 fn bad_worker_counts_exit_2_naming_the_flag() {
     for n in ["0", "65", "100000000000000000000", "two"] {
-        let (code, _, stderr) =
-            common::lrc(&["verify", "rules/eastward.lr", "--rect", "2x2", "--workers", n]);
+        let (code, _, stderr) = common::lrc(&[
+            "verify",
+            "rules/eastward.lr",
+            "--rect",
+            "2x2",
+            "--workers",
+            n,
+        ]);
         assert_eq!(code, 2, "--workers {n}: {stderr}");
         assert!(stderr.contains("--workers"), "--workers {n}: {stderr}");
     }
