@@ -1306,3 +1306,30 @@ impl Worker {
         self.up.send(out.finish())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn owners_share_the_states_out_evenly() {
+        for workers in [1, 2, 3, 7] {
+            let mut count = vec![0usize; workers];
+            for k in 0..30_000u128 {
+                let o = owner(hash_key(k << 40 | 0x1_0000_0005), workers);
+                count[o] += 1;
+            }
+            let fair = 30_000 / workers;
+            for &c in &count {
+                assert!(c * 10 > fair * 9 && c * 10 < fair * 11, "{workers}: {count:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn tags_order_by_parent_then_turn() {
+        assert!(tag(3, 27, true) < tag(4, 0, false));
+        assert!(tag(3, 1, true) < tag(3, 2, false));
+        assert_eq!(tag_parent(tag(u32::MAX >> 1, 27, true)), u32::MAX >> 1);
+    }
+}
