@@ -654,7 +654,11 @@ fn a_cycle_demonstrated_by_clicking_is_saved_as_lrc_demos_fmt_writes_it_by_hand(
             browser.click("#checkpoint");
         }
         assert!(
-            browser.text("status").contains(&format!("{} moves", i + 1)),
+            browser.text("status").contains(&if i == 0 {
+                "1 move ·".to_string()
+            } else {
+                format!("{} moves", i + 1)
+            }),
             "move {}: {}",
             i + 1,
             browser.text("message")

@@ -190,7 +190,8 @@ function render() {
     goal: goalLine(start),
   });
   const moves = S.steps.filter((s) => s.move).length;
-  $("status").textContent = `${w.modules.length} modules · ${moves} moves · ${S.steps.length} steps done · ${S.future.length} to redo`;
+  const count = (n, what) => `${n} ${what}${n === 1 ? "" : "s"}`;
+  $("status").textContent = `${count(w.modules.length, "module")} · ${count(moves, "move")} · ${count(S.steps.length, "step")} done · ${S.future.length} to redo`;
 }
 
 // ---- demonstrating -------------------------------------------------------
