@@ -88,7 +88,7 @@ impl Rules {
         for file in &self.files {
             let source = crate::io::read_source(file)?;
             let table = crate::rules::parse(&source)?;
-            let code = generate(&table, &source.path, &self.settings);
+            let code = generate(&table, &source.path, &self.settings)?;
             let module = out_dir.join(module_file(file, &self.suffix));
             crate::io::write_atomic(&module, code.as_bytes())?;
             done.push(Generated {

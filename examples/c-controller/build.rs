@@ -1,6 +1,7 @@
 // Generates the C of every table in rules/ (`lrc::emit::c`, as `lrc emit
-// --c` does) under OUT_DIR in every shape, the chain, the lookup and the
-// packed byte string, and compiles each with the cc crate. Each file's names carry their own
+// --c` does) under OUT_DIR in every shape, the chain, the lookup, the
+// packed byte string and (but for rules/demos.lr, too large for it) the
+// automaton, and compiles each with the cc crate. Each file's names carry their own
 // prefix (`lrc emit --c --prefix`: `demos_lookup_decide`, …), so all of
 // them link into one binary.
 use std::path::PathBuf;
@@ -25,7 +26,12 @@ fn main() {
             (CShape::Chain, "chain"),
             (CShape::Lookup, "lookup"),
             (CShape::Packed, "packed"),
+            (CShape::Automaton, "automaton"),
         ] {
+            // rules/demos.lr's automaton is far past the shape's states.
+            if shape == CShape::Automaton && name == "demos" {
+                continue;
+            }
             let prefix = format!("{name}_{shape_name}");
             let settings = CSettings::builder()
                 .shape(shape)
@@ -37,7 +43,8 @@ fn main() {
             let c = dir.join("rules.c");
             let (header_path, header_name) =
                 lrc::emit::c::header_path(&c).unwrap_or_else(|e| fail(&e));
-            let code = lrc::emit::c::generate_with(&table, &source.path, &header_name, &settings);
+            let code = lrc::emit::c::generate_with(&table, &source.path, &header_name, &settings)
+                .unwrap_or_else(|e| fail(&e));
             lrc::io::write_atomic(&header_path, code.header.as_bytes())
                 .unwrap_or_else(|e| fail(&e));
             lrc::io::write_atomic(&c, code.source.as_bytes()).unwrap_or_else(|e| fail(&e));

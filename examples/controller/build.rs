@@ -2,8 +2,10 @@
 // the table compiled from demos/ (committed as rules/demos.lr, so nothing
 // is trained here), plus the small tables the tests pin, all in the default
 // shape (the chain), decision-tree twins of the two gaits (unbounded, and
-// three cells deep) and lookup twins of every table (`*_lookup.rs`) for
-// the tests and the benchmark's shape figures.
+// three cells deep), lookup twins of every table (`*_lookup.rs`) and
+// automaton twins of every table whose automaton fits (`*_automaton.rs`:
+// all but rules/demos.lr, whose diagram is far past the shape's 512
+// states) for the tests and the benchmark's shape figures.
 use lrc::emit::rust::{RustSettings, Shape};
 
 fn main() {
@@ -28,6 +30,19 @@ fn main() {
         .file("tests/tables/overlapping.lr")
         .settings(lookup)
         .suffix("_lookup")
+        .compile_or_exit();
+    let automaton = RustSettings::builder()
+        .shape(Shape::Automaton)
+        .build()
+        .expect("valid settings");
+    lrc::build::Rules::new()
+        .file("../../rules/eastward.lr")
+        .file("../../rules/eastward-obstacles.lr")
+        .file("tests/tables/no_rules.lr")
+        .file("tests/tables/one_rule.lr")
+        .file("tests/tables/overlapping.lr")
+        .settings(automaton)
+        .suffix("_automaton")
         .compile_or_exit();
     let tree = RustSettings::builder()
         .shape(Shape::Tree)

@@ -74,6 +74,10 @@ pub enum CShape {
     /// The rules as one `const` byte string read by a loop, a byte per
     /// tested cell: the smallest, and the slowest.
     Packed,
+    /// A layered decision diagram over 8-bit chunks of the key, one
+    /// `const` table per layer ([`super::automaton`]): one load per chunk
+    /// and no branch, for the tables whose diagram is small.
+    Automaton,
 }
 
 /// How to generate C: the shape and the prefix of the names.
@@ -229,20 +233,36 @@ pub fn header_path(path: &Path) -> Result<(PathBuf, String)> {
 /// (see [`header_path`]).
 pub fn generate(table: &Table, origin: &str, header_name: &str) -> CCode {
     generate_with(table, origin, header_name, &CSettings::default())
+        .expect("the chain fits every table")
 }
 
-/// [`generate`] in the shape and with the prefix of `settings`.
+/// [`generate`] in the shape and with the prefix of `settings`. A usage
+/// error only for [`CShape::Automaton`], when the table's automaton passes
+/// [`super::automaton::MAX_STATES`].
 pub fn generate_with(
     table: &Table,
     origin: &str,
     header_name: &str,
     settings: &CSettings,
-) -> CCode {
+) -> Result<CCode> {
+    let diagram = match settings.shape {
+        CShape::Automaton => Some(
+            super::automaton::automaton(table)
+                .map_err(|e| Error::usage(format!("{e}; use --shape lookup")))?,
+        ),
+        _ => None,
+    };
     let names = Names::of(settings);
-    CCode {
+    Ok(CCode {
         header: names.apply(&header(table, origin, &names)),
-        source: names.apply(&source(table, origin, header_name, settings.shape)),
-    }
+        source: names.apply(&source(
+            table,
+            origin,
+            header_name,
+            settings.shape,
+            diagram.as_ref(),
+        )),
+    })
 }
 
 /// The first lines of both files.
@@ -313,7 +333,13 @@ fn header(table: &Table, origin: &str, names: &Names) -> String {
     out
 }
 
-fn source(table: &Table, origin: &str, header_name: &str, shape: CShape) -> String {
+fn source(
+    table: &Table,
+    origin: &str,
+    header_name: &str,
+    shape: CShape,
+    diagram: Option<&super::automaton::Diagram>,
+) -> String {
     let mut out = String::new();
     banner(&mut out, origin, "The rule table as C99");
     out.push_str("//\n");
@@ -332,7 +358,13 @@ fn source(table: &Table, origin: &str, header_name: &str, shape: CShape) -> Stri
     let _ = writeln!(out, "{RAW}#include {}", string_literal(header_name));
     out.push('\n');
     let needs_guard = super::rust::needs_guard(table);
-    if needs_guard.iter().any(|&g| g) {
+    // The automaton folds the guard into its answers unless it keeps it
+    // as a flag on them.
+    let calls_guard = match diagram {
+        Some(d) => d.flagged(),
+        None => needs_guard.iter().any(|&g| g),
+    };
+    if calls_guard {
         out.push_str(&guard_source());
         out.push('\n');
     }
@@ -358,8 +390,100 @@ fn source(table: &Table, origin: &str, header_name: &str, shape: CShape) -> Stri
         }
         CShape::Lookup => lookup(&mut out, table, &needs_guard),
         CShape::Packed => packed(&mut out, table, &needs_guard),
+        CShape::Automaton => automaton(&mut out, diagram.expect("built for the shape")),
     }
     out
+}
+
+/// The automaton's tables, one `static const` array per layer, and
+/// `lrc_decide`: one load per chunk, each indexed by the state the one
+/// before gave and the chunk's byte.
+fn automaton(out: &mut String, d: &super::automaton::Diagram) {
+    let flagged = d.flagged();
+    let Some(last) = d.layers.len().checked_sub(1) else {
+        let n = d.constant & 0x7f;
+        let label = Label::from_index(n as u8).expect("answers are labels").name();
+        if flagged {
+            let _ = writeln!(
+                out,
+                "lrc_label lrc_decide(uint64_t window)\n{{\n    return lrc_guarded(window, LRC_{label});\n}}"
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "lrc_label lrc_decide(uint64_t window)\n{{\n    (void)window;\n    return LRC_{label};\n}}"
+            );
+        }
+        return;
+    };
+    let widths = d.widths();
+    for (k, (layer, &shift)) in d.layers.iter().zip(&d.shifts).enumerate() {
+        let is_last = k == last;
+        let kind = if is_last {
+            "uint8_t"
+        } else if widths[k + 1] <= 256 {
+            "uint16_t"
+        } else {
+            "uint32_t"
+        };
+        let what = if is_last && flagged {
+            "the answer: the label, plus 128 for a move that must pass the guard"
+        } else if is_last {
+            "the answer, a label"
+        } else {
+            "the first entry of the next layer's state"
+        };
+        let _ = writeln!(
+            out,
+            "// Layer {k}: {} state(s) of 256 entries, one per value of the window's\n\
+             // bits {shift}..{}; {what}.",
+            widths[k],
+            shift + 7
+        );
+        let name = if is_last {
+            "lrc_answers".to_string()
+        } else {
+            format!("lrc_layer{k}")
+        };
+        let _ = writeln!(out, "static const {kind} {name}[{}] = {{", layer.len());
+        for row in layer.chunks(12) {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|&v| {
+                    if is_last {
+                        format!("{v}u")
+                    } else {
+                        format!("{}u", 256 * v)
+                    }
+                })
+                .collect();
+            let _ = writeln!(out, "    {},", cells.join(", "));
+        }
+        out.push_str("};\n\n");
+    }
+    out.push_str("lrc_label lrc_decide(uint64_t window)\n{\n");
+    for (k, &shift) in d.shifts.iter().enumerate() {
+        let byte = format!("((uint32_t)(window >> {shift}) & 0xffu)");
+        let index = if k == 0 { byte } else { format!("row | {byte}") };
+        if k == last && flagged {
+            let _ = writeln!(out, "    uint8_t answer = lrc_answers[{index}];");
+        } else if k == last {
+            let _ = writeln!(out, "    return lrc_answers[{index}];");
+        } else if k == 0 {
+            let _ = writeln!(out, "    uint32_t row = lrc_layer0[{index}];");
+        } else {
+            let _ = writeln!(out, "    row = lrc_layer{k}[{index}];");
+        }
+    }
+    if flagged {
+        out.push_str(
+            "    if (answer >= 128u) {\n\
+             \x20       return lrc_guarded(window, (lrc_label)(answer - 128u));\n\
+             \x20   }\n\
+             \x20   return answer;\n",
+        );
+    }
+    out.push_str("}\n");
 }
 
 /// The body of the first-match function: one test per rule in table

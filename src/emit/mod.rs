@@ -8,6 +8,7 @@
 //! on the run (no date, no timing, no absolute path the user did not give),
 //! so the same input gives a byte-identical file; timings go to the report.
 
+pub mod automaton;
 pub mod c;
 pub mod rust;
 

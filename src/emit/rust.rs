@@ -58,6 +58,9 @@ pub enum Shape {
     Chain,
     /// Chunk tables of rule sets, `lrc_runtime::lookup` (module doc).
     Lookup,
+    /// A layered decision diagram over 8-bit chunks of the key, its
+    /// tables written out as data ([`super::automaton`], module doc).
+    Automaton,
 }
 
 /// How to generate: the shape and, for trees, the node budget.
@@ -136,8 +139,18 @@ impl RustSettingsBuilder {
 }
 
 /// The Rust module of `table`, read from `origin` (the path as the user
-/// named it, shown in the provenance comment).
-pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String {
+/// named it, shown in the provenance comment). A usage error only for
+/// [`Shape::Automaton`], when the table's automaton passes
+/// [`super::automaton::MAX_STATES`].
+pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> Result<String> {
+    if settings.shape == Shape::Automaton {
+        let diagram = super::automaton::automaton(table)
+            .map_err(|e| Error::usage(format!("{e}; use --shape lookup")))?;
+        let mut out = String::new();
+        preamble(&mut out, table, origin, settings);
+        automaton(&mut out, table, &diagram);
+        return Ok(out);
+    }
     let mut out = String::new();
     preamble(&mut out, table, origin, settings);
     let rules: Vec<Candidate> = table
@@ -155,8 +168,9 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
     let body = match settings.shape {
         Shape::Lookup => {
             lookup(&mut out, table);
-            return out;
+            return Ok(out);
         }
+        Shape::Automaton => unreachable!("generated above"),
         Shape::Chain => Node::Chain(rules),
         Shape::Tree => {
             let mut budget = settings.max_nodes;
@@ -215,7 +229,7 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> String 
         pending.extend(later);
         written += 1;
     }
-    out
+    Ok(out)
 }
 
 /// The comment block: origin, provenance, the rules with their pictures.
@@ -236,6 +250,9 @@ fn preamble(out: &mut String, table: &Table, origin: &str, settings: &RustSettin
         Shape::Chain => "one match arm per rule, in table order".to_string(),
         Shape::Lookup => {
             "the set of matching rules from one table per 8-bit chunk of the key".to_string()
+        }
+        Shape::Automaton => {
+            "a layered decision diagram, one table load per 8-bit chunk of the key".to_string()
         }
     };
     let _ = writeln!(out, "// Shape of `decide`: {shape_text}.");
@@ -343,6 +360,174 @@ fn lookup(out: &mut String, table: &Table) {
         out,
         "pub fn decide(key: WindowKey) -> Label {{\n    LOOKUP.decide(key)\n}}"
     );
+}
+
+/// The header, the `Rules` controller, the layers' tables and `decide` of
+/// the automaton shape.
+fn automaton(out: &mut String, table: &Table, d: &super::automaton::Diagram) {
+    use super::automaton::NEEDS_GUARD;
+    let last = d.layers.len().checked_sub(1);
+    // The answers the last layer (or the constant) holds.
+    let answers: Vec<u32> = match last {
+        Some(l) => d.layers[l].clone(),
+        None => vec![d.constant],
+    };
+    let flagged = answers.iter().any(|&a| a & u32::from(NEEDS_GUARD) != 0);
+    if flagged {
+        out.push_str("use lrc_runtime::guard;
+");
+    }
+    out.push_str("use lrc_runtime::{Controller, Label, WindowKey};
+
+");
+    controller_impl(out);
+    // Short names for the labels, so that the answers' table is laid out
+    // many to a line.
+    let mut used: Vec<u8> = answers.iter().map(|&a| (a & 0x7f) as u8).collect();
+    used.sort_unstable();
+    used.dedup();
+    let label_const = |n: u8| Label::from_index(n).expect("answers are labels").name();
+    if !flagged {
+        for &n in &used {
+            let label = Label::from_index(n).expect("answers are labels");
+            let _ = writeln!(
+                out,
+                "const {}: Label = Label::{};",
+                label_const(n),
+                label_variant(label)
+            );
+        }
+        out.push('\n');
+    }
+    let widths = d.widths();
+    for (k, (layer, &shift)) in d.layers.iter().zip(&d.shifts).enumerate() {
+        let len = layer.len().next_power_of_two();
+        let is_last = Some(k) == last;
+        let kind = if is_last {
+            if flagged {
+                "u8"
+            } else {
+                "Label"
+            }
+        } else if widths[k + 1] <= 256 {
+            "u16"
+        } else {
+            "u32"
+        };
+        let _ = writeln!(
+            out,
+            "/// Layer {k}: {} state{} of 256 entries, one per value of the key's\n\
+             /// bits {shift}..{}; {}.",
+            widths[k],
+            if widths[k] == 1 { "" } else { "s" },
+            shift + 7,
+            if is_last && flagged {
+                "the answer: the label, plus 128 for a move that must pass the guard"
+            } else if is_last {
+                "the answer"
+            } else {
+                "the first entry of the next layer's state"
+            }
+        );
+        let items: Vec<String> = (0..len)
+            .map(|i| {
+                let v = layer.get(i).copied().unwrap_or(0);
+                if is_last && !flagged {
+                    label_const(v as u8).to_string()
+                } else if is_last {
+                    v.to_string()
+                } else {
+                    (256 * v).to_string()
+                }
+            })
+            .collect();
+        let name = if is_last { "ANSWERS".to_string() } else { format!("LAYER_{k}") };
+        let _ = writeln!(out, "static {name}: [{kind}; {len}] = [");
+        fill_lines(out, &items);
+        out.push_str("];
+
+");
+    }
+    if table.header().guarded() && !flagged {
+        out.push_str(
+            "/// What a module that sees `key` does: the action of the first rule\n\
+             /// whose pattern matches, STAY when none does, and STAY for a move\n\
+             /// the window cannot prove keeps the robot connected (the runtime's\n\
+             /// guard, folded into the answers where a rule needs it).\n",
+        );
+    } else {
+        decide_doc(out, table);
+    }
+    let Some(last) = last else {
+        let n = (d.constant & 0x7f) as u8;
+        let label = Label::from_index(n).expect("answers are labels");
+        if flagged {
+            let _ = writeln!(
+                out,
+                "pub fn decide(key: WindowKey) -> Label {{\n    guard(key, Label::{})\n}}",
+                label_variant(label)
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "pub fn decide(_key: WindowKey) -> Label {{\n    {}\n}}",
+                label_const(n)
+            );
+        }
+        return;
+    };
+    out.push_str("pub fn decide(key: WindowKey) -> Label {\n    let k = key.bits();\n");
+    // Each index is masked to its table's length (a power of two), which
+    // it never passes, so that no bounds check is left.
+    for (k, (layer, &shift)) in d.layers.iter().zip(&d.shifts).enumerate() {
+        let len = layer.len().next_power_of_two();
+        let byte = format!("((k >> {shift}) & 0xff) as usize");
+        let index = if k == 0 {
+            byte
+        } else {
+            format!("(row | {byte}) & {}", len - 1)
+        };
+        if k == last {
+            if flagged {
+                let _ = writeln!(out, "    let answer = ANSWERS[{index}];");
+            } else {
+                let _ = writeln!(out, "    ANSWERS[{index}]");
+            }
+        } else {
+            let _ = writeln!(out, "    let row = LAYER_{k}[{index}] as usize;");
+        }
+    }
+    if flagged {
+        out.push_str(
+            "    let label = Label::from_index(answer & 0x7f).unwrap_or(Label::Stay);\n\
+             \x20   if answer & 0x80 != 0 {\n\
+             \x20       guard(key, label)\n\
+             \x20   } else {\n\
+             \x20       label\n\
+             \x20   }\n",
+        );
+    }
+    out.push_str("}\n");
+}
+
+/// The items of an array of short literals, laid out as rustfmt lays them
+/// out: as many to a line as fit in 99 columns, indented by four.
+fn fill_lines(out: &mut String, items: &[String]) {
+    let mut line = String::from("   ");
+    for item in items {
+        if line.len() + 1 + item.len() + 1 > 99 {
+            out.push_str(&line);
+            out.push('\n');
+            line = String::from("   ");
+        }
+        line.push(' ');
+        line.push_str(item);
+        line.push(',');
+    }
+    if line.len() > 3 {
+        out.push_str(&line);
+        out.push('\n');
+    }
 }
 
 /// `Rules`, the table as the runtime's `Controller`.

@@ -219,7 +219,8 @@ fn a_small_compile_writes_a_canonical_table_and_reports() {
         &table,
         out.to_str().unwrap(),
         &lrc::emit::rust::RustSettings::default(),
-    );
+    )
+    .unwrap();
     assert_eq!(std::fs::read_to_string(&rust).unwrap(), generated);
     // --c-file without a FILE writes `lrc emit --c`'s pair beside the table.
     let c = lrc::emit::c::generate(&table, out.to_str().unwrap(), "rules.h");

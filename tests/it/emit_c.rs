@@ -289,9 +289,35 @@ fn defines_alone(dir: &Path, object: &str, external_names: &[&str]) {
 }
 
 /// The shapes every table's C is checked in.
-fn shapes() -> [(CShape, CSettings); 3] {
-    [CShape::Chain, CShape::Lookup, CShape::Packed]
-        .map(|shape| (shape, CSettings::builder().shape(shape).build().unwrap()))
+fn shapes() -> [(CShape, CSettings); 4] {
+    [
+        CShape::Chain,
+        CShape::Lookup,
+        CShape::Packed,
+        CShape::Automaton,
+    ]
+    .map(|shape| (shape, CSettings::builder().shape(shape).build().unwrap()))
+}
+
+/// The C of `table` in `settings`' shape; `None` for the automaton of a
+/// table whose diagram is too large, which only `rules/demos.lr` is
+/// (refused with a usage error that says so).
+fn generate(
+    name: &str,
+    table: &Table,
+    settings: &CSettings,
+    header: &str,
+) -> Option<lrc::emit::c::CCode> {
+    match lrc::emit::c::generate_with(table, name, header, settings) {
+        Ok(code) => Some(code),
+        Err(e) => {
+            assert_eq!(settings.shape(), CShape::Automaton, "{name}: {e}");
+            assert!(name.starts_with("rules/demos.lr"), "{name}: {e}");
+            assert_eq!(e.exit_code(), 2);
+            assert!(e.to_string().contains("use --shape lookup"), "{e}");
+            None
+        }
+    }
 }
 
 /// Whether some rule of `table` must pass the guard: a guarded table's
@@ -416,7 +442,9 @@ fn the_c_decides_as_the_interpreter_on_every_probe() {
     for (name, table) in tables() {
         for (shape, settings) in shapes() {
             let dir = tempfile::tempdir().unwrap();
-            let code = lrc::emit::c::generate_with(&table, &name, "rules.h", &settings);
+            let Some(code) = generate(&name, &table, &settings, "rules.h") else {
+                continue;
+            };
             let moves = compile_and_compare(&cc, dir.path(), &table, &code);
             if !name.contains("no_rules") {
                 assert!(moves > 0, "{name} {shape:?}: the probe never moves");
@@ -424,7 +452,8 @@ fn the_c_decides_as_the_interpreter_on_every_probe() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 27);
+    // Nine tables in four shapes, but the automaton of rules/demos.lr.
+    assert_eq!(checked, 35);
 }
 
 #[test]
@@ -434,7 +463,9 @@ fn the_text_is_printable_ascii_and_includes_stdint_alone() {
         .flat_map(|t| shapes().map(|s| (t.clone(), s)))
     {
         let name = format!("{name} {shape:?}");
-        let code = lrc::emit::c::generate_with(&table, &name, "rules.h", &settings);
+        let Some(code) = generate(&name, &table, &settings, "rules.h") else {
+            continue;
+        };
         for (file, text) in [("rules.h", &code.header), ("rules.c", &code.source)] {
             for (n, line) in text.lines().enumerate() {
                 assert!(
@@ -470,9 +501,11 @@ fn the_text_is_printable_ascii_and_includes_stdint_alone() {
         }
         // The guard is there when a rule needs it, and only then (the
         // compiler would refuse an unused static function).
+        // The automaton folds it into its tables when that is smaller.
+        let folded = shape == CShape::Automaton && !code.source.contains("answer >= 128u");
         assert_eq!(
             code.source.contains("lrc_proves_connected"),
-            calls_the_guard(&table),
+            calls_the_guard(&table) && !folded,
             "{name}"
         );
     }
@@ -503,7 +536,18 @@ fn the_c_of_eastward_is_pinned() {
         "rules.h",
         &packed,
     );
-    insta::assert_snapshot!("eastward_packed_c", packed_code.source);
+    insta::assert_snapshot!("eastward_packed_c", packed_code.unwrap().source);
+    let automaton = CSettings::builder()
+        .shape(CShape::Automaton)
+        .build()
+        .unwrap();
+    let automaton_code = lrc::emit::c::generate_with(
+        &table("rules/eastward.lr"),
+        "rules/eastward.lr",
+        "rules.h",
+        &automaton,
+    );
+    insta::assert_snapshot!("eastward_automaton_c", automaton_code.unwrap().source);
     // Deterministic, and what `lrc emit --c` writes.
     let again = lrc::emit::c::generate(&table("rules/eastward.lr"), "rules/eastward.lr", "rules.h");
     assert_eq!(code, again);
@@ -632,6 +676,25 @@ fn emit_c_refuses_bad_input_and_writes_nothing() {
         let (code, _, stderr) = lrc(&args);
         assert_eq!(code, 2, "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+    // The automaton of a table too large for it, in C and in Rust: what
+    // it needs is said, and the lookup named.
+    for target in ["--c", "--rust"] {
+        let out = in_dir("demos.c");
+        let (code, stdout, stderr) = lrc(&[
+            "emit",
+            "rules/demos.lr",
+            target,
+            "--shape",
+            "automaton",
+            "-o",
+            &out,
+        ]);
+        assert_eq!((code, stdout.as_str()), (2, ""), "{stderr}");
+        assert!(
+            stderr.contains("more than the 512 states") && stderr.contains("--shape lookup"),
+            "{stderr}"
+        );
     }
     // A prefix is for C, and so is the packed shape.
     let (code, _, stderr) = lrc(&["emit", "rules/eastward.lr", "--rust", "--prefix", "x"]);
@@ -904,7 +967,7 @@ fn line_breaks_are_refused_and_line_separators_give_c_that_compiles() {
             .prefix("evil")
             .build()
             .unwrap();
-        let code = lrc::emit::c::generate_with(&built, evil, "evil.h", &settings);
+        let code = lrc::emit::c::generate_with(&built, evil, "evil.h", &settings).unwrap();
         for text in [&code.header, &code.source] {
             for line in text.lines() {
                 assert!(line.bytes().all(|b| (b' '..=b'~').contains(&b)), "{line:?}");

@@ -11,7 +11,7 @@
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use lrc::emit::rust::{generate, RustSettings, Shape};
+use lrc::emit::rust::{RustSettings, Shape};
 
 use crate::common;
 use crate::common::lrc;
@@ -19,6 +19,11 @@ use crate::common::lrc;
 fn table(path: &str) -> lrc::rules::Table {
     let source = lrc::io::read_source(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
     lrc::rules::parse(&source).unwrap()
+}
+
+/// The module of `table` (every shape these tests take fits).
+fn generate(table: &lrc::rules::Table, origin: &str, settings: &RustSettings) -> String {
+    lrc::emit::rust::generate(table, origin, settings).expect("the shape fits the table")
 }
 
 fn chain() -> RustSettings {
@@ -32,6 +37,13 @@ fn tree() -> RustSettings {
 fn lookup() -> RustSettings {
     RustSettings::builder()
         .shape(Shape::Lookup)
+        .build()
+        .unwrap()
+}
+
+fn automaton() -> RustSettings {
+    RustSettings::builder()
+        .shape(Shape::Automaton)
         .build()
         .unwrap()
 }
@@ -61,6 +73,10 @@ fn the_generated_modules_are_pinned() {
         "eastward_lookup",
         generate(&eastward, "rules/eastward.lr", &lookup())
     );
+    insta::assert_snapshot!(
+        "eastward_automaton",
+        generate(&eastward, "rules/eastward.lr", &automaton())
+    );
     let demos = table("rules/demos.lr");
     insta::assert_snapshot!("demos_chain", generate(&demos, "rules/demos.lr", &chain()));
     // The compiled table's tree is too long to read as a snapshot; pin
@@ -81,6 +97,18 @@ fn generation_is_deterministic() {
             assert_eq!(generate(&t, path, &settings), generate(&t, path, &settings));
         }
     }
+    let east = table("rules/eastward.lr");
+    assert_eq!(
+        generate(&east, "rules/eastward.lr", &automaton()),
+        generate(&east, "rules/eastward.lr", &automaton())
+    );
+    let args = ["emit", "rules/eastward.lr", "--rust", "--shape", "automaton"];
+    let (code, a, _) = lrc(&args);
+    assert_eq!(code, 0);
+    assert_eq!(a, generate(&east, "rules/eastward.lr", &automaton()));
+    assert!(a.contains(
+        "// Shape of `decide`: a layered decision diagram, one table load per 8-bit chunk of the key."
+    ));
     let (code, a, _) = lrc(&["emit", "rules/eastward.lr", "--rust"]);
     assert_eq!(code, 0);
     let (_, b, _) = lrc(&["emit", "rules/eastward.lr", "--rust"]);
@@ -165,7 +193,11 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
         (small[0].clone(), "one.lr"),
         (small[1].clone(), "none.lr"),
     ] {
-        for settings in [tree(), tree3(), chain(), lookup()] {
+        for settings in [tree(), tree3(), chain(), lookup(), automaton()] {
+            if settings.shape() == Shape::Automaton && path == "rules/demos.lr" {
+                // Too large for the shape (tests/it/emit_c.rs: refused).
+                continue;
+            }
             let code = generate(&t, path, &settings);
             let Some(formatted) = rustfmt(&code) else {
                 eprintln!("rustfmt is not installed; layout not checked");
@@ -185,7 +217,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 20);
+    assert_eq!(checked, 24);
 }
 
 #[test]

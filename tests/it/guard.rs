@@ -140,10 +140,22 @@ fn the_c_guard_is_the_runtimes_on_every_arrangement() {
     };
     let table = lrc::rules::parse(&lrc::Source::new("always-ne.lr", ALWAYS_NE)).unwrap();
     let want = proved();
-    for shape in [CShape::Chain, CShape::Lookup, CShape::Packed] {
+    for shape in [
+        CShape::Chain,
+        CShape::Lookup,
+        CShape::Packed,
+        CShape::Automaton,
+    ] {
         let settings = CSettings::builder().shape(shape).build().unwrap();
-        let code = lrc::emit::c::generate_with(&table, "always-ne.lr", "rules.h", &settings);
-        assert!(code.source.contains("lrc_proves_connected"), "{shape:?}");
+        let code =
+            lrc::emit::c::generate_with(&table, "always-ne.lr", "rules.h", &settings).unwrap();
+        // The automaton folds the guard into its tables: the C calls none,
+        // and its tables alone must give the guard's answer.
+        assert_eq!(
+            code.source.contains("lrc_proves_connected"),
+            shape != CShape::Automaton,
+            "{shape:?}"
+        );
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("rules.h"), &code.header).unwrap();
         std::fs::write(dir.path().join("rules.c"), &code.source).unwrap();

@@ -1,11 +1,12 @@
 //! The C that `lrc emit --c` generates for every table in `rules/`, in
-//! every shape (the chain, the lookup and the packed byte string), compiled by `build.rs` (the cc
+//! every shape (the chain, the lookup, the packed byte string and, but for
+//! `rules/demos.lr`, the automaton), compiled by `build.rs` (the cc
 //! crate, C99, warnings as errors) and linked into Rust, so that the
 //! controller benchmark (`examples/controller/benches/decide.rs`) measures
 //! C beside the generated Rust and the interpreter. `tests/emit_c.rs`
 //! checks the same C against the interpreter through the host's `cc`; here
 //! each file was generated with its own prefix (`lrc emit --c --prefix`),
-//! so all nine `*_decide` functions link into one binary.
+//! so all eleven `*_decide` functions link into one binary.
 //!
 //! The step function and the Makefile of a C firmware are the `.c` files
 //! beside this crate (`make`); this crate is only how Rust calls the C.
@@ -47,4 +48,6 @@ linked! {
     obstacles_chain_decide => obstacles: "`rules/eastward-obstacles.lr`, the chain.",
     obstacles_lookup_decide => obstacles_lookup: "`rules/eastward-obstacles.lr`, the lookup.",
     obstacles_packed_decide => obstacles_packed: "`rules/eastward-obstacles.lr`, the packed bytes.",
+    eastward_automaton_decide => eastward_automaton: "`rules/eastward.lr`, the automaton.",
+    obstacles_automaton_decide => obstacles_automaton: "`rules/eastward-obstacles.lr`, the automaton.",
 }

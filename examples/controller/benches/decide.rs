@@ -1,8 +1,9 @@
 //! Decisions per second, for every table in `rules/`, on the windows the
 //! episodes of 2..8 × 2..8 meet (both schedulers, every decision in the
 //! order the episodes make it) and on 100,000 uniform random valid keys:
-//! the generated Rust (the chain, the lookup, and for the two gaits the
-//! tree at most three cells deep), the C of `lrc emit --c` in every shape
+//! the generated Rust (the chain, the lookup, the automaton where the table
+//! has one within the shape's states, and for the two gaits the tree at
+//! most three cells deep), the C of `lrc emit --c` in every shape
 //! (compiled by the cc crate in `examples/c-controller`'s build script,
 //! called through FFI), lrc's interpreter (`TableController` over the
 //! parsed `.lr` file) and, for the compiled table, the SVM it was compiled
@@ -53,6 +54,14 @@ mod demos_lookup {
 #[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
 mod obstacles_lookup {
     include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_lookup.rs"));
+}
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod eastward_automaton {
+    include!(concat!(env!("OUT_DIR"), "/eastward_automaton.rs"));
+}
+#[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
+mod obstacles_automaton {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_automaton.rs"));
 }
 #[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
 mod eastward_tree3 {
@@ -191,13 +200,42 @@ fn sizes(subjects: &[Subject]) {
             if carries { " (with the guard's 3x3 block)" } else { "" },
             chunks * 256 * words * 8 + words * 88 + chunks * 4
         );
+        match lrc::emit::automaton::automaton(&table) {
+            Ok(d) => {
+                let bytes: usize = d
+                    .layers
+                    .iter()
+                    .enumerate()
+                    .map(|(k, layer)| {
+                        let entry = match d.widths().get(k + 1) {
+                            None => 1,
+                            Some(&w) if w <= 256 => 2,
+                            Some(_) => 4,
+                        };
+                        layer.len().next_power_of_two() * entry
+                    })
+                    .sum();
+                println!(
+                    "  automaton: {} chunks, states per layer {:?} ({} in all), guard {}; Rust tables {bytes} bytes",
+                    d.shifts.len(),
+                    d.widths(),
+                    d.states(),
+                    if d.flagged() { "called after it" } else { "folded in or not needed" },
+                );
+            }
+            Err(e) => println!("  automaton: none ({e})"),
+        }
         for (shape, shape_name) in [
             (CShape::Chain, "chain"),
             (CShape::Lookup, "lookup"),
             (CShape::Packed, "packed"),
+            (CShape::Automaton, "automaton"),
         ] {
             let settings = CSettings::builder().shape(shape).build().expect("valid");
-            let code = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings);
+            let Ok(code) = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings)
+            else {
+                continue;
+            };
             std::fs::write(dir.join("rules.h"), &code.header).expect("writable");
             std::fs::write(dir.join("rules.c"), &code.source).expect("writable");
             let show = |n: Option<u64>| n.map_or("-".to_string(), |n| format!("{n} bytes"));
@@ -209,7 +247,7 @@ fn sizes(subjects: &[Subject]) {
                 &["-mcpu=cortex-m0", "-mthumb", "-Os"],
             );
             println!(
-                "  C {shape_name:6}: text {} (cc -O2), {} (Cortex-M0 -Os)",
+                "  C {shape_name:9}: text {} (cc -O2), {} (Cortex-M0 -Os)",
                 show(host),
                 show(m0)
             );
@@ -236,22 +274,26 @@ const SUBJECTS: [Subject; 3] = [
 fn decisions(c: &mut Criterion) {
     sizes(&SUBJECTS);
     let [east, demo, obst] = &SUBJECTS;
+    let none = None::<fn(WindowKey) -> Label>;
     table(
         c,
         east,
         eastward::decide,
         eastward_lookup::decide,
         Some(eastward_tree3::decide),
+        Some((eastward_automaton::decide, c::eastward_automaton)),
         c::eastward,
         c::eastward_lookup,
         c::eastward_packed,
     );
+    // No automaton: its diagram is far past the shape's states.
     table(
         c,
         demo,
         demos::decide,
         demos_lookup::decide,
         Some(demos_tree3::decide),
+        none.zip(none),
         c::demos,
         c::demos_lookup,
         c::demos_packed,
@@ -261,7 +303,8 @@ fn decisions(c: &mut Criterion) {
         obst,
         obstacles::decide,
         obstacles_lookup::decide,
-        None::<fn(WindowKey) -> Label>,
+        none,
+        Some((obstacles_automaton::decide, c::obstacles_automaton)),
         c::obstacles,
         c::obstacles_lookup,
         c::obstacles_packed,
@@ -278,6 +321,7 @@ fn table(
     chain: impl Decide,
     lookup: impl Decide,
     tree3: Option<impl Decide>,
+    automaton: Option<(impl Decide, impl Decide)>,
     c_chain: impl Decide,
     c_lookup: impl Decide,
     c_packed: impl Decide,
@@ -299,6 +343,10 @@ fn table(
         if let Some(tree3) = &tree3 {
             generated.push(("generated tree depth 3", tree3));
         }
+        if let Some((rust, c)) = &automaton {
+            generated.push(("generated automaton", rust));
+            generated.push(("generated C automaton", c));
+        }
         // Like with like: every generated form decides every window as
         // the interpreter.
         for &k in &windows {
@@ -318,6 +366,10 @@ fn table(
             group.bench_function("generated tree depth 3", |b| {
                 b.iter(|| run(tree3, &windows))
             });
+        }
+        if let Some((rust, c)) = automaton {
+            group.bench_function("generated automaton", |b| b.iter(|| run(rust, &windows)));
+            group.bench_function("generated C automaton", |b| b.iter(|| run(c, &windows)));
         }
         group.bench_function("interpreted", |b| {
             b.iter(|| run(|k| interpreted.decide(k), &windows))
@@ -343,6 +395,10 @@ fn table(
         ];
         if let Some(tree3) = tree3 {
             rates.push(("generated tree depth 3", rate(tree3, &windows)));
+        }
+        if let Some((rust, c)) = automaton {
+            rates.push(("generated automaton", rate(rust, &windows)));
+            rates.push(("generated C automaton", rate(c, &windows)));
         }
         let mut fastest = ("", 0.0f64);
         for &(what, r) in &rates {

@@ -7,8 +7,10 @@
 //! rule and overlapping rules; the small tables in the default shape (the
 //! chain) and the two gaits in both shapes (the tree unbounded and at most
 //! three cells deep), and every table in `rules/` and the small tables in
-//! the lookup shape; the generated C (the chain, the lookup and the packed
-//! string of every table in `rules/`) on the episode windows.
+//! the lookup shape, and every table whose automaton fits (all but
+//! `rules/demos.lr`) as an automaton; the generated C (the chain, the
+//! lookup and the packed string of every table in `rules/`, and the
+//! automaton of the two hand gaits) on the episode windows.
 
 mod common;
 
@@ -54,6 +56,21 @@ mod overlapping_lookup {
 }
 mod no_rules {
     include!(concat!(env!("OUT_DIR"), "/no_rules.rs"));
+}
+mod eastward_automaton {
+    include!(concat!(env!("OUT_DIR"), "/eastward_automaton.rs"));
+}
+mod obstacles_automaton {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_automaton.rs"));
+}
+mod no_rules_automaton {
+    include!(concat!(env!("OUT_DIR"), "/no_rules_automaton.rs"));
+}
+mod one_rule_automaton {
+    include!(concat!(env!("OUT_DIR"), "/one_rule_automaton.rs"));
+}
+mod overlapping_automaton {
+    include!(concat!(env!("OUT_DIR"), "/overlapping_automaton.rs"));
 }
 mod one_rule {
     include!(concat!(env!("OUT_DIR"), "/one_rule.rs"));
@@ -131,6 +148,31 @@ fn linked() -> Vec<Linked> {
             "examples/controller/tests/tables/overlapping.lr",
             overlapping_lookup::decide,
             &overlapping_lookup::Rules,
+        ),
+        (
+            "rules/eastward.lr",
+            eastward_automaton::decide,
+            &eastward_automaton::Rules,
+        ),
+        (
+            "rules/eastward-obstacles.lr",
+            obstacles_automaton::decide,
+            &obstacles_automaton::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/no_rules.lr",
+            no_rules_automaton::decide,
+            &no_rules_automaton::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/one_rule.lr",
+            one_rule_automaton::decide,
+            &one_rule_automaton::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/overlapping.lr",
+            overlapping_automaton::decide,
+            &overlapping_automaton::Rules,
         ),
     ]
 }
@@ -269,7 +311,7 @@ fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
     // the same C through the host's cc on 100,000-window probes.
     use lrc_example_c_controller as c;
     type Decide = fn(WindowKey) -> Label;
-    let linked: [(&str, Decide); 9] = [
+    let linked: [(&str, Decide); 11] = [
         ("rules/eastward.lr", c::eastward),
         ("rules/eastward.lr", c::eastward_lookup),
         ("rules/eastward.lr", c::eastward_packed),
@@ -279,6 +321,8 @@ fn the_generated_c_linked_into_rust_agrees_on_every_episode_window() {
         ("rules/eastward-obstacles.lr", c::obstacles),
         ("rules/eastward-obstacles.lr", c::obstacles_lookup),
         ("rules/eastward-obstacles.lr", c::obstacles_packed),
+        ("rules/eastward.lr", c::eastward_automaton),
+        ("rules/eastward-obstacles.lr", c::obstacles_automaton),
     ];
     for (path, decide) in linked {
         let (_, interpreted) = common::interpreted(path);

@@ -212,7 +212,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             None => "the table `lrc compile` printed".to_string(),
         };
         let settings = lrc::emit::rust::RustSettings::default();
-        let code = lrc::emit::rust::generate(&compiled.table, &origin, &settings);
+        let code = lrc::emit::rust::generate(&compiled.table, &origin, &settings)?;
         lrc::io::write_atomic(path, code.as_bytes())?;
     }
     if let Some(path) = &c_file {

@@ -14,6 +14,7 @@ enum ShapeArg {
     Chain,
     Lookup,
     Packed,
+    Automaton,
 }
 
 /// Generate code from a rule file (.lr): with --rust, a self-contained
@@ -38,10 +39,13 @@ pub struct Args {
     pub output: Option<PathBuf>,
     /// The shape of `decide`: `chain`, one test per rule in table order
     /// (the default, the smallest); `lookup`, the rules as bit sets from
-    /// one table per 8-bit chunk of the key (the fastest, larger); with
-    /// --rust also `tree`, a decision tree over the tested cells; with --c
-    /// also `packed`, the rules as a byte string read by a loop (the
-    /// smallest code, the slowest).
+    /// one table per 8-bit chunk of the key (larger); `automaton`, a
+    /// layered decision diagram with one table load per 8-bit chunk of the
+    /// key and no branch (the fastest, for tables whose diagram has at
+    /// most 512 states; a larger one is refused); with --rust also `tree`,
+    /// a decision tree over the tested cells; with --c also `packed`, the
+    /// rules as a byte string read by a loop (the smallest code, the
+    /// slowest).
     #[arg(long, value_enum)]
     shape: Option<ShapeArg>,
     /// With --c, the prefix of every name the files define
@@ -62,10 +66,11 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     let shape = match args.shape {
         Some(ShapeArg::Tree) => Shape::Tree,
         Some(ShapeArg::Lookup) => Shape::Lookup,
+        Some(ShapeArg::Automaton) => Shape::Automaton,
         Some(ShapeArg::Chain) | None => Shape::Chain,
         Some(ShapeArg::Packed) => {
             return Err(lrc::Error::usage(
-                "--shape packed is for --c; the Rust shapes are chain, lookup and tree",
+                "--shape packed is for --c; the Rust shapes are chain, lookup, automaton and tree",
             ))
         }
     };
@@ -82,7 +87,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     let source = lrc::io::read_source(&args.file)?;
     let table = lrc::rules::parse(&source)?;
-    let code = lrc::emit::rust::generate(&table, &source.path, &settings);
+    let code = lrc::emit::rust::generate(&table, &source.path, &settings)?;
     match &args.output {
         Some(out) => lrc::io::write_atomic(out, code.as_bytes())?,
         None => {
@@ -97,12 +102,13 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
 fn run_c(args: &Args) -> lrc::Result<ExitCode> {
     if args.max_depth.is_some() || args.shape == Some(ShapeArg::Tree) {
         return Err(lrc::Error::usage(
-            "--shape tree and --max-depth are for --rust; the C shapes are chain, lookup and packed",
+            "--shape tree and --max-depth are for --rust; the C shapes are chain, lookup, packed and automaton",
         ));
     }
     let shape = match args.shape {
         Some(ShapeArg::Lookup) => CShape::Lookup,
         Some(ShapeArg::Packed) => CShape::Packed,
+        Some(ShapeArg::Automaton) => CShape::Automaton,
         _ => CShape::Chain,
     };
     let mut settings = CSettings::builder().shape(shape);
@@ -137,7 +143,7 @@ fn write_c_with(
     settings: &CSettings,
 ) -> lrc::Result<()> {
     let (header_path, header_name) = lrc::emit::c::header_path(out)?;
-    let code = lrc::emit::c::generate_with(table, origin, &header_name, settings);
+    let code = lrc::emit::c::generate_with(table, origin, &header_name, settings)?;
     lrc::io::write_atomic(&header_path, code.header.as_bytes())?;
     lrc::io::write_atomic(out, code.source.as_bytes())
 }
