@@ -98,7 +98,11 @@ fn valid_byte(shift: u32, byte: u32) -> bool {
     let both = bits & (bits >> 1) & 0x5555_5555_5555_5555;
     // Pairs that straddle the chunk's edge are a cell's robot and obstacle
     // bits only when the shift is even.
-    let both = if shift % 2 == 0 { both } else { both & !(1 << shift) };
+    let both = if shift % 2 == 0 {
+        both
+    } else {
+        both & !(1 << shift)
+    };
     let centre = 1u64 << (2 * CENTRE);
     let covers = |bit: u64| bit >> shift & 0xff != 0;
     both == 0
@@ -144,7 +148,11 @@ fn guard_diagram(shifts: &[u32], cells: &[usize], proves: impl Fn(u32) -> bool) 
         })
         .collect();
     let order: Vec<usize> = per_chunk.iter().flatten().rev().copied().collect();
-    assert_eq!(order.len(), cells.len(), "the chunks cover the guard's cells");
+    assert_eq!(
+        order.len(),
+        cells.len(),
+        "the chunks cover the guard's cells"
+    );
     let n = order.len();
     let mut ids: Vec<u32> = (0..1u32 << n)
         .map(|i| {
@@ -382,7 +390,8 @@ fn best_order(
         shifts: shifts.clone(),
         guard: GuardIn::Flag,
     };
-    let d = build_capped(rules, needs, &plan, MAX_UNMERGED).map_err(|_| TooLarge { states: None })?;
+    let d =
+        build_capped(rules, needs, &plan, MAX_UNMERGED).map_err(|_| TooLarge { states: None })?;
     if d.states() > MAX_STATES {
         return Err(TooLarge {
             states: Some(d.states()),
@@ -636,7 +645,6 @@ fn minimise(shifts: Vec<u32>, edges: Vec<Vec<u32>>, answers: Vec<u32>) -> Diagra
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -694,7 +702,13 @@ mod tests {
             let ctl = t.controller();
             for mode in [GuardIn::Flag, GuardIn::Ring, GuardIn::Full] {
                 let shifts = cover(&needed_cells(&rules, mode, guarded));
-                let d = build(t, &Plan { shifts, guard: mode });
+                let d = build(
+                    t,
+                    &Plan {
+                        shifts,
+                        guard: mode,
+                    },
+                );
                 for k in keys(5000) {
                     assert_eq!(decide(&d, k), ctl.decide(k), "{mode:?}\n{k}");
                 }
@@ -712,7 +726,6 @@ mod tests {
         // folded guard reads all 24 cells.
         let t = table(ANYTHING_NE);
         let chosen = automaton(&t).unwrap();
-        assert!(chosen.flagged() || chosen.states() <= MAX_STATES);
         let folded = build(
             &t,
             &Plan {
@@ -722,7 +735,20 @@ mod tests {
         );
         assert_eq!(folded.shifts.len(), 6);
         assert!(!folded.flagged());
-        eprintln!("the guard's diagram: {:?}", folded.widths());
+        assert_eq!(folded.widths(), [1, 5, 15, 26, 16, 7]);
+        // The folded diagram is the runtime's guard on every arrangement
+        // of modules around the centre (obstacles do not count for it).
+        let mut differ = 0u32;
+        for robots in 0..1u32 << 24 {
+            let robots = (robots & 0xfff) | (robots >> 12) << 13;
+            let key = robots_key(robots);
+            let want = crate::runtime::guard(key, Label::NE);
+            differ += u32::from(decide(&folded, key) != want);
+        }
+        assert_eq!(differ, 0);
+        // The flag needs no chunk: a constant that calls the guard.
+        assert_eq!(chosen.states(), 0);
+        assert!(chosen.flagged());
     }
 
     #[test]

@@ -402,7 +402,9 @@ fn automaton(out: &mut String, d: &super::automaton::Diagram) {
     let flagged = d.flagged();
     let Some(last) = d.layers.len().checked_sub(1) else {
         let n = d.constant & 0x7f;
-        let label = Label::from_index(n as u8).expect("answers are labels").name();
+        let label = Label::from_index(n as u8)
+            .expect("answers are labels")
+            .name();
         if flagged {
             let _ = writeln!(
                 out,
@@ -464,7 +466,11 @@ fn automaton(out: &mut String, d: &super::automaton::Diagram) {
     out.push_str("lrc_label lrc_decide(uint64_t window)\n{\n");
     for (k, &shift) in d.shifts.iter().enumerate() {
         let byte = format!("((uint32_t)(window >> {shift}) & 0xffu)");
-        let index = if k == 0 { byte } else { format!("row | {byte}") };
+        let index = if k == 0 {
+            byte
+        } else {
+            format!("row | {byte}")
+        };
         if k == last && flagged {
             let _ = writeln!(out, "    uint8_t answer = lrc_answers[{index}];");
         } else if k == last {

@@ -374,12 +374,16 @@ fn automaton(out: &mut String, table: &Table, d: &super::automaton::Diagram) {
     };
     let flagged = answers.iter().any(|&a| a & u32::from(NEEDS_GUARD) != 0);
     if flagged {
-        out.push_str("use lrc_runtime::guard;
-");
+        out.push_str(
+            "use lrc_runtime::guard;
+",
+        );
     }
-    out.push_str("use lrc_runtime::{Controller, Label, WindowKey};
+    out.push_str(
+        "use lrc_runtime::{Controller, Label, WindowKey};
 
-");
+",
+    );
     controller_impl(out);
     // Short names for the labels, so that the answers' table is laid out
     // many to a line.
@@ -441,12 +445,18 @@ fn automaton(out: &mut String, table: &Table, d: &super::automaton::Diagram) {
                 }
             })
             .collect();
-        let name = if is_last { "ANSWERS".to_string() } else { format!("LAYER_{k}") };
+        let name = if is_last {
+            "ANSWERS".to_string()
+        } else {
+            format!("LAYER_{k}")
+        };
         let _ = writeln!(out, "static {name}: [{kind}; {len}] = [");
         fill_lines(out, &items);
-        out.push_str("];
+        out.push_str(
+            "];
 
-");
+",
+        );
     }
     if table.header().guarded() && !flagged {
         out.push_str(

@@ -102,7 +102,13 @@ fn generation_is_deterministic() {
         generate(&east, "rules/eastward.lr", &automaton()),
         generate(&east, "rules/eastward.lr", &automaton())
     );
-    let args = ["emit", "rules/eastward.lr", "--rust", "--shape", "automaton"];
+    let args = [
+        "emit",
+        "rules/eastward.lr",
+        "--rust",
+        "--shape",
+        "automaton",
+    ];
     let (code, a, _) = lrc(&args);
     assert_eq!(code, 0);
     assert_eq!(a, generate(&east, "rules/eastward.lr", &automaton()));

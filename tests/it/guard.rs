@@ -149,13 +149,11 @@ fn the_c_guard_is_the_runtimes_on_every_arrangement() {
         let settings = CSettings::builder().shape(shape).build().unwrap();
         let code =
             lrc::emit::c::generate_with(&table, "always-ne.lr", "rules.h", &settings).unwrap();
-        // The automaton folds the guard into its tables: the C calls none,
-        // and its tables alone must give the guard's answer.
-        assert_eq!(
-            code.source.contains("lrc_proves_connected"),
-            shape != CShape::Automaton,
-            "{shape:?}"
-        );
+        // The automaton of a rule that tests nothing has no chunk and
+        // keeps the guard as a flag (folding it in would take 70 states;
+        // `emit::automaton`'s unit test holds the folded guard to the
+        // runtime's on every arrangement).
+        assert!(code.source.contains("lrc_proves_connected"), "{shape:?}");
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("rules.h"), &code.header).unwrap();
         std::fs::write(dir.path().join("rules.c"), &code.source).unwrap();

@@ -232,8 +232,7 @@ fn sizes(subjects: &[Subject]) {
             (CShape::Automaton, "automaton"),
         ] {
             let settings = CSettings::builder().shape(shape).build().expect("valid");
-            let Ok(code) = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings)
-            else {
+            let Ok(code) = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings) else {
                 continue;
             };
             std::fs::write(dir.join("rules.h"), &code.header).expect("writable");

@@ -63,17 +63,16 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if args.c {
         return run_c(&args);
     }
-    let shape = match args.shape {
-        Some(ShapeArg::Tree) => Shape::Tree,
-        Some(ShapeArg::Lookup) => Shape::Lookup,
-        Some(ShapeArg::Automaton) => Shape::Automaton,
-        Some(ShapeArg::Chain) | None => Shape::Chain,
-        Some(ShapeArg::Packed) => {
-            return Err(lrc::Error::usage(
+    let shape =
+        match args.shape {
+            Some(ShapeArg::Tree) => Shape::Tree,
+            Some(ShapeArg::Lookup) => Shape::Lookup,
+            Some(ShapeArg::Automaton) => Shape::Automaton,
+            Some(ShapeArg::Chain) | None => Shape::Chain,
+            Some(ShapeArg::Packed) => return Err(lrc::Error::usage(
                 "--shape packed is for --c; the Rust shapes are chain, lookup, automaton and tree",
-            ))
-        }
-    };
+            )),
+        };
     let mut settings = RustSettings::builder().shape(shape);
     if let Some(depth) = args.max_depth {
         if shape != Shape::Tree {
