@@ -63,6 +63,28 @@ impl Diagram {
         }
     }
 
+    /// The bytes of one entry of layer `k` as the generated code stores it:
+    /// 1 for the answers, else 2 when the next layer has at most 256
+    /// states (its first entry's index, a multiple of 256, fits 16 bits),
+    /// else 4.
+    pub fn entry_bytes(&self, k: usize) -> usize {
+        match self.widths().get(k + 1) {
+            None => 1,
+            Some(&w) if w <= 256 => 2,
+            Some(_) => 4,
+        }
+    }
+
+    /// The bytes of the generated Rust's tables: each layer padded to a
+    /// power of two entries (so that a masked index needs no bounds check).
+    pub fn rust_table_bytes(&self) -> usize {
+        self.layers
+            .iter()
+            .enumerate()
+            .map(|(k, layer)| layer.len().next_power_of_two() * self.entry_bytes(k))
+            .sum()
+    }
+
     /// The states of all layers.
     pub fn states(&self) -> usize {
         self.widths().iter().sum()
@@ -98,7 +120,7 @@ fn valid_byte(shift: u32, byte: u32) -> bool {
     let both = bits & (bits >> 1) & 0x5555_5555_5555_5555;
     // Pairs that straddle the chunk's edge are a cell's robot and obstacle
     // bits only when the shift is even.
-    let both = if shift % 2 == 0 {
+    let both = if shift.is_multiple_of(2) {
         both
     } else {
         both & !(1 << shift)

@@ -421,12 +421,10 @@ fn automaton(out: &mut String, d: &super::automaton::Diagram) {
     let widths = d.widths();
     for (k, (layer, &shift)) in d.layers.iter().zip(&d.shifts).enumerate() {
         let is_last = k == last;
-        let kind = if is_last {
-            "uint8_t"
-        } else if widths[k + 1] <= 256 {
-            "uint16_t"
-        } else {
-            "uint32_t"
+        let kind = match d.entry_bytes(k) {
+            1 => "uint8_t",
+            2 => "uint16_t",
+            _ => "uint32_t",
         };
         let what = if is_last && flagged {
             "the answer: the label, plus 128 for a move that must pass the guard"

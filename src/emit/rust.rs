@@ -407,16 +407,11 @@ fn automaton(out: &mut String, table: &Table, d: &super::automaton::Diagram) {
     for (k, (layer, &shift)) in d.layers.iter().zip(&d.shifts).enumerate() {
         let len = layer.len().next_power_of_two();
         let is_last = Some(k) == last;
-        let kind = if is_last {
-            if flagged {
-                "u8"
-            } else {
-                "Label"
-            }
-        } else if widths[k + 1] <= 256 {
-            "u16"
-        } else {
-            "u32"
+        let kind = match d.entry_bytes(k) {
+            1 if flagged => "u8",
+            1 => "Label",
+            2 => "u16",
+            _ => "u32",
         };
         let _ = writeln!(
             out,

@@ -202,19 +202,7 @@ fn sizes(subjects: &[Subject]) {
         );
         match lrc::emit::automaton::automaton(&table) {
             Ok(d) => {
-                let bytes: usize = d
-                    .layers
-                    .iter()
-                    .enumerate()
-                    .map(|(k, layer)| {
-                        let entry = match d.widths().get(k + 1) {
-                            None => 1,
-                            Some(&w) if w <= 256 => 2,
-                            Some(_) => 4,
-                        };
-                        layer.len().next_power_of_two() * entry
-                    })
-                    .sum();
+                let bytes = d.rust_table_bytes();
                 println!(
                     "  automaton: {} chunks, states per layer {:?} ({} in all), guard {}; Rust tables {bytes} bytes",
                     d.shifts.len(),
