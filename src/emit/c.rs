@@ -22,7 +22,10 @@
 //! (`tests/emit_c.rs` compiles it, and checks its decisions against the
 //! interpreter).
 //!
-//! Three shapes ([`CShape`]): the chain (default), one `if` per rule in
+//! Four shapes ([`CShape`]); besides the three below, the automaton of
+//! [`super::automaton`] as `static const` tables, one per layer, one load
+//! per 8-bit chunk and no branch (the guard folded into its answers), for a
+//! table whose diagram fits [`super::automaton::MAX_STATES`]. The chain (default), one `if` per rule in
 //! table order, small for a few dozen rules; the packed byte string, a
 //! byte per tested cell read by one loop, the smallest for many rules (what
 //! a Cortex-M0 with little flash takes: `.ci/run` reports

@@ -2,8 +2,8 @@
 //! that links against `lrc-runtime` alone (`lrc emit --rust`, `lrc-build`).
 //!
 //! The module exposes `pub fn decide(key: WindowKey) -> Label` and a unit
-//! struct `Rules` implementing the runtime's `Controller`. Two shapes of
-//! body exist, both exactly first match wins, no match STAY:
+//! struct `Rules` implementing the runtime's `Controller`. Four shapes of
+//! body exist, all exactly first match wins, no match STAY:
 //! - [`Shape::Chain`] (the default): one `match` on the key with a guard
 //!   per rule, `k if k & MASK == VALUE`, in table order.
 //! - [`Shape::Tree`]: a decision tree of nested `match`es on
@@ -22,6 +22,12 @@
 //!   of loads and no branch on the rules: the fastest shape measured
 //!   (`docs/guide/emit.md`), and the largest (a 2 KB table per chunk of up
 //!   to 64 rules).
+//!
+//! - [`Shape::Automaton`]: the layered decision diagram of
+//!   [`super::automaton`], its tables written out as `static` arrays: one
+//!   load per 8-bit chunk of the key and no branch (the guard folded in).
+//!   As fast as the lookup on the hand gaits; a usage error for a table
+//!   whose diagram passes [`super::automaton::MAX_STATES`] (`rules/demos.lr`).
 //!
 //! A depth limit (`max_depth`) makes the tree test at most that many cells
 //! before a chain of the rules left.
