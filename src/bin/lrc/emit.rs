@@ -41,7 +41,7 @@ pub struct Args {
     /// (the default, the smallest); `lookup`, the rules as bit sets from
     /// one table per 8-bit chunk of the key (larger); `automaton`, a
     /// layered decision diagram with one table load per 8-bit chunk of the
-    /// key and no branch (the fastest, for tables whose diagram has at
+    /// key and no branch (as fast as the lookup, for tables whose diagram has at
     /// most 512 states; a larger one is refused); with --rust also `tree`,
     /// a decision tree over the tested cells; with --c also `packed`, the
     /// rules as a byte string read by a loop (the smallest code, the
