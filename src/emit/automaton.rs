@@ -306,7 +306,7 @@ impl std::fmt::Display for TooLarge {
 /// as a flag (answers with [`NEEDS_GUARD`]).
 pub fn automaton(table: &Table) -> std::result::Result<Diagram, TooLarge> {
     let rules = table.compile();
-    let needs = super::rust::needs_guard(table);
+    let needs = super::needs_guard(table);
     let guarded = needs.iter().any(|&g| g);
     let flag_chunks = cover(&needed_cells(&rules, GuardIn::Flag, guarded));
     let flagged = best_order(&rules, &needs, &flag_chunks);
@@ -425,7 +425,7 @@ fn best_order(
 /// The diagram of `table`'s decision under `plan`.
 pub fn build(table: &Table, plan: &Plan) -> Diagram {
     let rules = table.compile();
-    let needs = super::rust::needs_guard(table);
+    let needs = super::needs_guard(table);
     build_capped(&rules, &needs, plan, usize::MAX).expect("no cap to pass")
 }
 
@@ -719,7 +719,7 @@ mod tests {
         ];
         for t in &tables {
             let rules = t.compile();
-            let needs = crate::emit::rust::needs_guard(t);
+            let needs = crate::emit::needs_guard(t);
             let guarded = needs.iter().any(|&g| g);
             let ctl = t.controller();
             for mode in [GuardIn::Flag, GuardIn::Ring, GuardIn::Full] {

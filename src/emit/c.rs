@@ -360,7 +360,7 @@ fn source(
     // check it still gets a file that cannot break out of the directive.
     let _ = writeln!(out, "{RAW}#include {}", string_literal(header_name));
     out.push('\n');
-    let needs_guard = super::rust::needs_guard(table);
+    let needs_guard = super::needs_guard(table);
     // The automaton folds the guard into its answers unless it keeps it
     // as a flag on them.
     let calls_guard = match diagram {

@@ -152,6 +152,24 @@ pub fn table(
     Table::with_comment(header, rules, comment)
 }
 
+/// Per rule, whether its answer must pass the runtime's guard: a guarded
+/// table guards only the rules whose pattern does not prove their move
+/// safe (`Table::self_guarded`); elsewhere the guard could never change the
+/// answer, so it costs nothing there. Shared by the Rust, C and
+/// automaton emitters.
+pub(crate) fn needs_guard(table: &Table) -> Vec<bool> {
+    if table.header().guarded() {
+        table
+            .self_guarded()
+            .iter()
+            .zip(table.rules())
+            .map(|(proved, rule)| !proved && rule.action != crate::runtime::Label::Stay)
+            .collect()
+    } else {
+        vec![false; table.rules().len()]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -50,6 +50,7 @@
 
 use std::fmt::Write;
 
+use super::needs_guard;
 use crate::diag::{Error, Result};
 use crate::rules::{print, Table};
 use crate::runtime::{Label, CENTRE, SIDE};
@@ -278,23 +279,6 @@ fn preamble(out: &mut String, table: &Table, origin: &str, settings: &RustSettin
          // south) is `key.cell_bits(k)`: bit 0 a module, bit 1 an obstacle.\n\
          \n",
     );
-}
-
-/// Per rule, whether its answer must pass the runtime's guard: a guarded
-/// table guards only the rules whose pattern does not prove their move
-/// safe (`Table::self_guarded`); elsewhere the guard could never change the
-/// answer, so it costs nothing there. Shared with the C emitter.
-pub(crate) fn needs_guard(table: &Table) -> Vec<bool> {
-    if table.header().guarded() {
-        table
-            .self_guarded()
-            .iter()
-            .zip(table.rules())
-            .map(|(proved, rule)| !proved && rule.action != Label::Stay)
-            .collect()
-    } else {
-        vec![false; table.rules().len()]
-    }
 }
 
 /// The header, the `Rules` controller and `decide` of the lookup shape.
