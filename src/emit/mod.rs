@@ -157,7 +157,7 @@ pub fn table(
 /// safe (`Table::self_guarded`); elsewhere the guard could never change the
 /// answer, so it costs nothing there. Shared by the Rust, C and
 /// automaton emitters.
-pub(crate) fn needs_guard(table: &Table) -> Vec<bool> {
+pub(crate) fn needs_guard(table: &crate::rules::Table) -> Vec<bool> {
     if table.header().guarded() {
         table
             .self_guarded()
