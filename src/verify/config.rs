@@ -140,6 +140,12 @@ impl<B: Cells> Config<B> {
         self.positions().map(|p| p.x as i64).sum()
     }
 
+    /// The sum of x at which a start's modules are at the goal: their sum
+    /// now plus `goal_dx` a module (the centre of mass `goal_dx` east).
+    pub fn goal_sum(self, goal_dx: u32) -> i64 {
+        self.sum_x() + goal_dx as i64 * self.positions().count() as i64
+    }
+
     /// Whether the modules other than the one at `without` form one
     /// 4-connected group: a flood fill by shifts inside the box (the guard
     /// column stops a row's east end from leaking into the next row).

@@ -546,7 +546,7 @@ pub fn explore_as<B: Cells>(
     let modules: Vec<Pos> = start.modules().iter().copied().collect();
     let first = Config::<B>::encode(&modules)?;
     let first_key = first.key().ok_or(TooWide)?;
-    let goal_sum = first.sum_x() + goal_dx as i64 * modules.len() as i64;
+    let goal_sum = first.goal_sum(goal_dx);
     let mut ex = Explored {
         space,
         states: vec![first_key],

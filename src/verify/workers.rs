@@ -548,9 +548,9 @@ impl Coordinator {
             out.i32(p.x).i32(p.y);
         }
         self.broadcast(out.finish())?;
-        let first = Config::<B>::encode(&modules)
+        let goal_sum = Config::<B>::encode(&modules)
             .ok()
-            .and_then(|c| c.key())
+            .and_then(|c| c.key().map(|_| c.goal_sum(start.goal_dx)))
             .ok_or_else(|| Error::internal("check_starts let a start that does not encode through"))?;
         let mut ex: Explored<()> = Explored {
             space: Space::of(&start.world),
@@ -562,7 +562,7 @@ impl Coordinator {
             targets: Vec::new(),
             disconnections: Vec::new(),
             beyond_limit: Vec::new(),
-            goal_sum: first_sum::<B>(first) + start.goal_dx as i64 * modules.len() as i64,
+            goal_sum,
             goal_dx: start.goal_dx,
             levels: vec![0],
             stop: None,
@@ -751,10 +751,6 @@ impl Coordinator {
         }
         Ok(got)
     }
-}
-
-fn first_sum<B: Cells>(key: B) -> i64 {
-    Config::from_key(key).sum_x()
 }
 
 /// Parses a worker's `ROWS` (after the tag): its rows, the memory it
@@ -1021,11 +1017,10 @@ impl Worker {
         let bad = |m| malformed("the coordinator", m);
         let space = Space::of(start);
         let modules: Vec<Pos> = start.modules().iter().copied().collect();
-        let first = Config::<B>::encode(&modules)
+        let (first, goal_sum) = Config::<B>::encode(&modules)
             .ok()
-            .and_then(|c| c.key())
+            .and_then(|c| Some((c.key()?, c.goal_sum(goal_dx))))
             .ok_or_else(|| Error::internal("the coordinator sent a start that does not encode"))?;
-        let goal_sum = first_sum::<B>(first) + goal_dx as i64 * modules.len() as i64;
         let mut store = Store {
             keys: Vec::new(),
             numbers: Vec::new(),
