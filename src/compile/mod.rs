@@ -308,6 +308,25 @@ pub struct Compiled {
     pub report: CompileReport,
 }
 
+/// The model [`compile`] learns from `demos` under `cfg` (the same training
+/// set and parameter choice), without the stages after training: for a
+/// teaching loop that examines the model, and distils only its last round.
+pub fn learn(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) -> Result<Model> {
+    let data = training_data(demos)?;
+    let (_, _, model) = train(&data, cfg, progress)?;
+    Ok(model)
+}
+
+/// The labelled windows of `demos`, refused when they hold fewer than two
+/// classes.
+fn training_data(demos: &DemoSet) -> Result<Vec<(WindowKey, Label)>> {
+    let set = TrainingSet::from_demos(demos);
+    let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
+    let files: Vec<String> = demos.files.iter().map(|f| f.path.clone()).collect();
+    crate::learn::check_classes(&data, &files)?;
+    Ok(data)
+}
+
 /// Runs the pipeline on checked demonstrations.
 /// Reports each stage's steps to `progress`.
 pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) -> Result<Compiled> {
@@ -321,10 +340,7 @@ pub fn compile(demos: &DemoSet, cfg: &CompileConfig, progress: &dyn Progress) ->
         });
         clock = now;
     };
-    let set = TrainingSet::from_demos(demos);
-    let data: Vec<(WindowKey, Label)> = set.samples.iter().map(|s| (s.key, s.label)).collect();
-    let files: Vec<String> = demos.files.iter().map(|f| f.path.clone()).collect();
-    crate::learn::check_classes(&data, &files)?;
+    let data = training_data(demos)?;
     let (grid, chosen, model) = train(&data, cfg, progress)?;
     lap("train", &mut stages);
 

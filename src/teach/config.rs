@@ -18,6 +18,39 @@ pub struct TeachConfig {
     pub(super) taught_dir: String,
     pub(super) command: Option<String>,
     pub(super) repair: bool,
+    pub(super) examine: Examine,
+    pub(super) withdraw: Withdraw,
+}
+
+/// What the loop does with a round's lessons when the round does worse
+/// than the one before.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Withdraw {
+    /// Try again with the first half of them, down to one; then stop.
+    #[default]
+    Halve,
+    /// Try them one at a time, in order, each with those kept so far, and
+    /// keep each with which the round does no worse than the best so far:
+    /// a lesson judged by the retrained model's examination, not only by
+    /// the overlay that proposed it. One round per lesson, so it is meant
+    /// for rounds that examine the model ([`Examine::Model`]).
+    OneByOne,
+}
+
+/// What each round of the loop examines and repairs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Examine {
+    /// The table compiled from the round's demonstrations: what will run.
+    #[default]
+    Table,
+    /// The round's learned model, behind the guard as the table runs it.
+    /// Only the last round is distilled into a table. A key design decision
+    /// is that this is a choice, not the default: the table equals the
+    /// model on every window its enumeration collected, but on a window it
+    /// did not collect a rule may decide otherwise, so an examination of
+    /// the model is an estimate of the table's, bought by skipping the
+    /// enumeration and the minimiser (minutes per round on large tables).
+    Model,
 }
 
 impl TeachConfig {
@@ -42,6 +75,8 @@ impl TeachConfig {
             taught_dir: "demos/taught".to_string(),
             command: None,
             repair: false,
+            examine: Examine::Table,
+            withdraw: Withdraw::Halve,
         })
     }
 
@@ -53,6 +88,11 @@ impl TeachConfig {
     /// The examination's episodes.
     pub fn exam(&self) -> &RunMatrix {
         &self.exam
+    }
+
+    /// What each round examines.
+    pub fn examined(&self) -> Examine {
+        self.examine
     }
 
     pub fn rounds(&self) -> usize {
@@ -167,6 +207,20 @@ impl TeachConfigBuilder {
     /// succeed, found failure by failure. Default off.
     pub fn repair(mut self, on: bool) -> Self {
         self.0.repair = on;
+        self
+    }
+
+    /// What each round examines: the compiled table, or the model (then
+    /// only the last round is compiled). Default [`Examine::Table`].
+    pub fn examine(mut self, examine: Examine) -> Self {
+        self.0.examine = examine;
+        self
+    }
+
+    /// What a round that did worse does with its lessons. Default
+    /// [`Withdraw::Halve`].
+    pub fn withdraw(mut self, withdraw: Withdraw) -> Self {
+        self.0.withdraw = withdraw;
         self
     }
 

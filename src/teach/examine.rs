@@ -106,6 +106,8 @@ pub struct Examination {
     /// Visited decisions the teacher has no answer for (the planner,
     /// asked about a configuration its search never reached).
     pub teacher_silent: usize,
+    /// Every window a module read in the episodes.
+    pub windows: BTreeSet<WindowKey>,
 }
 
 /// How many moves before a failure a stub starts.
@@ -172,7 +174,26 @@ pub fn examine(
     human: &BTreeSet<WindowKey>,
     progress: &dyn Progress,
 ) -> Result<Examination> {
-    let controller = table.controller();
+    let mut ex = examine_controller(matrix, &table.controller(), teacher, human, progress)?;
+    ex.hazards = crate::check::check(table, &ex.windows)
+        .hazards
+        .values()
+        .map(Vec::len)
+        .sum();
+    Ok(ex)
+}
+
+/// [`examine`] of any controller (a learned model's gait, for a round that
+/// examines the model). Its hazard windows are those where the controller
+/// moves and the guard cannot prove the robot stays connected (none for a
+/// model behind the guard).
+pub fn examine_controller(
+    matrix: &RunMatrix,
+    controller: &dyn Controller,
+    teacher: Option<&dyn Decider>,
+    human: &BTreeSet<WindowKey>,
+    progress: &dyn Progress,
+) -> Result<Examination> {
     let jobs = matrix.runs();
     struct Job {
         scheduler: Scheduler,
@@ -202,7 +223,7 @@ pub fn examine(
                 None => None,
             };
             let report =
-                run_episode_observed(&start.world, &controller, &cfg, |grid, at, key, label| {
+                run_episode_observed(&start.world, controller, &cfg, |grid, at, key, label| {
                     windows.insert(key);
                     let Some(teacher) = turns.as_deref_mut() else {
                         return;
@@ -276,12 +297,21 @@ pub fn examine(
             }
         }
     }
-    ex.hazards = crate::check::check(table, &windows)
-        .hazards
-        .values()
-        .map(Vec::len)
-        .sum();
+    ex.hazards = hazards(controller, &windows);
+    ex.windows = windows;
     Ok(ex)
+}
+
+/// The windows of `windows` where `controller` fires a move the window
+/// cannot prove keeps the robot connected.
+pub fn hazards(controller: &dyn Controller, windows: &BTreeSet<WindowKey>) -> usize {
+    windows
+        .iter()
+        .filter(|&&k| {
+            let label = controller.decide(k);
+            crate::runtime::guard(k, label) != label
+        })
+        .count()
 }
 
 /// A run's episode name (`4x4 random seed 3`) and its settings with the

@@ -50,15 +50,14 @@ pub fn check_verify_starts(starts: &[crate::sim::Start]) -> Result<()> {
 /// asked.
 pub fn verify_lessons(
     starts: &[crate::sim::Start],
-    table: &crate::rules::Table,
+    controller: &dyn Controller,
     teacher: &dyn Decider,
     human: &BTreeSet<WindowKey>,
     max_states: usize,
 ) -> Result<Verified> {
     use crate::verify::{explore, properties, Decisions, TrapKind};
     check_verify_starts(starts)?;
-    let controller = table.controller();
-    let decisions = Decisions::new(&controller);
+    let decisions = Decisions::new(controller);
     // Per start: clean, the lessons, the teacher's cuts and silences.
     type PerStart = (bool, Vec<Lesson>, usize, usize);
     let per_start: Vec<Result<PerStart>> = starts

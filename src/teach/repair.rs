@@ -293,15 +293,14 @@ fn chain_repair(
 /// relabelled.
 pub fn repair_lessons(
     matrix: &RunMatrix,
-    table: &crate::rules::Table,
+    base: &dyn Controller,
     human: &BTreeSet<WindowKey>,
     max: usize,
     progress: &dyn Progress,
 ) -> Vec<Lesson> {
-    let base = table.controller();
     let runs = matrix.runs();
     let mut labels: HashMap<WindowKey, Label> = HashMap::new();
-    let mut state: Vec<Seen> = runs.par_iter().map(|r| seen(r, &base)).collect();
+    let mut state: Vec<Seen> = runs.par_iter().map(|r| seen(r, base)).collect();
     let mut score = state.iter().filter(|s| s.success).count();
     let mut lessons = Vec::new();
     // Failing runs already tried without a repair that helps.
@@ -312,7 +311,7 @@ pub fn repair_lessons(
             break;
         };
         let current = Overlay {
-            base: &base,
+            base,
             labels: &labels,
             extra: &[],
         };
@@ -331,7 +330,7 @@ pub fn repair_lessons(
             .filter_map(|(j, &(key, _, dir))| {
                 let extra = [(key, dir)];
                 let c = Overlay {
-                    base: &base,
+                    base,
                     labels: &labels,
                     extra: &extra,
                 };
@@ -357,7 +356,7 @@ pub fn repair_lessons(
         // No one label mends it: a chain, judged as one repair.
         let best = if none_mends {
             let room = max - lessons.len();
-            chain_repair(&runs, &state, i, &base, &labels, human, room)
+            chain_repair(&runs, &state, i, base, &labels, human, room)
         } else {
             best
         };
@@ -417,8 +416,8 @@ mod tests {
         let matrix = RunMatrix::builder(starts).build().unwrap();
         let none = BTreeSet::new();
         let silent = crate::progress::Silent;
-        assert!(repair_lessons(&matrix, &table, &none, 1, &silent).is_empty());
-        let lessons = repair_lessons(&matrix, &table, &none, 10, &silent);
+        assert!(repair_lessons(&matrix, &table.controller(), &none, 1, &silent).is_empty());
+        let lessons = repair_lessons(&matrix, &table.controller(), &none, 10, &silent);
         let taught: Vec<Label> = lessons
             .iter()
             .map(|l| match l.teacher {

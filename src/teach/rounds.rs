@@ -2,6 +2,9 @@
 //! demonstrations, recompile, round after round.
 
 use super::*;
+use std::collections::VecDeque;
+
+use crate::memo::Memoized;
 
 /// One round: the table compiled from the demonstrations so far and how it
 /// did.
@@ -32,6 +35,23 @@ pub struct Round {
     /// with the round before's table (`retried` 0).
     pub rejected: bool,
     pub retried: usize,
+    /// The rejected round's lessons are tried one at a time
+    /// ([`Withdraw::OneByOne`]), from the first.
+    pub retried_one_by_one: bool,
+    /// One lesson tried with those kept so far, and whether it stays.
+    pub one_by_one: Option<OneByOne>,
+}
+
+/// A step of trying a withdrawn round's lessons one at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OneByOne {
+    /// The lesson tried, counted from 1, of how many.
+    pub lesson: usize,
+    pub of: usize,
+    /// How many were kept before it (and tried with it).
+    pub with: usize,
+    /// The round with it did no worse than the best so far: it stays.
+    pub kept: bool,
 }
 
 /// Runs the loop: round 0 compiles `human`; each later round adds the
@@ -79,97 +99,134 @@ pub fn teach(
         add(&mut demos, &file, &text)?;
         base_files.push((file, text));
     }
-    // The round before: its score, its table, and how many files and
-    // demonstrations it compiled (to withdraw the lessons added after it).
-    let mut before: Option<(f64, Compiled, usize, usize)> = None;
+    // The round before: its score, its table (none when rounds examine the
+    // model), and how many files and demonstrations it learned from (to
+    // withdraw the lessons added after it).
+    let mut before: Option<(f64, Option<Compiled>, usize, usize)> = None;
     // The lessons added after the round before, to halve on a rejection.
     let mut pending: Vec<Lesson> = Vec::new();
+    // With `Withdraw::OneByOne`, after a rejection: the lessons being tried
+    // one at a time.
+    let mut trial: Option<Trial> = None;
+    let context = Context {
+        cfg,
+        teacher,
+        human,
+        human_keys: &human_keys,
+        progress,
+    };
     loop {
-        let compiled = crate::compile::compile(&demos, &cfg.compile, progress)?;
-        let set = TrainingSet::from_demos(&demos);
-        let human_labels = set
-            .samples
-            .iter()
-            .filter(|s| demos.by_people(s.origin.demo))
-            .count();
-        let exam = examine(
-            &cfg.exam,
-            &compiled.table,
-            Some(teacher),
-            &human_keys,
-            progress,
-        )?;
-        let verified = if cfg.verify.is_empty() {
-            None
-        } else {
-            Some(verify_lessons(
-                &cfg.verify,
-                &compiled.table,
-                teacher,
-                &human_keys,
-                cfg.verify_max_states,
-            )?)
-        };
-        let yielded = TrainingSet::yields(&demos)
-            .iter()
-            .filter(|y| y.origin.demo < human.demos.len() && y.to.demo >= human.demos.len())
-            .count();
-        let share = |t: (usize, usize)| {
-            if t.1 == 0 {
-                1.0
+        let mut ev = context.evaluate(&demos, round, std::mem::take(&mut base_files))?;
+        if let Some(t) = trial.as_mut() {
+            // A lesson tried with the ones kept so far: kept if the round
+            // does no worse than the best so far, then withdrawn either way
+            // until the next is added (or the round ends).
+            let (_, _, files, demos_before) = before.as_ref().expect("a trial follows a round");
+            demos.files.truncate(*files);
+            demos.demos.truncate(*demos_before);
+            let last: &mut Round = rounds.last_mut().expect("a round before");
+            last.taught.truncate(last.taught.len().saturating_sub(1));
+            last.added = 0;
+            let lesson = t.trying.take().expect("a lesson is being tried");
+            let kept = ev.score >= t.best;
+            ev.round.one_by_one = Some(OneByOne {
+                lesson: t.tried + 1,
+                of: t.tried + 1 + t.queue.len(),
+                with: t.kept.len(),
+                kept,
+            });
+            t.tried += 1;
+            on_round(&ev.round);
+            let dropped = if kept {
+                t.kept.push(lesson);
+                t.best = ev.score;
+                t.accepted = Some(ev);
+                None
             } else {
-                t.0 as f64 / t.1 as f64
+                Some(ev.round)
+            };
+            if let Some(next) = t.queue.pop_front() {
+                t.trying = Some(next.clone());
+                let mut set = t.kept.clone();
+                set.push(next);
+                let text = lessons_text(&set, teacher_name, round, cfg.command.as_deref())?;
+                let name = format!("round-{round:02}.demo");
+                add(&mut demos, &name, &text)?;
+                let last: &mut Round = rounds.last_mut().expect("a round before");
+                last.added = set.len();
+                last.taught.push((name, text));
+                continue;
             }
-        };
-        // The verifier only finds lessons: the target is the episodes'
-        // (a teacher such as rules/eastward.lr is not clean under every
-        // turn order itself).
-        let standing = standing_lessons(&cfg.standing, &compiled.table, &human_keys);
-        let done = share(exam.sequential) >= cfg.target
-            && share(exam.random) >= cfg.target
-            && standing.is_empty();
-        let score = share(exam.sequential) + share(exam.random);
-        let mut r = Round {
-            round,
-            human_labels,
-            taught_labels: set.samples.len() - human_labels,
-            exam,
-            verified,
-            yielded,
-            standing_missed: standing.len(),
-            added: 0,
-            taught: std::mem::take(&mut base_files),
-            rejected: false,
-            retried: 0,
-        };
-        if let Some((best, _, files, demos_before)) = &before {
-            if score < *best {
+            let t = trial.take().expect("checked above");
+            let Some(accepted) = t.accepted else {
+                // No lesson alone did better: stop with the round before's.
+                let (_, compiled, _, _) = before.expect("checked above");
+                let mut r = dropped.expect("no lesson was kept, this one neither");
+                r.rejected = true;
+                rounds.push(r);
+                return Ok((rounds, distilled(compiled, &demos, cfg, progress)?));
+            };
+            let text = lessons_text(&t.kept, teacher_name, round, cfg.command.as_deref())?;
+            let name = format!("round-{round:02}.demo");
+            add(&mut demos, &name, &text)?;
+            let last: &mut Round = rounds.last_mut().expect("a round before");
+            last.added = t.kept.len();
+            last.taught.push((name, text));
+            ev = accepted;
+            ev.round.one_by_one = None;
+        } else if let Some((best, _, files, demos_before)) = &before {
+            if ev.score < *best {
                 // Withdraw the lessons: the round before's file goes, or
-                // comes back with the first half of them.
+                // comes back with the first half of them, or (one by one)
+                // with the first of them alone.
                 demos.files.truncate(*files);
                 demos.demos.truncate(*demos_before);
+                let mut r = ev.round;
                 r.rejected = true;
-                let last = rounds.last_mut().expect("a round before");
-                let last: &mut Round = last;
+                let last: &mut Round = rounds.last_mut().expect("a round before");
                 last.taught.truncate(last.taught.len().saturating_sub(1));
                 last.added = 0;
                 if pending.len() > 1 {
-                    pending.truncate(pending.len() / 2);
+                    let first = match cfg.withdraw {
+                        Withdraw::Halve => pending.len() / 2,
+                        Withdraw::OneByOne => 1,
+                    };
+                    let queue: VecDeque<Lesson> = pending.drain(first..).collect();
                     let text = lessons_text(&pending, teacher_name, round, cfg.command.as_deref())?;
                     let name = format!("round-{round:02}.demo");
                     add(&mut demos, &name, &text)?;
                     last.added = pending.len();
                     last.taught.push((name, text));
                     r.retried = pending.len();
+                    if cfg.withdraw == Withdraw::OneByOne {
+                        r.retried_one_by_one = true;
+                        trial = Some(Trial {
+                            kept: Vec::new(),
+                            trying: pending.pop(),
+                            queue,
+                            tried: 0,
+                            best: *best,
+                            accepted: None,
+                        });
+                    }
                     on_round(&r);
                     continue;
                 }
                 on_round(&r);
                 rounds.push(r);
+                // The demonstrations are the round before's again.
                 let (_, compiled, _, _) = before.expect("checked above");
-                return Ok((rounds, compiled));
+                return Ok((rounds, distilled(compiled, &demos, cfg, progress)?));
             }
         }
+        let Evaluated {
+            examined,
+            round: mut r,
+            score,
+            done,
+            standing,
+        } = ev;
+        let gait = examined.controller();
         let mut all: Vec<Lesson> = standing;
         let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
         all.extend(r.exam.lessons.iter().filter(|l| !seen.contains(&l.key)).cloned());
@@ -177,7 +234,7 @@ pub fn teach(
             let seen: BTreeSet<WindowKey> = all.iter().map(|l| l.key).collect();
             let repairs = repair_lessons(
                 &cfg.exam,
-                &compiled.table,
+                gait,
                 &human_keys,
                 cfg.max_lessons.saturating_sub(all.len()),
                 progress,
@@ -191,10 +248,10 @@ pub fn teach(
         if done || round >= cfg.rounds || all.is_empty() {
             on_round(&r);
             rounds.push(r);
-            return Ok((rounds, compiled));
+            return Ok((rounds, examined.distil(&demos, cfg, progress)?));
         }
         let lessons: Vec<Lesson> = all.into_iter().take(cfg.max_lessons).collect();
-        before = Some((score, compiled, demos.files.len(), demos.demos.len()));
+        before = Some((score, examined.compiled, demos.files.len(), demos.demos.len()));
         let text = lessons_text(&lessons, teacher_name, round + 1, cfg.command.as_deref())?;
         pending = lessons.clone();
         let name = format!("round-{:02}.demo", round + 1);
@@ -204,6 +261,196 @@ pub fn teach(
         on_round(&r);
         rounds.push(r);
         round += 1;
+    }
+}
+
+/// What the loop needs to evaluate a round.
+struct Context<'a> {
+    cfg: &'a TeachConfig,
+    teacher: &'a dyn Decider,
+    human: &'a DemoSet,
+    human_keys: &'a BTreeSet<WindowKey>,
+    progress: &'a dyn Progress,
+}
+
+/// A round learned and examined, before its lessons are found.
+struct Evaluated {
+    examined: Examined,
+    round: Round,
+    /// The sum of both schedulers' success shares.
+    score: f64,
+    /// Both schedulers reached the target and no standing label is missed.
+    done: bool,
+    standing: Vec<Lesson>,
+}
+
+/// The lessons of a withdrawn round being tried one at a time.
+struct Trial {
+    kept: Vec<Lesson>,
+    /// The lesson being tried (with `kept`), then the ones after it.
+    trying: Option<Lesson>,
+    queue: VecDeque<Lesson>,
+    tried: usize,
+    /// The best score so far: the round before's, then each kept set's.
+    best: f64,
+    /// The evaluation of `kept` (none until a lesson is kept).
+    accepted: Option<Evaluated>,
+}
+
+impl Context<'_> {
+    fn evaluate(
+        &self,
+        demos: &DemoSet,
+        round: usize,
+        taught: Vec<(String, String)>,
+    ) -> Result<Evaluated> {
+        let cfg = self.cfg;
+        let examined = Examined::learn(demos, cfg, self.progress)?;
+        let gait = examined.controller();
+        let set = TrainingSet::from_demos(demos);
+        let human_labels = set
+            .samples
+            .iter()
+            .filter(|s| demos.by_people(s.origin.demo))
+            .count();
+        let exam = examined.examine(&cfg.exam, Some(self.teacher), self.human_keys, self.progress)?;
+        let verified = if cfg.verify.is_empty() {
+            None
+        } else {
+            Some(verify_lessons(
+                &cfg.verify,
+                gait,
+                self.teacher,
+                self.human_keys,
+                cfg.verify_max_states,
+            )?)
+        };
+        let people = self.human.demos.len();
+        let yielded = TrainingSet::yields(demos)
+            .iter()
+            .filter(|y| y.origin.demo < people && y.to.demo >= people)
+            .count();
+        let share = |t: (usize, usize)| {
+            if t.1 == 0 {
+                1.0
+            } else {
+                t.0 as f64 / t.1 as f64
+            }
+        };
+        // The verifier only finds lessons: the target is the episodes'
+        // (a teacher such as rules/eastward.lr is not clean under every
+        // turn order itself).
+        let standing = standing_lessons(&cfg.standing, gait, self.human_keys);
+        let done = share(exam.sequential) >= cfg.target
+            && share(exam.random) >= cfg.target
+            && standing.is_empty();
+        let score = share(exam.sequential) + share(exam.random);
+        let round = Round {
+            round,
+            human_labels,
+            taught_labels: set.samples.len() - human_labels,
+            exam,
+            verified,
+            yielded,
+            standing_missed: standing.len(),
+            added: 0,
+            taught,
+            rejected: false,
+            retried: 0,
+            retried_one_by_one: false,
+            one_by_one: None,
+        };
+        Ok(Evaluated {
+            examined,
+            round,
+            score,
+            done,
+            standing,
+        })
+    }
+}
+
+/// What one round examines: the table compiled from its demonstrations,
+/// or only the model learned from them ([`Examine`]).
+struct Examined {
+    compiled: Option<Compiled>,
+    controller: Box<dyn Controller>,
+    /// The model before the guard, when the round examines the model.
+    model: Option<Memoized<crate::learn::Model>>,
+}
+
+impl Examined {
+    fn learn(demos: &DemoSet, cfg: &TeachConfig, progress: &dyn Progress) -> Result<Examined> {
+        Ok(match cfg.examine {
+            Examine::Table => {
+                let compiled = crate::compile::compile(demos, &cfg.compile, progress)?;
+                let controller = Box::new(compiled.table.controller());
+                Examined {
+                    compiled: Some(compiled),
+                    controller,
+                    model: None,
+                }
+            }
+            Examine::Model => {
+                let model = crate::compile::learn(demos, &cfg.compile, progress)?;
+                // The gait the table would run: the model behind the guard
+                // (as `compile` distils it), asked once per window.
+                let controller: Box<dyn Controller> = if cfg.compile.guarded() {
+                    Box::new(Memoized::new(crate::runtime::Guarded(model.clone())))
+                } else {
+                    Box::new(Memoized::new(model.clone()))
+                };
+                Examined {
+                    compiled: None,
+                    controller,
+                    model: Some(Memoized::new(model)),
+                }
+            }
+        })
+    }
+
+    fn controller(&self) -> &dyn Controller {
+        self.controller.as_ref()
+    }
+
+    fn examine(
+        &self,
+        exam: &RunMatrix,
+        teacher: Option<&dyn Decider>,
+        human: &BTreeSet<WindowKey>,
+        progress: &dyn Progress,
+    ) -> Result<Examination> {
+        match (&self.compiled, &self.model) {
+            (Some(c), _) => examine(exam, &c.table, teacher, human, progress),
+            (None, model) => {
+                let mut ex = examine_controller(exam, self.controller(), teacher, human, progress)?;
+                if let Some(model) = model {
+                    // As a table's: the windows where the model fires a
+                    // move the window cannot prove safe (the guard stops
+                    // them).
+                    ex.hazards = hazards(model, &ex.windows);
+                }
+                Ok(ex)
+            }
+        }
+    }
+
+    /// The round's table: compiled now when the round examined the model.
+    fn distil(self, demos: &DemoSet, cfg: &TeachConfig, progress: &dyn Progress) -> Result<Compiled> {
+        distilled(self.compiled, demos, cfg, progress)
+    }
+}
+
+/// `compiled`, or the table of `demos` when there is none yet.
+fn distilled(
+    compiled: Option<Compiled>,
+    demos: &DemoSet,
+    cfg: &TeachConfig,
+    progress: &dyn Progress,
+) -> Result<Compiled> {
+    match compiled {
+        Some(c) => Ok(c),
+        None => crate::compile::compile(demos, &cfg.compile, progress),
     }
 }
 
@@ -220,10 +467,9 @@ pub fn add_source(demos: &mut DemoSet, source: &Source) -> Result<()> {
 /// a blocked move is STAY), as lessons; windows in `human` are skipped.
 pub(super) fn standing_lessons(
     standing: &[Standing],
-    table: &crate::rules::Table,
+    controller: &dyn Controller,
     human: &BTreeSet<WindowKey>,
 ) -> Vec<Lesson> {
-    let controller = table.controller();
     standing
         .iter()
         .filter(|s| !human.contains(&s.key))

@@ -516,3 +516,157 @@ fn the_repair_teacher_mends_random_failures_from_people_alone() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("not builtin:repair"), "{stderr}");
 }
+
+#[test]
+fn rounds_that_examine_the_model_compile_only_the_last_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let taught = dir.path().join("taught");
+    let t = taught.to_str().unwrap();
+    let table = dir.path().join("rules.lr");
+    let common = ["--rect", "2..5x2..5", "--c", "1000", "--gamma", "0.01"];
+    let mut args = vec![
+        "teach",
+        "demos/east-small.demo",
+        "demos/east-4x4.demo",
+        "--teacher",
+        "builtin:repair",
+        "--seeds",
+        "3",
+        "--rounds",
+        "1",
+        "--examine",
+        "model",
+        "--taught",
+        t,
+        "-o",
+        table.to_str().unwrap(),
+    ];
+    args.extend(common);
+    let (code, stdout, stderr) = lrc(&args);
+    assert!(code == 0 || code == 1, "{stderr}");
+    let random = random_column(&stdout);
+    assert_eq!(random.len(), 2, "rounds 0 and 1: {stdout}");
+    assert!(
+        random[1] > random[0],
+        "the repairs mend the model's episodes: {stdout}"
+    );
+    // The table written is examined once more, and the exit code is its.
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("the last kept round's table: sequential "))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(line.contains("(its model: "), "{line}");
+    let table_part = line.split("(its model").next().unwrap();
+    let shares: Vec<(f64, f64)> = table_part
+        .split_whitespace()
+        .filter_map(|f| {
+            let (a, b) = f.split_once('/')?;
+            Some((a.parse().ok()?, b.trim_end_matches(',').parse().ok()?))
+        })
+        .collect();
+    assert_eq!(shares.len(), 2, "the table's sequential and random: {line}");
+    let met = shares.iter().all(|&(a, b)| a >= 0.95 * b);
+    assert_eq!(code == 0, met, "{stdout}");
+    // It is the table `lrc compile` makes of the same demonstrations (the
+    // taught file listed under its own name, not the teaching's).
+    let compiled = dir.path().join("compiled.lr");
+    let mut args = vec![
+        "compile",
+        "demos/east-small.demo",
+        "demos/east-4x4.demo",
+        t,
+        "-o",
+        compiled.to_str().unwrap(),
+    ];
+    args.extend(common);
+    let (code, _, stderr) = lrc(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let rules = |p: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with("meta demo"))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(rules(&table), rules(&compiled));
+    // A word that is no examination is a usage error naming the flag.
+    let (code, _, stderr) = lrc(&["teach", "demos/east-small.demo", "--examine", "rules"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--examine"), "{stderr}");
+}
+
+#[test]
+fn a_worse_round_tries_its_lessons_one_by_one_and_keeps_those_that_do_no_harm() {
+    let dir = tempfile::tempdir().unwrap();
+    let taught = dir.path().join("taught");
+    let t = taught.to_str().unwrap();
+    // The caterpillar's six lessons on people's flat table do worse
+    // together than the table alone does.
+    let (code, stdout, stderr) = lrc(&[
+        "teach",
+        "demos/east-small.demo",
+        "demos/east-4x4.demo",
+        "--teacher",
+        "builtin:caterpillar",
+        "--rect",
+        "2..4x2..4",
+        "--seeds",
+        "2",
+        "--rounds",
+        "1",
+        "--max-lessons",
+        "6",
+        "--c",
+        "1000",
+        "--gamma",
+        "0.01",
+        "--examine",
+        "model",
+        "--withdraw",
+        "one-by-one",
+        "--taught",
+        t,
+    ]);
+    assert!(code == 0 || code == 1, "{stderr}");
+    assert!(
+        stdout.contains("its lessons withdrawn, tried one at a time"),
+        "{stdout}"
+    );
+    // The successes of a line: (sequential, random).
+    let successes = |line: &str| -> (usize, usize) {
+        let n: Vec<usize> = line
+            .split_whitespace()
+            .filter_map(|f| f.split_once('/')?.0.parse().ok())
+            .collect();
+        (n[0], n[1])
+    };
+    let steps: Vec<&str> = stdout.lines().filter(|l| l.contains(" lesson ")).collect();
+    assert_eq!(steps.len(), 6, "{stdout}");
+    let mut kept = 0;
+    for (i, step) in steps.iter().enumerate() {
+        assert!(
+            step.contains(&format!("lesson {} of 6 with the {kept} kept", i + 1)),
+            "{step}"
+        );
+        kept += usize::from(step.ends_with(": kept"));
+    }
+    assert!((1..6).contains(&kept), "some, not all: {stdout}");
+    // The round file holds exactly the kept lessons, and the round they
+    // make does no worse than round 0.
+    let text = std::fs::read_to_string(taught.join("round-01.demo")).unwrap();
+    assert_eq!(text.matches("\ndemo ").count(), kept, "{text}");
+    let rounds: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.contains(" + ") && l.trim_start().starts_with(['0', '1']))
+        .collect();
+    assert_eq!(rounds.len(), 2, "{stdout}");
+    assert!(rounds[1].contains(&format!(" + {kept} ")), "{}", rounds[1]);
+    // (The loop's score: the sum of both schedulers' shares, 9 sequential
+    // episodes and 18 random ones.)
+    let score = |(s, r): (usize, usize)| s as f64 / 9.0 + r as f64 / 18.0;
+    assert!(
+        score(successes(rounds[1])) >= score(successes(rounds[0])),
+        "{stdout}"
+    );
+}

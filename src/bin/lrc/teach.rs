@@ -62,6 +62,21 @@ pub struct Args {
     /// Lessons recorded per round at most.
     #[arg(long, default_value_t = 400)]
     max_lessons: usize,
+    /// What each round examines and repairs: `table`, the table compiled
+    /// from its demonstrations, or `model`, the learned model behind the
+    /// guard (no enumeration and no minimiser per round, so rounds of large
+    /// tables take seconds, not minutes; only the last round is compiled,
+    /// and its table is examined once more at the end). The table equals
+    /// the model on every window it collected, not on every window.
+    #[arg(long, value_enum, default_value_t = ExamineArg::Table)]
+    examine: ExamineArg,
+    /// What a round that does worse than the one before does with its
+    /// lessons: `halve`, try again with the first half, down to one, then
+    /// stop; or `one-by-one`, try each in order with those kept so far and
+    /// keep it where the round does no worse (one training and examination
+    /// per lesson: meant for `--examine model`).
+    #[arg(long, value_enum, default_value_t = WithdrawArg::Halve)]
+    withdraw: WithdrawArg,
     /// Write the learning curve (success per round) as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -144,6 +159,24 @@ pub struct Args {
 
 /// The teacher of a run: as loaded, or the planner behind the labels of
 /// `--cover`.
+/// `--examine`: what each round examines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ExamineArg {
+    /// The table compiled from the round's demonstrations.
+    Table,
+    /// The learned model behind the guard; only the last round is compiled.
+    Model,
+}
+
+/// `--withdraw`: what a round that did worse does with its lessons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum WithdrawArg {
+    /// Try again with the first half of them, down to one.
+    Halve,
+    /// Try them one at a time, keeping each that does no harm.
+    OneByOne,
+}
+
 enum Teacher {
     Any(lrc::controllers::AnyDecider),
     Covered(lrc::plan::Covered),
@@ -391,6 +424,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             .run_matrix(&StartDefaults::COMPILE)?,
         )
         .guarded(!args.unguarded)
+        // Nothing in teaching reads the comparison on episodes the
+        // enumeration did not run, and it is a tenth of a compile.
+        .held_out(false)
         .build()?;
     let mut base = StartSet::new();
     for r in &args.base {
@@ -408,6 +444,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         .verify_max_states(args.verify_max_states)
         .taught_dir(args.taught.display().to_string())
         .repair(matches!(teacher, Some(Teacher::Repair(_))))
+        .examine(match args.examine {
+            ExamineArg::Table => teach::Examine::Table,
+            ExamineArg::Model => teach::Examine::Model,
+        })
+        .withdraw(match args.withdraw {
+            WithdrawArg::Halve => teach::Withdraw::Halve,
+            WithdrawArg::OneByOne => teach::Withdraw::OneByOne,
+        })
         .build()?;
     let bars = crate::bars::Bars::from_env();
 
@@ -551,8 +595,23 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
         &cfg,
         &bars,
         |r| {
+            if let Some(step) = r.one_by_one {
+                outln!(
+                    "{:>5}  lesson {} of {} with the {} kept: {} sequential, {} random: {}",
+                    r.round,
+                    step.lesson,
+                    step.of,
+                    step.with,
+                    share(r.exam.sequential),
+                    share(r.exam.random),
+                    if step.kept { "kept" } else { "withdrawn" },
+                );
+                return;
+            }
             if r.rejected {
-                let then = if r.retried > 0 {
+                let then = if r.retried_one_by_one {
+                    "tried one at a time".to_string()
+                } else if r.retried > 0 {
                     format!("tried again with the first {} of them", r.retried)
                 } else {
                     format!("round {}'s table kept", r.round - 1)
@@ -624,8 +683,31 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     if let Some(svg) = &args.svg {
         lrc::io::write_atomic(svg, teach::curve_svg(&rounds).as_bytes())?;
     }
+    // The rounds examined the model: the table that is written is examined
+    // now, and the exit code is its.
+    let table_exam = match args.examine {
+        ExamineArg::Table => None,
+        ExamineArg::Model => {
+            let exam = teach::examine(
+                cfg.exam(),
+                &compiled.table,
+                None,
+                &Default::default(),
+                &bars,
+            )?;
+            outln!(
+                "the last kept round's table: sequential {}, random {} (its model: {}, {})",
+                share(exam.sequential),
+                share(exam.random),
+                share(last.exam.sequential),
+                share(last.exam.random),
+            );
+            Some(exam)
+        }
+    };
+    let exam = table_exam.as_ref().unwrap_or(&last.exam);
     let met = |t: (usize, usize)| t.1 == 0 || t.0 as f64 >= args.target * t.1 as f64;
-    Ok(if met(last.exam.sequential) && met(last.exam.random) {
+    Ok(if met(exam.sequential) && met(exam.random) {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
