@@ -1,7 +1,7 @@
 // Generates the C of every table in rules/ (`lrc::emit::c`, as `lrc emit
 // --c` does) under OUT_DIR in every shape, the chain, the lookup, the
-// packed byte string and (but for rules/demos.lr, too large for it) the
-// automaton, and compiles each with the cc crate. Each file's names carry their own
+// packed byte string, (but for rules/demos.lr, too large for it) the
+// automaton and the bit-sliced batches, and compiles each with the cc crate. Each file's names carry their own
 // prefix (`lrc emit --c --prefix`: `demos_lookup_decide`, …), so all of
 // them link into one binary.
 use std::path::PathBuf;
@@ -27,6 +27,7 @@ fn main() {
             (CShape::Lookup, "lookup"),
             (CShape::Packed, "packed"),
             (CShape::Automaton, "automaton"),
+            (CShape::Sliced, "sliced"),
         ] {
             // rules/demos.lr's automaton is far past the shape's states.
             if shape == CShape::Automaton && name == "demos" {

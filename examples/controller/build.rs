@@ -44,6 +44,20 @@ fn main() {
         .settings(automaton)
         .suffix("_automaton")
         .compile_or_exit();
+    let sliced = RustSettings::builder()
+        .shape(Shape::Sliced)
+        .build()
+        .expect("valid settings");
+    lrc::build::Rules::new()
+        .file("../../rules/eastward.lr")
+        .file("../../rules/demos.lr")
+        .file("../../rules/eastward-obstacles.lr")
+        .file("tests/tables/no_rules.lr")
+        .file("tests/tables/one_rule.lr")
+        .file("tests/tables/overlapping.lr")
+        .settings(sliced)
+        .suffix("_sliced")
+        .compile_or_exit();
     let tree = RustSettings::builder()
         .shape(Shape::Tree)
         .build()

@@ -81,6 +81,9 @@ pub enum CShape {
     /// `const` table per layer ([`super::automaton`]): one load per chunk
     /// and no branch, for the tables whose diagram is small.
     Automaton,
+    /// The lookup's `lrc_decide`, and `lrc_decide_many`: batches of 64
+    /// windows decided together, bit-sliced ([`super::sliced`]).
+    Sliced,
 }
 
 /// How to generate C: the shape and the prefix of the names.
@@ -257,7 +260,12 @@ pub fn generate_with(
     };
     let names = Names::of(settings);
     Ok(CCode {
-        header: names.apply(&header(table, origin, &names)),
+        header: names.apply(&header(
+            table,
+            origin,
+            &names,
+            settings.shape == CShape::Sliced,
+        )),
         source: names.apply(&source(
             table,
             origin,
@@ -279,7 +287,7 @@ fn banner(out: &mut String, origin: &str, what: &str) {
     out.push_str("// Do not edit: change the .lr file and generate again.\n");
 }
 
-fn header(table: &Table, origin: &str, names: &Names) -> String {
+fn header(table: &Table, origin: &str, names: &Names, batch: bool) -> String {
     let mut out = String::new();
     banner(&mut out, origin, "The rule table as C99");
     let guarded = table.header().guarded();
@@ -327,12 +335,16 @@ fn header(table: &Table, origin: &str, names: &Names) -> String {
         "// 1 when lrc_decide guards its moves, 0 for an unguarded table.\n#define LRC_RULES_GUARDED {}",
         u8::from(guarded)
     );
-    out.push_str(
-        "\n\
-         lrc_label lrc_decide(uint64_t window);\n\
-         \n\
-         #endif\n",
-    );
+    out.push_str("\nlrc_label lrc_decide(uint64_t window);\n");
+    if batch {
+        out.push_str(
+            "\n\
+             // out[j] = lrc_decide(windows[j]) for j < count, the windows decided 64 at\n\
+             // a time, bit-sliced: for a host deciding for many modules.\n\
+             void lrc_decide_many(const uint64_t *windows, lrc_label *out, uint32_t count);\n",
+        );
+    }
+    out.push_str("\n#endif\n");
     out
 }
 
@@ -392,6 +404,10 @@ fn source(
             out.push_str("}\n");
         }
         CShape::Lookup => lookup(&mut out, table, &needs_guard),
+        CShape::Sliced => {
+            lookup(&mut out, table, &needs_guard);
+            super::sliced::c(&mut out, &super::sliced::program(table));
+        }
         CShape::Packed => packed(&mut out, table, &needs_guard),
         CShape::Automaton => automaton(&mut out, diagram.expect("built for the shape")),
     }

@@ -11,6 +11,7 @@
 pub mod automaton;
 pub mod c;
 pub mod rust;
+pub mod sliced;
 
 #[cfg(feature = "full")]
 use std::collections::BTreeMap;

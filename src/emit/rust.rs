@@ -68,6 +68,9 @@ pub enum Shape {
     /// A layered decision diagram over 8-bit chunks of the key, its
     /// tables written out as data ([`super::automaton`], module doc).
     Automaton,
+    /// The lookup's `decide`, and `decide_many`: batches of windows
+    /// decided together, bit-sliced ([`super::sliced`], module doc).
+    Sliced,
 }
 
 /// How to generate: the shape and, for trees, the node budget.
@@ -177,6 +180,12 @@ pub fn generate(table: &Table, origin: &str, settings: &RustSettings) -> Result<
             lookup(&mut out, table);
             return Ok(out);
         }
+        Shape::Sliced => {
+            lookup(&mut out, table);
+            out.push('\n');
+            super::sliced::rust(&mut out, &super::sliced::program(table));
+            return Ok(out);
+        }
         Shape::Automaton => unreachable!("generated above"),
         Shape::Chain => Node::Chain(rules),
         Shape::Tree => {
@@ -260,6 +269,9 @@ fn preamble(out: &mut String, table: &Table, origin: &str, settings: &RustSettin
         }
         Shape::Automaton => {
             "a layered decision diagram, one table load per 8-bit chunk of the key".to_string()
+        }
+        Shape::Sliced => {
+            "the lookup's; `decide_many` decides batches of keys bit-sliced".to_string()
         }
     };
     let _ = writeln!(out, "// Shape of `decide`: {shape_text}.");

@@ -13,8 +13,10 @@
 //! built with `make` for both gaits and its episodes' traces are lrc's
 //! simulator's.
 //!
-//! Every check runs on every shape, the chain, the lookup and the packed
-//! byte string; a prefix
+//! Every check runs on every shape, the chain, the lookup, the packed
+//! byte string, the automaton and the sliced shape (whose
+//! `lrc_decide_many` is run on batches of several sizes and compared with
+//! its `lrc_decide` and the interpreter); a prefix
 //! (`--prefix`) renames what the files define, and two tables so renamed
 //! link into one program that decides as both interpreters.
 //!
@@ -131,6 +133,68 @@ int main(int argc, char **argv)
 }
 "#;
 
+/// The driver of a shape with `lrc_decide_many` (the sliced one): all keys
+/// of `argv[1]` read, decided by `lrc_decide_many` in batches of 1, 63, 64,
+/// 65, 1000 windows and the rest, written to `argv[2]`; exit 3 when a
+/// batch's label differs from `lrc_decide`'s.
+const DRIVER_MANY: &str = r#"#include <stdio.h>
+#include <stdlib.h>
+#include <stdint.h>
+#include "rules.h"
+
+int main(int argc, char **argv)
+{
+    static const uint32_t sizes[5] = {1, 63, 64, 65, 1000};
+    FILE *in;
+    FILE *out;
+    unsigned char b[8];
+    uint64_t *keys;
+    lrc_label *labels;
+    uint32_t n = 0, done = 0, i, s = 0, size;
+    if (argc != 3) {
+        return 2;
+    }
+    in = fopen(argv[1], "rb");
+    out = fopen(argv[2], "wb");
+    keys = malloc(sizeof *keys << 20);
+    labels = malloc(sizeof *labels << 20);
+    if (in == NULL || out == NULL || keys == NULL || labels == NULL) {
+        return 2;
+    }
+    while (n < (1u << 20) && fread(b, 1, 8, in) == 8) {
+        uint64_t key = 0;
+        int j;
+        for (j = 7; j >= 0; j--) {
+            key = (key << 8) | b[j];
+        }
+        keys[n++] = key;
+    }
+    while (done < n) {
+        size = s < 5 ? sizes[s++] : n - done;
+        if (size > n - done) {
+            size = n - done;
+        }
+        lrc_decide_many(keys + done, labels + done, size);
+        done += size;
+    }
+    for (i = 0; i < n; i++) {
+        if (labels[i] != lrc_decide(keys[i])) {
+            return 3;
+        }
+        fputc(labels[i], out);
+    }
+    fclose(in);
+    if (fclose(out) != 0) {
+        return 2;
+    }
+    free(keys);
+    free(labels);
+    fputs(LRC_RULES_NAME, stdout);
+    printf("\n%d\n", LRC_RULES_GUARDED);
+    return 0;
+}
+"#;
+
 /// A small deterministic generator (splitmix64), so the probe is the same
 /// on every run without a dependency.
 struct Mix(u64);
@@ -206,7 +270,14 @@ fn compile_and_compare(cc: &str, dir: &Path, table: &Table, code: &lrc::emit::c:
             .args(STRICT)
             .args([opt, "-c", "rules.c", "-o", "rules.o"]));
     }
-    no_data_and_no_calls(dir);
+    let batch = code.header.contains("lrc_decide_many");
+    if batch {
+        defines_alone(dir, "rules.o", &["lrc_decide", "lrc_decide_many"]);
+    } else {
+        no_data_and_no_calls(dir);
+    }
+    std::fs::write(dir.join("driver_many.c"), DRIVER_MANY).unwrap();
+    let driver = if batch { "driver_many.c" } else { "driver.c" };
     run(Command::new(cc).current_dir(dir).args([
         "-std=c99",
         "-Wall",
@@ -215,7 +286,7 @@ fn compile_and_compare(cc: &str, dir: &Path, table: &Table, code: &lrc::emit::c:
         "-pedantic",
         "-O2",
         "rules.c",
-        "driver.c",
+        driver,
         "-o",
         "probe",
     ]));
@@ -289,12 +360,13 @@ fn defines_alone(dir: &Path, object: &str, external_names: &[&str]) {
 }
 
 /// The shapes every table's C is checked in.
-fn shapes() -> [(CShape, CSettings); 4] {
+fn shapes() -> [(CShape, CSettings); 5] {
     [
         CShape::Chain,
         CShape::Lookup,
         CShape::Packed,
         CShape::Automaton,
+        CShape::Sliced,
     ]
     .map(|shape| (shape, CSettings::builder().shape(shape).build().unwrap()))
 }
@@ -452,8 +524,8 @@ fn the_c_decides_as_the_interpreter_on_every_probe() {
             checked += 1;
         }
     }
-    // Nine tables in four shapes, but the automaton of rules/demos.lr.
-    assert_eq!(checked, 35);
+    // Nine tables in five shapes, but the automaton of rules/demos.lr.
+    assert_eq!(checked, 44);
 }
 
 #[test]
@@ -988,6 +1060,10 @@ fn line_breaks_are_refused_and_line_separators_give_c_that_compiles() {
             .current_dir(dir.path())
             .args(STRICT)
             .args(["-c", "evil.c", "-o", "evil.o"]));
-        defines_alone(dir.path(), "evil.o", &["evil_decide"]);
+        if shape == CShape::Sliced {
+            defines_alone(dir.path(), "evil.o", &["evil_decide", "evil_decide_many"]);
+        } else {
+            defines_alone(dir.path(), "evil.o", &["evil_decide"]);
+        }
     }
 }

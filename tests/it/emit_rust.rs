@@ -48,6 +48,13 @@ fn automaton() -> RustSettings {
         .unwrap()
 }
 
+fn sliced() -> RustSettings {
+    RustSettings::builder()
+        .shape(Shape::Sliced)
+        .build()
+        .unwrap()
+}
+
 fn tree3() -> RustSettings {
     RustSettings::builder()
         .shape(Shape::Tree)
@@ -77,6 +84,10 @@ fn the_generated_modules_are_pinned() {
         "eastward_automaton",
         generate(&eastward, "rules/eastward.lr", &automaton())
     );
+    insta::assert_snapshot!(
+        "eastward_sliced",
+        generate(&eastward, "rules/eastward.lr", &sliced())
+    );
     let demos = table("rules/demos.lr");
     insta::assert_snapshot!("demos_chain", generate(&demos, "rules/demos.lr", &chain()));
     // The compiled table's tree is too long to read as a snapshot; pin
@@ -93,7 +104,7 @@ fn the_generated_modules_are_pinned() {
 fn generation_is_deterministic() {
     for path in ["rules/eastward.lr", "rules/demos.lr"] {
         let t = table(path);
-        for settings in [tree(), tree3(), chain(), lookup()] {
+        for settings in [tree(), tree3(), chain(), lookup(), sliced()] {
             assert_eq!(generate(&t, path, &settings), generate(&t, path, &settings));
         }
     }
@@ -199,7 +210,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
         (small[0].clone(), "one.lr"),
         (small[1].clone(), "none.lr"),
     ] {
-        for settings in [tree(), tree3(), chain(), lookup(), automaton()] {
+        for settings in [tree(), tree3(), chain(), lookup(), automaton(), sliced()] {
             if settings.shape() == Shape::Automaton && path == "rules/demos.lr" {
                 // Too large for the shape (tests/it/emit_c.rs: refused).
                 continue;
@@ -223,7 +234,7 @@ fn the_code_is_laid_out_as_rustfmt_lays_it_out() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 24);
+    assert_eq!(checked, 29);
 }
 
 #[test]
@@ -385,7 +396,7 @@ fn hostile_tables_and_paths_give_modules_that_compile() {
     let mut modules = 0;
     for name in names {
         std::fs::write(tables.join(name), &text).unwrap();
-        for shape in ["chain", "tree", "lookup"] {
+        for shape in ["chain", "tree", "lookup", "sliced"] {
             let out = krate.join("src").join(format!("m{modules}.rs"));
             let (code, stdout, stderr) = common::lrc_in(
                 &tables,

@@ -32,6 +32,7 @@ mod label;
 pub mod lookup;
 mod motion;
 mod rules;
+pub mod sliced;
 mod window;
 
 pub use guard::{guard, proves_connected, Guarded};

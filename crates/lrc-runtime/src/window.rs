@@ -25,8 +25,11 @@ pub enum Cell {
 /// A 5×5 window, packed as `MODEL.md` says.
 ///
 /// Ordering is that of the packed integer, so sorted keys are deterministic
-/// everywhere (tables, hashes, generated code).
+/// everywhere (tables, hashes, generated code). Its layout is the
+/// `u64`'s, so a slice of keys can be handed to C's `lrc_decide_many` as
+/// an array of `uint64_t`.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[repr(transparent)]
 pub struct WindowKey(u64);
 
 /// Why a 64-bit integer is not a window key.

@@ -51,3 +51,39 @@ linked! {
     eastward_automaton_decide => eastward_automaton: "`rules/eastward.lr`, the automaton.",
     obstacles_automaton_decide => obstacles_automaton: "`rules/eastward-obstacles.lr`, the automaton.",
 }
+
+/// Declares each generated C batch function and its safe wrapper.
+macro_rules! linked_many {
+    ($($symbol:ident => $name:ident: $doc:literal,)*) => {
+        extern "C" {
+            $(fn $symbol(windows: *const u64, out: *mut u8, count: u32);)*
+        }
+        $(
+            #[doc = $doc]
+            #[doc = ""]
+            #[doc = "`out[j]` for `keys[j]`; panics unless the lengths agree or past 2^32 keys."]
+            #[inline]
+            pub fn $name(keys: &[WindowKey], out: &mut [Label]) {
+                assert_eq!(keys.len(), out.len(), "one label per key");
+                let count = u32::try_from(keys.len()).expect("at most 2^32 keys");
+                // SAFETY: `WindowKey` is `repr(transparent)` over `u64` and
+                // `Label` is `repr(u8)`; the generated function reads
+                // `count` windows and writes `count` labels, each one of
+                // MODEL.md's numbers 0..=8, which are `Label`'s discriminants.
+                unsafe { $symbol(keys.as_ptr().cast(), out.as_mut_ptr().cast(), count) }
+            }
+        )*
+    };
+}
+
+linked_many! {
+    eastward_sliced_decide_many => eastward_sliced_many: "`rules/eastward.lr`, bit-sliced batches.",
+    demos_sliced_decide_many => demos_sliced_many: "`rules/demos.lr`, bit-sliced batches.",
+    obstacles_sliced_decide_many => obstacles_sliced_many: "`rules/eastward-obstacles.lr`, bit-sliced batches.",
+}
+
+linked! {
+    eastward_sliced_decide => eastward_sliced: "`rules/eastward.lr`, the sliced shape's single decision (the lookup's).",
+    demos_sliced_decide => demos_sliced: "`rules/demos.lr`, the sliced shape's single decision (the lookup's).",
+    obstacles_sliced_decide => obstacles_sliced: "`rules/eastward-obstacles.lr`, the sliced shape's single decision (the lookup's).",
+}

@@ -63,6 +63,27 @@ mod eastward_automaton {
 mod obstacles_automaton {
     include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_automaton.rs"));
 }
+#[allow(
+    dead_code,
+    reason = "the benchmark calls `decide_many` itself, not `Rules`"
+)]
+mod eastward_sliced {
+    include!(concat!(env!("OUT_DIR"), "/eastward_sliced.rs"));
+}
+#[allow(
+    dead_code,
+    reason = "the benchmark calls `decide_many` itself, not `Rules`"
+)]
+mod demos_sliced {
+    include!(concat!(env!("OUT_DIR"), "/demos_sliced.rs"));
+}
+#[allow(
+    dead_code,
+    reason = "the benchmark calls `decide_many` itself, not `Rules`"
+)]
+mod obstacles_sliced {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_sliced.rs"));
+}
 #[allow(dead_code, reason = "the benchmark calls `decide` itself, not `Rules`")]
 mod eastward_tree3 {
     include!(concat!(env!("OUT_DIR"), "/eastward_tree3.rs"));
@@ -101,6 +122,23 @@ fn uniform_keys(n: usize) -> Vec<WindowKey> {
         .collect()
 }
 
+/// A batch decision, `out[j]` for `keys[j]` (the sliced shape's
+/// `decide_many`).
+type Many = fn(&[WindowKey], &mut [Label]);
+
+/// Decides every window once in one call of `many` (as a host deciding for
+/// all its modules at once would), then sums the labels as [`run`] does.
+fn run_many(many: Many, windows: &[WindowKey], out: &mut [Label]) -> u64 {
+    many(black_box(windows), out);
+    out.iter().map(|&l| u64::from(l.index())).sum()
+}
+
+/// Decisions per second of `many` on `windows`, timed as [`rate`] times.
+fn rate_many(many: Many, windows: &[WindowKey]) -> f64 {
+    let mut out = vec![Label::Stay; windows.len()];
+    timed(|| run_many(many, windows, &mut out), windows.len())
+}
+
 /// Decides every window once; the sum keeps the work from being dropped.
 fn run(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> u64 {
     windows
@@ -113,19 +151,24 @@ fn run(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> u64 {
 /// (at least 0.2 s in all, and three passes unless they take 2 s: the
 /// SVM's take seconds each).
 fn rate(decide: impl Fn(WindowKey) -> Label, windows: &[WindowKey]) -> f64 {
+    timed(|| run(&decide, windows), windows.len())
+}
+
+/// `n` over the best time of `pass`, timed as [`rate`] says.
+fn timed(mut pass: impl FnMut() -> u64, n: usize) -> f64 {
     let (mut best, mut spent, mut passes) = (Duration::MAX, Duration::ZERO, 0);
     while passes == 0
         || spent < Duration::from_millis(200)
         || (passes < 3 && spent < Duration::from_secs(2))
     {
         let start = Instant::now();
-        black_box(run(&decide, windows));
+        black_box(pass());
         let took = start.elapsed();
         best = best.min(took);
         spent += took;
         passes += 1;
     }
-    windows.len() as f64 / best.as_secs_f64()
+    n as f64 / best.as_secs_f64()
 }
 
 fn svm_of(table: &lrc::rules::Table) -> lrc::learn::SvmModel {
@@ -218,6 +261,7 @@ fn sizes(subjects: &[Subject]) {
             (CShape::Lookup, "lookup"),
             (CShape::Packed, "packed"),
             (CShape::Automaton, "automaton"),
+            (CShape::Sliced, "sliced"),
         ] {
             let settings = CSettings::builder().shape(shape).build().expect("valid");
             let Ok(code) = lrc::emit::c::generate_with(&table, s.path, "rules.h", &settings) else {
@@ -242,6 +286,10 @@ fn sizes(subjects: &[Subject]) {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The batch columns: the sliced shape's `decide_many`, Rust and C, each
+/// deciding all the windows in one call.
+const BATCHED: [&str; 2] = ["generated sliced (batch)", "generated C sliced (batch)"];
 
 const SUBJECTS: [Subject; 3] = [
     Subject {
@@ -272,6 +320,7 @@ fn decisions(c: &mut Criterion) {
         c::eastward,
         c::eastward_lookup,
         c::eastward_packed,
+        [eastward_sliced::decide_many, c::eastward_sliced_many],
     );
     // No automaton: its diagram is far past the shape's states.
     table(
@@ -284,6 +333,7 @@ fn decisions(c: &mut Criterion) {
         c::demos,
         c::demos_lookup,
         c::demos_packed,
+        [demos_sliced::decide_many, c::demos_sliced_many],
     );
     table(
         c,
@@ -295,6 +345,7 @@ fn decisions(c: &mut Criterion) {
         c::obstacles,
         c::obstacles_lookup,
         c::obstacles_packed,
+        [obstacles_sliced::decide_many, c::obstacles_sliced_many],
     );
 }
 
@@ -312,6 +363,7 @@ fn table(
     c_chain: impl Decide,
     c_lookup: impl Decide,
     c_packed: impl Decide,
+    sliced: [Many; 2],
 ) {
     let (table, interpreted) = common::interpreted(s.path);
     let svm = (table.header().meta("model") == Some("svm")).then(|| svm_of(&table));
@@ -342,6 +394,18 @@ fn table(
                 assert_eq!(decide(k), want, "{}: {what} differs on\n{k}", s.name);
             }
         }
+        let mut out = vec![Label::Stay; windows.len()];
+        for (what, many) in BATCHED.iter().zip(sliced) {
+            many(&windows, &mut out);
+            for (&k, &got) in windows.iter().zip(&out) {
+                assert_eq!(
+                    got,
+                    interpreted.decide(k),
+                    "{}: {what} differs on\n{k}",
+                    s.name
+                );
+            }
+        }
         let mut group = c.benchmark_group(format!("decide/{}/{input}", s.name));
         group.throughput(Throughput::Elements(windows.len() as u64));
         group.bench_function("generated chain", |b| b.iter(|| run(chain, &windows)));
@@ -357,6 +421,9 @@ fn table(
         if let Some((rust, c)) = automaton {
             group.bench_function("generated automaton", |b| b.iter(|| run(rust, &windows)));
             group.bench_function("generated C automaton", |b| b.iter(|| run(c, &windows)));
+        }
+        for (what, many) in BATCHED.iter().zip(sliced) {
+            group.bench_function(*what, |b| b.iter(|| run_many(many, &windows, &mut out)));
         }
         group.bench_function("interpreted", |b| {
             b.iter(|| run(|k| interpreted.decide(k), &windows))
@@ -386,6 +453,9 @@ fn table(
         if let Some((rust, c)) = automaton {
             rates.push(("generated automaton", rate(rust, &windows)));
             rates.push(("generated C automaton", rate(c, &windows)));
+        }
+        for (what, many) in BATCHED.iter().zip(sliced) {
+            rates.push((*what, rate_many(many, &windows)));
         }
         let mut fastest = ("", 0.0f64);
         for &(what, r) in &rates {

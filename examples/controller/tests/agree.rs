@@ -8,9 +8,11 @@
 //! chain) and the two gaits in both shapes (the tree unbounded and at most
 //! three cells deep), and every table in `rules/` and the small tables in
 //! the lookup shape, and every table whose automaton fits (all but
-//! `rules/demos.lr`) as an automaton; the generated C (the chain, the
-//! lookup and the packed string of every table in `rules/`, and the
-//! automaton of the two hand gaits) on the episode windows.
+//! `rules/demos.lr`) as an automaton, and every table in the sliced shape,
+//! whose `decide_many` (Rust and C) is run on batches of several sizes; the
+//! generated C (the chain, the lookup and the packed string of every table
+//! in `rules/`, and the automaton of the two hand gaits) on the episode
+//! windows.
 
 mod common;
 
@@ -71,6 +73,24 @@ mod one_rule_automaton {
 }
 mod overlapping_automaton {
     include!(concat!(env!("OUT_DIR"), "/overlapping_automaton.rs"));
+}
+mod eastward_sliced {
+    include!(concat!(env!("OUT_DIR"), "/eastward_sliced.rs"));
+}
+mod demos_sliced {
+    include!(concat!(env!("OUT_DIR"), "/demos_sliced.rs"));
+}
+mod obstacles_sliced {
+    include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_sliced.rs"));
+}
+mod no_rules_sliced {
+    include!(concat!(env!("OUT_DIR"), "/no_rules_sliced.rs"));
+}
+mod one_rule_sliced {
+    include!(concat!(env!("OUT_DIR"), "/one_rule_sliced.rs"));
+}
+mod overlapping_sliced {
+    include!(concat!(env!("OUT_DIR"), "/overlapping_sliced.rs"));
 }
 mod one_rule {
     include!(concat!(env!("OUT_DIR"), "/one_rule.rs"));
@@ -174,7 +194,101 @@ fn linked() -> Vec<Linked> {
             overlapping_automaton::decide,
             &overlapping_automaton::Rules,
         ),
+        (
+            "rules/eastward.lr",
+            eastward_sliced::decide,
+            &eastward_sliced::Rules,
+        ),
+        ("rules/demos.lr", demos_sliced::decide, &demos_sliced::Rules),
+        (
+            "rules/eastward-obstacles.lr",
+            obstacles_sliced::decide,
+            &obstacles_sliced::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/no_rules.lr",
+            no_rules_sliced::decide,
+            &no_rules_sliced::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/one_rule.lr",
+            one_rule_sliced::decide,
+            &one_rule_sliced::Rules,
+        ),
+        (
+            "examples/controller/tests/tables/overlapping.lr",
+            overlapping_sliced::decide,
+            &overlapping_sliced::Rules,
+        ),
     ]
+}
+
+/// A batch decision: `out[j]` for `keys[j]`.
+type Many = fn(&[WindowKey], &mut [Label]);
+
+/// Each generated `decide_many` (the sliced shape, Rust and C) with the
+/// path of its `.lr` file.
+fn batched() -> Vec<(&'static str, Many)> {
+    use lrc_example_c_controller as c;
+    vec![
+        ("rules/eastward.lr", eastward_sliced::decide_many),
+        ("rules/demos.lr", demos_sliced::decide_many),
+        ("rules/eastward-obstacles.lr", obstacles_sliced::decide_many),
+        (
+            "examples/controller/tests/tables/no_rules.lr",
+            no_rules_sliced::decide_many,
+        ),
+        (
+            "examples/controller/tests/tables/one_rule.lr",
+            one_rule_sliced::decide_many,
+        ),
+        (
+            "examples/controller/tests/tables/overlapping.lr",
+            overlapping_sliced::decide_many,
+        ),
+        ("rules/eastward.lr", c::eastward_sliced_many),
+        ("rules/demos.lr", c::demos_sliced_many),
+        ("rules/eastward-obstacles.lr", c::obstacles_sliced_many),
+    ]
+}
+
+/// `keys` decided by `many` in batches of 1, 63, 64, 65, 255, 256, 257
+/// keys and then the rest, each label the interpreter's.
+fn check_many(
+    many: Many,
+    interpreted: &TableController,
+    keys: &[WindowKey],
+    path: &str,
+) -> Result<(), TestCaseError> {
+    let mut out = vec![Label::NW; keys.len()];
+    let mut done = 0;
+    for size in [1, 63, 64, 65, 255, 256, 257, usize::MAX] {
+        let size = size.min(keys.len() - done);
+        many(&keys[done..done + size], &mut out[done..done + size]);
+        done += size;
+    }
+    for (&key, &got) in keys.iter().zip(&out) {
+        prop_assert_eq!(got, interpreted.decide(key), "{}:\n{}", path, key);
+    }
+    Ok(())
+}
+
+#[test]
+fn batches_agree_on_every_episode_window() {
+    let mut gait_windows = BTreeSet::new();
+    for path in ["rules/eastward.lr", "rules/demos.lr"] {
+        gait_windows.extend(common::episode_windows(&common::interpreted(path).1));
+    }
+    for (path, many) in batched() {
+        let (_, interpreted) = common::interpreted(path);
+        let keys: Vec<WindowKey> = common::episode_windows(&interpreted)
+            .into_iter()
+            .chain(gait_windows.iter().copied())
+            .collect();
+        check_many(many, &interpreted, &keys, path).unwrap();
+        // An empty batch writes nothing.
+        many(&[], &mut []);
+    }
 }
 
 #[test]
@@ -266,6 +380,13 @@ proptest! {
                 drawn.iter().map(|(rule, cells)| witness(&table, *rule, cells)).collect();
             check_batch(decide, &interpreted, &uniform, path)?;
             check_batch(decide, &interpreted, &witnesses, path)?;
+        }
+        for (path, many) in batched() {
+            let (table, interpreted) = common::interpreted(path);
+            let witnesses: Vec<WindowKey> =
+                drawn.iter().map(|(rule, cells)| witness(&table, *rule, cells)).collect();
+            check_many(many, &interpreted, &uniform, path)?;
+            check_many(many, &interpreted, &witnesses, path)?;
         }
     }
 }

@@ -15,6 +15,7 @@ enum ShapeArg {
     Lookup,
     Packed,
     Automaton,
+    Sliced,
 }
 
 /// Generate code from a rule file (.lr): with --rust, a self-contained
@@ -42,7 +43,10 @@ pub struct Args {
     /// one table per 8-bit chunk of the key (larger); `automaton`, a
     /// layered decision diagram with one table load per 8-bit chunk of the
     /// key and no branch (as fast as the lookup, for tables whose diagram has at
-    /// most 512 states; a larger one is refused); with --rust also `tree`,
+    /// most 512 states; a larger one is refused); `sliced`, the lookup's
+    /// `decide` and a `decide_many` that decides batches of windows
+    /// together, bit-sliced (the fastest per window, for a host deciding
+    /// for many modules); with --rust also `tree`,
     /// a decision tree over the tested cells; with --c also `packed`, the
     /// rules as a byte string read by a loop (the smallest code, the
     /// slowest).
@@ -68,6 +72,7 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
             Some(ShapeArg::Tree) => Shape::Tree,
             Some(ShapeArg::Lookup) => Shape::Lookup,
             Some(ShapeArg::Automaton) => Shape::Automaton,
+            Some(ShapeArg::Sliced) => Shape::Sliced,
             Some(ShapeArg::Chain) | None => Shape::Chain,
             Some(ShapeArg::Packed) => return Err(lrc::Error::usage(
                 "--shape packed is for --c; the Rust shapes are chain, lookup, automaton and tree",
@@ -101,13 +106,14 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
 fn run_c(args: &Args) -> lrc::Result<ExitCode> {
     if args.max_depth.is_some() || args.shape == Some(ShapeArg::Tree) {
         return Err(lrc::Error::usage(
-            "--shape tree and --max-depth are for --rust; the C shapes are chain, lookup, packed and automaton",
+            "--shape tree and --max-depth are for --rust; the C shapes are chain, lookup, packed, automaton and sliced",
         ));
     }
     let shape = match args.shape {
         Some(ShapeArg::Lookup) => CShape::Lookup,
         Some(ShapeArg::Packed) => CShape::Packed,
         Some(ShapeArg::Automaton) => CShape::Automaton,
+        Some(ShapeArg::Sliced) => CShape::Sliced,
         _ => CShape::Chain,
     };
     let mut settings = CSettings::builder().shape(shape);
