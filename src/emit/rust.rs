@@ -19,7 +19,7 @@
 //!   `lrc_runtime::lookup::Lookup` the compiler builds from them: one table
 //!   load per 8-bit chunk of the key that a rule constrains, ANDed into the
 //!   set of matching rules, the first of them its lowest bit. A fixed number
-//!   of loads and no branch on the rules: the fastest shape measured
+//!   of loads and no branch on the rules: the fastest one-window shape measured
 //!   (`docs/guide/emit.md`), and the largest (a 2 KB table per chunk of up
 //!   to 64 rules).
 //!
@@ -28,6 +28,11 @@
 //!   load per 8-bit chunk of the key and no branch (the guard folded in).
 //!   As fast as the lookup on the hand gaits; a usage error for a table
 //!   whose diagram passes [`super::automaton::MAX_STATES`] (`rules/demos.lr`).
+//!
+//! - [`Shape::Sliced`]: the lookup's `decide`, and `decide_many`, which
+//!   decides a batch of windows together, bit-sliced ([`super::sliced`]):
+//!   the fastest per window for `rules/demos.lr` when a host decides for
+//!   many modules at once.
 //!
 //! A depth limit (`max_depth`) makes the tree test at most that many cells
 //! before a chain of the rules left.

@@ -265,12 +265,15 @@ pub(crate) fn rust(out: &mut String, p: &Program) {
             uses.join(", ")
         );
     }
-    out.push_str(
-        "    assert_eq!(keys.len(), out.len(), \"one label per key\");\n\
-         \x20   for (keys, out) in keys.chunks(BATCH).zip(out.chunks_mut(BATCH)) {\n",
-    );
+    out.push_str("    assert_eq!(keys.len(), out.len(), \"one label per key\");\n");
     if reads_planes {
-        out.push_str("        let p = planes(keys);\n");
+        out.push_str(
+            "    for (keys, out) in keys.chunks(BATCH).zip(out.chunks_mut(BATCH)) {\n\
+             \x20       let p = planes(keys);\n",
+        );
+    } else {
+        // No rule reads the key: every window gets the same label.
+        out.push_str("    for out in out.chunks_mut(BATCH) {\n");
     }
     out.push_str(&body);
     out.push_str("    }\n}\n");

@@ -72,3 +72,19 @@ impl<F: Fn(WindowKey) -> Label + Sync> Controller for FnController<F> {
         (self.0)(key)
     }
 }
+
+/// Valid keys for the unit tests, from a fixed seed (an LCG): every cell
+/// drawn from `cells` (a cell listed twice is drawn twice as often), the
+/// centre a module.
+#[cfg(test)]
+pub(crate) fn test_keys(seed: u64, cells: &'static [Cell]) -> impl Iterator<Item = WindowKey> {
+    let mut state = seed;
+    core::iter::repeat(()).map(move |_| {
+        WindowKey::from_fn(|_, _| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            cells[(state >> 33) as usize % cells.len()]
+        })
+    })
+}

@@ -317,16 +317,7 @@ mod tests {
 
     /// Valid keys, every cell uniform, from a fixed seed.
     fn keys() -> impl Iterator<Item = WindowKey> {
-        let mut state = 7u64;
-        let cells = [Cell::Empty, Cell::Module, Cell::Obstacle];
-        (0..20_000).map(move |_| {
-            WindowKey::from_fn(|_, _| {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                cells[(state >> 33) as usize % 3]
-            })
-        })
+        crate::test_keys(7, &[Cell::Empty, Cell::Module, Cell::Obstacle]).take(20_000)
     }
 
     #[test]

@@ -226,19 +226,11 @@ mod tests {
     use super::*;
     use crate::{proves_connected, Cell};
 
+    /// Keys with modules twice as likely as empty cells or obstacles, so
+    /// that floods have something to cross.
     fn keys(n: usize, seed: u64) -> std::vec::Vec<WindowKey> {
-        let mut state = seed;
-        let cells = [Cell::Empty, Cell::Module, Cell::Obstacle, Cell::Module];
-        (0..n)
-            .map(|_| {
-                WindowKey::from_fn(|_, _| {
-                    state = state
-                        .wrapping_mul(6364136223846793005)
-                        .wrapping_add(1442695040888963407);
-                    cells[(state >> 33) as usize % 4]
-                })
-            })
-            .collect()
+        let cells = &[Cell::Empty, Cell::Module, Cell::Obstacle, Cell::Module];
+        crate::test_keys(seed, cells).take(n).collect()
     }
 
     #[test]

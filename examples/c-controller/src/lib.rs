@@ -1,12 +1,13 @@
 //! The C that `lrc emit --c` generates for every table in `rules/`, in
-//! every shape (the chain, the lookup, the packed byte string and, but for
-//! `rules/demos.lr`, the automaton), compiled by `build.rs` (the cc
+//! every shape (the chain, the lookup, the packed byte string, the sliced
+//! shape and, but for `rules/demos.lr`, the automaton), compiled by `build.rs` (the cc
 //! crate, C99, warnings as errors) and linked into Rust, so that the
 //! controller benchmark (`examples/controller/benches/decide.rs`) measures
 //! C beside the generated Rust and the interpreter. `tests/emit_c.rs`
 //! checks the same C against the interpreter through the host's `cc`; here
 //! each file was generated with its own prefix (`lrc emit --c --prefix`),
-//! so all eleven `*_decide` functions link into one binary.
+//! so all fourteen `*_decide` functions and the three `*_decide_many` link
+//! into one binary.
 //!
 //! The step function and the Makefile of a C firmware are the `.c` files
 //! beside this crate (`make`); this crate is only how Rust calls the C.

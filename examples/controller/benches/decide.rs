@@ -63,24 +63,15 @@ mod eastward_automaton {
 mod obstacles_automaton {
     include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_automaton.rs"));
 }
-#[allow(
-    dead_code,
-    reason = "the benchmark calls `decide_many` itself, not `Rules`"
-)]
+#[allow(dead_code, reason = "the benchmark calls `decide_many`, not `Rules`")]
 mod eastward_sliced {
     include!(concat!(env!("OUT_DIR"), "/eastward_sliced.rs"));
 }
-#[allow(
-    dead_code,
-    reason = "the benchmark calls `decide_many` itself, not `Rules`"
-)]
+#[allow(dead_code, reason = "the benchmark calls `decide_many`, not `Rules`")]
 mod demos_sliced {
     include!(concat!(env!("OUT_DIR"), "/demos_sliced.rs"));
 }
-#[allow(
-    dead_code,
-    reason = "the benchmark calls `decide_many` itself, not `Rules`"
-)]
+#[allow(dead_code, reason = "the benchmark calls `decide_many`, not `Rules`")]
 mod obstacles_sliced {
     include!(concat!(env!("OUT_DIR"), "/eastward_obstacles_sliced.rs"));
 }
