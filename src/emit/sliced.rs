@@ -336,22 +336,46 @@ pub(crate) fn c(out: &mut String, p: &Program) {
          }\n",
     );
     if guarded {
+        // Bit 0: a north neighbour (r > 0), 1 south (r < 4), 2 west
+        // (c > 0), 3 east (c < 4), for cells k = 5c + r.
+        let sides: Vec<String> = (0..25)
+            .map(|k| {
+                let (c, r) = (k / 5, k % 5);
+                let bits = u8::from(r > 0)
+                    | u8::from(r < 4) << 1
+                    | u8::from(c > 0) << 2
+                    | u8::from(c < 4) << 3;
+                format!("{bits}u")
+            })
+            .collect();
+        let sides = format!(
+            "    {},\n    {},",
+            sides[..13].join(", "),
+            sides[13..].join(", ")
+        );
         out.push_str(
-            "\n\
-             // Cell k and its neighbours inside the window, of reach (k = 5c + r).\n\
+            &"\n\
+             // Which neighbours cell k = 5c + r has inside the window: bit 0 north\n\
+             // (r > 0), 1 south (r < 4), 2 west (c > 0), 3 east (c < 4). A table, since\n\
+             // a Cortex-M0 divides by a library call.\n\
+             static const uint8_t lrc_sides[25] = {\n\
+             SIDES\n\
+             };\n\
+             \n\
+             // Cell k and its neighbours inside the window, of reach.\n\
              static uint64_t lrc_spread(const uint64_t reach[25], int k)\n\
              {\n\
              \x20   uint64_t x = reach[k];\n\
-             \x20   if (k % 5 > 0) {\n\
+             \x20   if ((lrc_sides[k] & 1u) != 0u) {\n\
              \x20       x |= reach[k - 1];\n\
              \x20   }\n\
-             \x20   if (k % 5 < 4) {\n\
+             \x20   if ((lrc_sides[k] & 2u) != 0u) {\n\
              \x20       x |= reach[k + 1];\n\
              \x20   }\n\
-             \x20   if (k >= 5) {\n\
+             \x20   if ((lrc_sides[k] & 4u) != 0u) {\n\
              \x20       x |= reach[k - 5];\n\
              \x20   }\n\
-             \x20   if (k < 20) {\n\
+             \x20   if ((lrc_sides[k] & 8u) != 0u) {\n\
              \x20       x |= reach[k + 5];\n\
              \x20   }\n\
              \x20   return x;\n\
@@ -368,11 +392,16 @@ pub(crate) fn c(out: &mut String, p: &Program) {
              \x20   int k;\n\
              \x20   for (k = 0; k < 25; ++k) {\n\
              \x20       others[k] = k == 12 ? UINT64_C(0) : p[2 * k];\n\
-             \x20       reach[k] = UINT64_C(0);\n\
              \x20   }\n\
-             \x20   for (k = 0; k < 4; ++k) {\n\
-             \x20       reach[edge[k]] = others[edge[k]] & ~seeded;\n\
-             \x20       seeded |= others[edge[k]];\n\
+             \x20   // The seeds, and nothing elsewhere (each cell written once, so that\n\
+             \x20   // no compiler makes the loop a call of memset).\n\
+             \x20   for (k = 0; k < 25; ++k) {\n\
+             \x20       if (k == 7 || k == 11 || k == 13 || k == 17) {\n\
+             \x20           reach[k] = others[k] & ~seeded;\n\
+             \x20           seeded |= others[k];\n\
+             \x20       } else {\n\
+             \x20           reach[k] = others[k] & ~others[k];\n\
+             \x20       }\n\
              \x20   }\n\
              \x20   for (;;) {\n\
              \x20       for (k = 0; k < 25; ++k) {\n\
@@ -392,7 +421,8 @@ pub(crate) fn c(out: &mut String, p: &Program) {
              \x20           return need & ~joined;\n\
              \x20       }\n\
              \x20   }\n\
-             }\n",
+             }\n"
+            .replace("SIDES", &sides),
         );
     }
     let operand = |o: Operand| match o {
