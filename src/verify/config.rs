@@ -13,10 +13,9 @@
 //! connectivity rule is a flood fill by shifts and masks on the same bits.
 
 use crate::lattice::{Pos, World};
-use crate::runtime::{Cell, Label, WindowKey};
+use crate::runtime::{Cell, WindowKey};
 
 use super::cells::{Cells, NARROW_MODULES, WIDE_MODULES};
-use super::explore::Decided;
 
 /// The most modules a start world may have: the largest robot whose every
 /// connected configuration fits the widest encoding (256 bits).
@@ -41,7 +40,7 @@ pub struct Config<B: Cells = u128> {
 pub type Key = u128;
 
 /// Bits of a key before its cells: x0, y0 (16 each) and the width (5).
-const KEY_HEADER_BITS: u32 = 37;
+pub(super) const KEY_HEADER_BITS: u32 = 37;
 
 /// Why a set of positions is not an encodable configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -347,6 +346,21 @@ impl Space {
         }
     }
 
+    /// The obstacle cells of row `y`, columns `x..x + 5` (bit c for column
+    /// x + c): the floor's rows below 0 are full.
+    #[inline]
+    pub(super) fn obstacle_row(&self, x: i32, y: i32) -> u64 {
+        if self.floor && y < 0 {
+            31
+        } else if self.dense.is_empty() {
+            0
+        } else {
+            (0..5)
+                .filter(|&k| self.obstacle(Pos::new(x + k, y)))
+                .fold(0, |acc, k| acc | 1 << k)
+        }
+    }
+
     /// The window of the module at `p` in `c`, packed as `MODEL.md` says:
     /// five rows of five cells each, every row's module and obstacle bits
     /// spread to their key positions by a table.
@@ -356,16 +370,7 @@ impl Space {
             let y = p.y + 2 - r as i32;
             let robots = c.row_bits(p.x - 2, y) as usize;
             bits |= ROBOT_ROWS[r][robots];
-            let obstacles = if self.floor && y < 0 {
-                31
-            } else if self.dense.is_empty() {
-                0
-            } else {
-                (0..5)
-                    .filter(|&k| self.obstacle(Pos::new(p.x - 2 + k, y)))
-                    .fold(0, |acc, k| acc | 1 << k)
-            };
-            bits |= OBSTACLE_ROWS[r][obstacles & !robots];
+            bits |= OBSTACLE_ROWS[r][self.obstacle_row(p.x - 2, y) as usize & !robots];
         }
         WindowKey::from_bits(bits).expect("a window read off a configuration is a key")
     }
@@ -374,9 +379,9 @@ impl Space {
 /// `ROBOT_ROWS[r][m]`: the key bits of row r (north to south) whose module
 /// cells are the set bits of m (bit c for column c, west to east): cell
 /// k = 5c + r, robot bit 2k.
-const ROBOT_ROWS: [[u64; 32]; 5] = row_tables(0);
+pub(super) const ROBOT_ROWS: [[u64; 32]; 5] = row_tables(0);
 /// The same for obstacle cells (bit 2k + 1).
-const OBSTACLE_ROWS: [[u64; 32]; 5] = row_tables(1);
+pub(super) const OBSTACLE_ROWS: [[u64; 32]; 5] = row_tables(1);
 
 const fn row_tables(offset: u32) -> [[u64; 32]; 5] {
     let mut t = [[0u64; 32]; 5];
@@ -396,51 +401,6 @@ const fn row_tables(offset: u32) -> [[u64; 32]; 5] {
         r += 1;
     }
     t
-}
-
-/// What a module's turn does in a configuration.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Turn<B: Cells = u128> {
-    /// A legal move to the new configuration.
-    Move { from: Pos, dir: Label, to: Config<B> },
-    /// A move legal but for connectivity.
-    Disconnects { from: Pos, dir: Label },
-    /// A legal move whose configuration does not encode: the robot would
-    /// pass lrc's 16-bit coordinates (x or y beyond −32768..=32767, which
-    /// a robot without a floor can reach by walking away for ever).
-    BeyondLimit { from: Pos, dir: Label },
-}
-
-/// Every turn that changes something in `c`: for each module (in bit
-/// order), its decision if it is a move that passes the local rules.
-/// `decide` gives the locally legal move of a window, if any, and whether
-/// the window proves it connected (then the global flood fill is skipped:
-/// a path inside the window is a path in the robot). A move past
-/// the coordinate limit is a turn of its own ([`Turn::BeyondLimit`]); the
-/// other modules' turns are listed all the same.
-pub fn turns<B: Cells>(
-    space: &Space,
-    c: Config<B>,
-    mut decide: impl FnMut(WindowKey) -> Option<Decided>,
-    out: &mut Vec<Turn<B>>,
-) {
-    for p in c.positions() {
-        let Some(Decided {
-            dir,
-            proved_connected,
-        }) = decide(space.window(c, p))
-        else {
-            continue;
-        };
-        if !proved_connected && !c.connected_without(p) {
-            out.push(Turn::Disconnects { from: p, dir });
-            continue;
-        }
-        out.push(match c.moved(p, p.step(dir)) {
-            Ok(to) => Turn::Move { from: p, dir, to },
-            Err(TooWide) => Turn::BeyondLimit { from: p, dir },
-        });
-    }
 }
 
 #[cfg(test)]

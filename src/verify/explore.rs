@@ -10,279 +10,21 @@
 //! queue is expanded in parallel and merged in order: the result is the
 //! sequential one, byte for byte.
 
-use std::cell::RefCell;
-use std::collections::HashMap;
-
-use hashbrown::hash_table::{Entry, HashTable};
-use std::hash::{BuildHasherDefault, Hash, Hasher};
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::RwLock;
-
 use rayon::prelude::*;
 
-use crate::lattice::{check_local, legal_directions, Pos, World};
-use crate::runtime::guard::proves_connected;
-use crate::runtime::{Cell, Controller, Label, WindowKey};
+use crate::lattice::{Pos, World};
+use crate::runtime::Label;
 
 use super::cells::Cells;
-use super::config::{turns, Config, Space, TooWide, Turn};
+use super::config::{Config, Space, TooWide};
+use super::decisions::Decisions;
+use super::expand::{Expander, Successor};
+use super::index::{hash_key, StateIndex};
 
 /// States expanded per parallel block: large enough that rayon's overhead
 /// is small, small enough that the state bound is not overshot by much.
 pub(super) const BLOCK: usize = 4096;
 
-/// A multiply-rotate hasher with splitmix64's finaliser: the keys are
-/// fixed-size bit patterns (configurations, window keys) that no adversary
-/// chooses, so SipHash's strength buys nothing here, but their low bits
-/// (a window's north-west corner, a box's first row) are nearly constant,
-/// so every bit is mixed into every other before the table picks a bucket.
-#[derive(Default, Clone, Copy)]
-pub struct QuickHasher(u64);
-
-impl Hasher for QuickHasher {
-    fn finish(&self) -> u64 {
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut v = [0u8; 8];
-            v[..chunk.len()].copy_from_slice(chunk);
-            self.write_u64(u64::from_le_bytes(v));
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-    fn write_u128(&mut self, v: u128) {
-        self.write_u64(v as u64);
-        self.write_u64((v >> 64) as u64);
-    }
-    fn write_i16(&mut self, v: i16) {
-        self.write_u64(v as u64);
-    }
-    fn write_u8(&mut self, v: u8) {
-        self.write_u64(v as u64);
-    }
-}
-
-pub type QuickMap<K, V> = HashMap<K, V, BuildHasherDefault<QuickHasher>>;
-
-/// Decisions memoised per window: the controller's label if it is a move
-/// that passes the local rules (`None`: STAY or blocked, nothing changes),
-/// and whether the window alone proves the move keeps the robot connected
-/// (`lrc_runtime::guard::proves_connected`), so that the search skips the
-/// global connectivity test for it. A shared map, sharded so parallel
-/// expansion rarely waits on a lock, with a per-thread table in front of it,
-/// so a repeated window costs no lock.
-///
-/// The per-thread table is open addressing over plain `u64`s, the window's
-/// 50 bits and its answer packed in one word: a lookup reads one slot, where
-/// a map of (key, value) pairs with control bytes reads two places, and on
-/// a large start nearly every lookup misses the caches (the memo of a 4×4
-/// robot holds some 300 000 windows), so the search's speed is the number
-/// of memory reads per module.
-pub struct Decisions<'a> {
-    controller: &'a dyn Controller,
-    /// Tells this memo's entries in the per-thread maps from another's.
-    id: u64,
-    shards: Vec<RwLock<QuickMap<u64, u8>>>,
-}
-
-const SHARDS: usize = 16;
-
-/// No move: STAY, or a move a local rule blocks.
-const NO_MOVE: u8 = 0;
-/// Set in a stored answer whose window proves the move connected.
-const PROVED: u8 = 0x80;
-
-/// A decided move that passes the local rules.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Decided {
-    pub dir: Label,
-    /// The window alone proves that the other modules stay one group
-    /// (`lrc_runtime::guard::proves_connected`): no global test is needed.
-    pub proved_connected: bool,
-}
-
-static NEXT_ID: AtomicU64 = AtomicU64::new(1);
-
-/// The per-thread front of a memo: open addressing, linear probing, each
-/// slot `key bits | answer << 56` (0 is free: a window's centre bit is
-/// always set), at most half full.
-struct WindowTable {
-    slots: Vec<u64>,
-    len: usize,
-    /// A direct-mapped cache of recent answers in front of the slots
-    /// (512 KiB, within the core's own cache): on 4×4 some 85 % of the
-    /// lookups hit it, since a few thousand windows (straight edges,
-    /// corners) make most of them.
-    recent: Vec<u64>,
-}
-
-/// Slots of [`WindowTable::recent`].
-const RECENT: usize = 1 << 16;
-
-const KEY_MASK: u64 = (1 << 50) - 1;
-
-impl WindowTable {
-    fn new() -> WindowTable {
-        WindowTable {
-            slots: vec![0; 1 << 12],
-            len: 0,
-            recent: vec![0; RECENT],
-        }
-    }
-
-    fn slot(&self, bits: u64) -> usize {
-        (Self::hash(bits) >> (64 - self.slots.len().trailing_zeros())) as usize
-    }
-
-    fn hash(bits: u64) -> u64 {
-        (bits ^ bits >> 25).wrapping_mul(0x9e37_79b9_7f4a_7c15)
-    }
-
-    fn get(&mut self, bits: u64) -> Option<u8> {
-        let h = Self::hash(bits);
-        let r = (h >> 20) as usize & (RECENT - 1);
-        let s = self.recent[r];
-        if s & KEY_MASK == bits {
-            return Some((s >> 56) as u8);
-        }
-        let mask = self.slots.len() - 1;
-        let mut i = self.slot(bits);
-        loop {
-            let s = self.slots[i];
-            if s == 0 {
-                return None;
-            }
-            if s & KEY_MASK == bits {
-                self.recent[r] = s;
-                return Some((s >> 56) as u8);
-            }
-            i = (i + 1) & mask;
-        }
-    }
-
-    fn insert(&mut self, bits: u64, code: u8) {
-        if 2 * (self.len + 1) > self.slots.len() {
-            let grown = vec![0; 2 * self.slots.len()];
-            let old = std::mem::replace(&mut self.slots, grown);
-            self.len = 0;
-            for s in old.into_iter().filter(|&s| s != 0) {
-                self.insert(s & KEY_MASK, (s >> 56) as u8);
-            }
-        }
-        let mask = self.slots.len() - 1;
-        let mut i = self.slot(bits);
-        while self.slots[i] != 0 {
-            i = (i + 1) & mask;
-        }
-        self.slots[i] = bits | (code as u64) << 56;
-        self.len += 1;
-    }
-}
-
-thread_local! {
-    /// The per-thread front of the memo whose id it holds.
-    static LOCAL: RefCell<(u64, WindowTable)> = RefCell::new((0, WindowTable::new()));
-}
-
-impl<'a> Decisions<'a> {
-    pub fn new(controller: &'a dyn Controller) -> Decisions<'a> {
-        Decisions {
-            controller,
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
-            shards: (0..SHARDS)
-                .map(|_| RwLock::new(QuickMap::default()))
-                .collect(),
-        }
-    }
-
-    /// The locally legal move the controller decides in `key`, if any.
-    pub fn legal_move(&self, key: WindowKey) -> Option<Label> {
-        self.decided(key).map(|d| d.dir)
-    }
-
-    /// The locally legal move the controller decides in `key`, if any, and
-    /// whether the window proves it connected. A window where no move is
-    /// locally legal (`lattice::legal_directions`, a table over its 3×3
-    /// block) is answered without the memo.
-    pub fn decided(&self, key: WindowKey) -> Option<Decided> {
-        if legal_directions(key) == 0 {
-            return None;
-        }
-        let bits = key.bits();
-        let code = LOCAL.with(|local| {
-            let mut local = local.borrow_mut();
-            if local.0 != self.id {
-                *local = (self.id, WindowTable::new());
-            }
-            if let Some(code) = local.1.get(bits) {
-                return code;
-            }
-            let code = self.shared(key);
-            local.1.insert(bits, code);
-            code
-        });
-        (code != NO_MOVE).then(|| Decided {
-            dir: Label::from_index(code & !PROVED).expect("a stored label"),
-            proved_connected: code & PROVED != 0,
-        })
-    }
-
-    /// The shared memo's answer, deciding the window if it is new.
-    fn shared(&self, key: WindowKey) -> u8 {
-        let bits = key.bits();
-        let shard = &self.shards[((bits ^ bits >> 29) % SHARDS as u64) as usize];
-        if let Some(&known) = shard.read().unwrap_or_else(|e| e.into_inner()).get(&bits) {
-            return known;
-        }
-        let dir = self.controller.decide(key);
-        let cell = |dx: i32, dy: i32| key.at(dx, dy).unwrap_or(Cell::Empty);
-        let legal = dir != Label::Stay && check_local(cell, dir).is_ok();
-        let code = if !legal {
-            NO_MOVE
-        } else if proves_connected(key) {
-            dir.index() | PROVED
-        } else {
-            dir.index()
-        };
-        shard
-            .write()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(bits, code);
-        code
-    }
-
-    /// The controller whose decisions these are.
-    pub fn controller(&self) -> &'a dyn Controller {
-        self.controller
-    }
-
-    /// The windows decided so far (their key bits), in no order.
-    pub fn windows(&self) -> Vec<u64> {
-        let mut out = Vec::with_capacity(self.len());
-        for s in &self.shards {
-            out.extend(s.read().unwrap_or_else(|e| e.into_inner()).keys().copied());
-        }
-        out
-    }
-
-    /// Windows decided so far.
-    pub fn len(&self) -> usize {
-        self.shards
-            .iter()
-            .map(|s| s.read().unwrap_or_else(|e| e.into_inner()).len())
-            .sum()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-}
 
 /// A decided move that passes every rule but connectivity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -337,10 +79,10 @@ impl Bounds {
 }
 
 /// What the analysis of the graph ([`super::properties`]) adds per state
-/// at most: Tarjan's number, low link and component (4 each), its two
-/// stacks (4 and 8 at the deepest), and the per-state flags (open,
-/// can-succeed, a component's answer: 1 each).
-pub const ANALYSIS_BYTES_PER_STATE: u64 = 4 + 4 + 4 + 4 + 8 + 3;
+/// at most: its number in Pearce's search (4), the two stacks (4 and 8 at
+/// the deepest), and the per-state flags (open, can-succeed, a component's
+/// answer: 1 each).
+pub const ANALYSIS_BYTES_PER_STATE: u64 = 4 + 4 + 8 + 3;
 
 /// The explored graph of one start, its states as keys of `B` bits
 /// ([`Cells`]; 128 unless the robot needs more). The graph alone, without
@@ -388,6 +130,29 @@ pub struct Explored<B = u128> {
 }
 
 impl<B> Explored<B> {
+    /// The graph of a search that has stored its start, `first`, and
+    /// expanded nothing: `goal_sum` is the sum of x of success, from a goal
+    /// of `goal_dx`.
+    pub(super) fn new(space: Space, first: B, goal_sum: i64, goal_dx: u32) -> Explored<B> {
+        Explored {
+            space,
+            states: vec![first],
+            parent: vec![u32::MAX],
+            success: vec![false],
+            expanded: 0,
+            offsets: vec![0],
+            targets: Vec::new(),
+            disconnections: Vec::new(),
+            beyond_limit: Vec::new(),
+            goal_sum,
+            goal_dx,
+            levels: vec![0],
+            stop: None,
+            store_bytes: 0,
+            graph_bytes: 0,
+        }
+    }
+
     /// Whether every reachable state was expanded and every move followed.
     pub fn complete(&self) -> bool {
         !self.bound_hit() && self.beyond_limit.is_empty()
@@ -465,37 +230,12 @@ impl<B: Cells> Explored<B> {
     }
 }
 
-/// The hash of a key: splitmix64's finaliser over both halves (see
-/// [`QuickHasher`]).
-pub(super) fn hash_key<B: Hash>(key: B) -> u64 {
-    let mut h = QuickHasher::default();
-    key.hash(&mut h);
-    h.finish()
-}
 
 /// States per parallel task inside a block.
 const CHUNK: usize = 256;
 
-/// One successor found by a parallel task, resolved against the table as
-/// it stood before the block (`known`), so the sequential merge only
-/// inserts what is new.
-#[derive(Clone, Copy)]
-enum Found<B> {
-    Move {
-        key: B,
-        hash: u64,
-        known: u32,
-        success: bool,
-    },
-    Disconnects {
-        from: Pos,
-        dir: Label,
-    },
-    BeyondLimit {
-        from: Pos,
-        dir: Label,
-    },
-}
+/// Successors a task looks up in the table at once ([`known_numbers`]).
+const LOOKUPS: usize = 32;
 
 /// Explores `start` up to `max_states` stored states; see [`explore_within`].
 pub fn explore(
@@ -513,11 +253,12 @@ pub fn explore(
 /// called after each block.
 ///
 /// Blocks of the queue are expanded in parallel (rayon, chunks of
-/// [`CHUNK`] states), each successor looked up in the table as it stood
-/// before the block by the task that found it; the merge then walks the
-/// block in queue order, inserting the successors not found, so states are
-/// numbered exactly as a sequential search numbers them whatever the
-/// number of threads.
+/// [`CHUNK`] states), their successors looked up in parallel in the index
+/// as it stood before the block; the merge then walks the block in queue
+/// order, inserting the successors not found, so states are numbered
+/// exactly as a sequential search numbers them whatever the number of
+/// threads. While a block merges, the next one is expanded when its range
+/// is already certain.
 pub fn explore_within(
     start: &World,
     decisions: &Decisions,
@@ -542,33 +283,19 @@ pub fn explore_as<B: Cells>(
     if start.modules().len() > B::MODULES {
         return Err(TooWide);
     }
-    let space = Space::of(start);
     let modules: Vec<Pos> = start.modules().iter().copied().collect();
     let first = Config::<B>::encode(&modules)?;
     let first_key = first.key().ok_or(TooWide)?;
-    let goal_sum = first.goal_sum(goal_dx);
-    let mut ex = Explored {
-        space,
-        states: vec![first_key],
-        parent: vec![u32::MAX],
-        success: vec![false],
-        expanded: 0,
-        offsets: vec![0],
-        targets: Vec::new(),
-        disconnections: Vec::new(),
-        beyond_limit: Vec::new(),
-        goal_sum,
-        goal_dx,
-        levels: vec![0],
-        stop: None,
-        store_bytes: 0,
-        graph_bytes: 0,
-    };
+    let mut ex = Explored::new(Space::of(start), first_key, first.goal_sum(goal_dx), goal_dx);
+    let space = ex.space.clone();
+    let expander = Expander::new(&space, ex.goal_sum);
     let most_turns = modules.len();
-    let mut table: HashTable<u32> = HashTable::new();
-    table.insert_unique(hash_key(first_key), 0, |_| hash_key(first_key));
-    // The depth of the state being merged, and where the next level begins.
+    let mut table = StateIndex::new();
+    table.insert_new(hash_key(first_key));
+    // The depth of the state being merged.
     let mut depth = 0usize;
+    // The next block's successors, found while this block merged.
+    let mut ahead: Option<(std::ops::Range<usize>, Vec<Task<B>>)> = None;
     while ex.expanded < ex.states.len() {
         if ex.states.len() >= bounds.max_states {
             ex.stop = Some(Stop::States);
@@ -583,125 +310,26 @@ pub fn explore_as<B: Cells>(
             ex.stop = Some(Stop::Memory);
             break;
         }
-        let expand = |range: std::ops::Range<usize>| {
-            let mut found = Vec::new();
-            let mut ends = Vec::with_capacity(range.len());
-            let mut turns_here = Vec::new();
-            for i in range {
-                if !ex.success[i] {
-                    let c = Config::from_key(ex.states[i]);
-                    let sum = c.sum_x();
-                    turns_here.clear();
-                    turns(&ex.space, c, |k| decisions.decided(k), &mut turns_here);
-                    for turn in &turns_here {
-                        found.push(match *turn {
-                            Turn::Move { from, dir, to } => match to.key() {
-                                Some(key) => {
-                                    let hash = hash_key(key);
-                                    let known = table
-                                        .find(hash, |&id| ex.states[id as usize] == key)
-                                        .copied()
-                                        .unwrap_or(u32::MAX);
-                                    let dx = from.step(dir).x - from.x;
-                                    Found::Move {
-                                        key,
-                                        hash,
-                                        known,
-                                        success: sum + dx as i64 >= goal_sum,
-                                    }
-                                }
-                                None => Found::BeyondLimit { from, dir },
-                            },
-                            Turn::Disconnects { from, dir } => Found::Disconnects { from, dir },
-                            Turn::BeyondLimit { from, dir } => Found::BeyondLimit { from, dir },
-                        });
-                    }
-                }
-                ends.push(found.len());
-            }
-            (found, ends)
+        let mut tasks = match ahead.take() {
+            Some((range, tasks)) if range == (lo..hi) => tasks,
+            _ => expand_block(&expander, decisions, &ex.states[lo..hi], &ex.success[lo..hi]),
         };
-        let results: Vec<(Vec<Found<B>>, Vec<usize>)> = if hi - lo > 64 {
-            (lo..hi)
-                .step_by(CHUNK)
-                .collect::<Vec<_>>()
-                .into_par_iter()
-                .map(|a| expand(a..(a + CHUNK).min(hi)))
-                .collect()
-        } else {
-            vec![expand(lo..hi)]
-        };
-        let table_before = table.allocation_size() as u64;
-        let mut i = lo as u32;
-        let mut cut = hi;
-        'merge: for (found, ends) in results {
-            let mut at = 0;
-            for end in ends {
-                // The bound is checked before each state, not each block:
-                // where the search stops does not depend on the block size,
-                // the thread count or the process count.
-                if ex.states.len() >= bounds.max_states {
-                    cut = i as usize;
-                    break 'merge;
-                }
-                while (depth + 1) < ex.levels.len() && ex.levels[depth + 1] <= i {
-                    depth += 1;
-                }
-                for f in &found[at..end] {
-                    match *f {
-                        Found::BeyondLimit { from, dir } => ex.beyond_limit.push(BeyondLimit {
-                            state: i,
-                            from,
-                            dir,
-                        }),
-                        Found::Disconnects { from, dir } => {
-                            ex.disconnections.push(Disconnection { state: i, from, dir })
-                        }
-                        Found::Move {
-                            key,
-                            hash,
-                            known,
-                            success,
-                        } => {
-                            let j = if known != u32::MAX {
-                                known
-                            } else {
-                                let next = ex.states.len() as u32;
-                                let states = &ex.states;
-                                match table.entry(
-                                    hash,
-                                    |&id| states[id as usize] == key,
-                                    |&id| hash_key(states[id as usize]),
-                                ) {
-                                    Entry::Occupied(o) => *o.get(),
-                                    Entry::Vacant(v) => {
-                                        v.insert(next);
-                                        if ex.levels.len() == depth + 1 {
-                                            ex.levels.push(next);
-                                        }
-                                        ex.states.push(key);
-                                        ex.parent.push(i);
-                                        ex.success.push(success);
-                                        next
-                                    }
-                                }
-                            };
-                            ex.targets.push(j);
-                        }
-                    }
-                }
-                at = end;
-                ex.offsets.push(ex.targets.len() as u32);
-                i += 1;
-            }
-        }
-        ex.expanded = cut;
-        let table_now = table.allocation_size() as u64;
-        // While the table grows, the old one and the new are both held.
-        let grown = if table_now != table_before { table_before } else { 0 };
-        ex.store_bytes = ex
-            .store_bytes
-            .max(graph_bytes(&ex) + table_now + grown);
+        // Each successor's number as the table stands before the block.
+        tasks.par_iter_mut().for_each(|task| {
+            task.known = known_numbers(&table, &ex.states, &task.found);
+        });
+        // The next block, if it is already certain: its states are stored,
+        // and the state bound cannot shorten it whatever this block adds.
+        // It is expanded while this one merges (expansion reads only the
+        // block's keys, copied here; the merge writes the store).
+        let next = (hi + BLOCK <= ex.states.len()
+            && ex.states.len() + (hi - lo) * most_turns + BLOCK <= bounds.max_states)
+            .then(|| (hi..hi + BLOCK, ex.states[hi..hi + BLOCK].to_vec(), ex.success[hi..hi + BLOCK].to_vec()));
+        let (cut, expanded_ahead) = rayon::join(
+            || merge_block(&mut ex, &mut table, tasks, lo..hi, &mut depth, bounds.max_states),
+            || next.map(|(range, keys, success)| (range, expand_block(&expander, decisions, &keys, &success))),
+        );
+        ahead = expanded_ahead;
         on_block(ex.states.len());
         if cut < hi {
             ex.stop = Some(Stop::States);
@@ -713,6 +341,163 @@ pub fn explore_as<B: Cells>(
         .store_bytes
         .max(ex.graph_bytes + table.allocation_size() as u64);
     Ok(ex)
+}
+
+/// What one parallel task found in its states of a block: their successors
+/// in queue order, where each state's end (`ends`), and each successor's
+/// number in the table as it stood before the block (`known`, `u32::MAX`
+/// when not stored or not a move), so the sequential merge only inserts
+/// what is new.
+struct Task<B> {
+    found: Vec<Successor<B>>,
+    ends: Vec<usize>,
+    known: Vec<u32>,
+}
+
+/// Expands the block whose states' keys and success flags these are, in
+/// parallel (rayon, chunks of [`CHUNK`] states).
+fn expand_block<B: Cells>(expander: &Expander, decisions: &Decisions, keys: &[B], success: &[bool]) -> Vec<Task<B>> {
+    let expand = |range: std::ops::Range<usize>| {
+        decisions.with_front(|front| {
+            let mut found = Vec::with_capacity(range.len() * 4);
+            let mut ends = Vec::with_capacity(range.len());
+            for i in range {
+                if !success[i] {
+                    expander.expand(front, keys[i], &mut found);
+                }
+                ends.push(found.len());
+            }
+            Task {
+                found,
+                ends,
+                known: Vec::new(),
+            }
+        })
+    };
+    if keys.len() > 64 {
+        (0..keys.len())
+            .step_by(CHUNK)
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|a| expand(a..(a + CHUNK).min(keys.len())))
+            .collect()
+    } else {
+        vec![expand(0..keys.len())]
+    }
+}
+
+/// Merges the successors of the states `block` (the tasks in queue order)
+/// into the store: new states are numbered as they are first met, every
+/// move is an edge. Returns where it stopped: `block.end`, or the first
+/// state it did not merge because the store was at `max_states` (checked
+/// before each state, not each block: where the search stops does not
+/// depend on the block size, the thread count or the process count).
+fn merge_block<B: Cells>(
+    ex: &mut Explored<B>,
+    table: &mut StateIndex,
+    tasks: Vec<Task<B>>,
+    block: std::ops::Range<usize>,
+    depth: &mut usize,
+    max_states: usize,
+) -> usize {
+    let table_before = table.allocation_size() as u64;
+    let unknown = tasks
+        .iter()
+        .map(|t| t.known.iter().filter(|&&k| k == u32::MAX).count())
+        .sum();
+    table.reserve(unknown);
+    let mut i = block.start as u32;
+    let mut cut = block.end;
+    'merge: for task in tasks {
+        // Load the slots the new states go to before inserting any.
+        let touched = task
+            .found
+            .iter()
+            .zip(&task.known)
+            .filter(|(_, &k)| k == u32::MAX)
+            .fold(0u64, |acc, (f, _)| match f {
+                Successor::Move { hash, .. } => acc ^ table.touch(*hash),
+                _ => acc,
+            });
+        std::hint::black_box(touched);
+        let mut at = 0;
+        for &end in &task.ends {
+            if ex.states.len() >= max_states {
+                cut = i as usize;
+                break 'merge;
+            }
+            while (*depth + 1) < ex.levels.len() && ex.levels[*depth + 1] <= i {
+                *depth += 1;
+            }
+            for (f, &known) in task.found[at..end].iter().zip(&task.known[at..end]) {
+                match *f {
+                    Successor::BeyondLimit { from, dir } => ex.beyond_limit.push(BeyondLimit { state: i, from, dir }),
+                    Successor::Disconnects { from, dir } => ex.disconnections.push(Disconnection { state: i, from, dir }),
+                    Successor::Move { key, hash, success } => {
+                        let j = if known != u32::MAX {
+                            known
+                        } else {
+                            let states = &ex.states;
+                            match table.find_or_insert(hash, |n| states[n as usize] == key) {
+                                Ok(j) => j,
+                                Err(next) => {
+                                    if ex.levels.len() == *depth + 1 {
+                                        ex.levels.push(next);
+                                    }
+                                    ex.states.push(key);
+                                    ex.parent.push(i);
+                                    ex.success.push(success);
+                                    next
+                                }
+                            }
+                        };
+                        ex.targets.push(j);
+                    }
+                }
+            }
+            at = end;
+            ex.offsets.push(ex.targets.len() as u32);
+            i += 1;
+        }
+    }
+    ex.expanded = cut;
+    let table_now = table.allocation_size() as u64;
+    // While the table grows, the old one and the new are both held.
+    let grown = if table_now != table_before { table_before } else { 0 };
+    ex.store_bytes = ex.store_bytes.max(graph_bytes(ex) + table_now + grown);
+    cut
+}
+
+/// Per successor, the number of its state in `table` as it stands
+/// (`u32::MAX`: not stored, or not a move), looked up [`LOOKUPS`] at a
+/// time: first every slot the batch probes is loaded, then every key its
+/// tags point to, then the lookups run on lines already in the cache, so
+/// the batch's misses overlap.
+pub(super) fn known_numbers<B: Cells>(table: &StateIndex, keys: &[B], found: &[Successor<B>]) -> Vec<u32> {
+    let mut known = vec![u32::MAX; found.len()];
+    for (batch, out) in found.chunks(LOOKUPS).zip(known.chunks_mut(LOOKUPS)) {
+        let mut touched = 0u64;
+        for f in batch {
+            if let Successor::Move { hash, .. } = f {
+                touched ^= table.touch(*hash);
+            }
+        }
+        let mut candidates = [B::ZERO; LOOKUPS];
+        for (c, f) in candidates.iter_mut().zip(batch) {
+            if let Successor::Move { hash, .. } = f {
+                if let Some(n) = table.candidate(*hash) {
+                    *c = keys[n as usize];
+                }
+            }
+        }
+        std::hint::black_box((touched, &candidates));
+        for (k, f) in out.iter_mut().zip(batch) {
+            if let Successor::Move { key, hash, .. } = *f {
+                *k = table.find(hash, |n| keys[n as usize] == key).unwrap_or(u32::MAX);
+            }
+        }
+    }
+    known
 }
 
 /// The bytes of the explored graph's lists as written (their lengths).
@@ -734,11 +519,11 @@ pub(super) fn graph_bytes<B>(ex: &Explored<B>) -> u64 {
 /// the copy), the hash table likewise, and the analysis of every state.
 fn peak_after_block<B: Cells>(
     ex: &Explored<B>,
-    table: &HashTable<u32>,
+    table: &StateIndex,
     block: usize,
     modules: usize,
 ) -> u64 {
-    lists_after_block(ex, block, modules) + table_after(table, block * modules)
+    lists_after_block(ex, block, modules) + table.bytes_after(block * modules)
 }
 
 /// The bytes, counted high, of a list of `len` items of `size` bytes in
@@ -766,22 +551,10 @@ pub(super) fn lists_after_block<B>(ex: &Explored<B>, block: usize, modules: usiz
         + ANALYSIS_BYTES_PER_STATE * states as u64
 }
 
-/// A hash table of state numbers, counted high, once `add` more are
-/// inserted: while it grows, the old table and a new one at least three
-/// times its size are held at once.
-pub(super) fn table_after(table: &HashTable<u32>, add: usize) -> u64 {
-    let bytes = table.allocation_size() as u64;
-    if table.len() + add > table.capacity() {
-        3 * bytes.max(5 * (table.len() + add) as u64)
-    } else {
-        bytes
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::runtime::FnController;
+    use crate::runtime::{Cell, FnController, WindowKey};
 
     /// The two-module wheel: NE over an east neighbour, SE off a module
     /// below.

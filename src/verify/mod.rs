@@ -35,7 +35,10 @@
 mod cells;
 mod config;
 mod counterexample;
+mod decisions;
+mod expand;
 mod explore;
+mod index;
 mod properties;
 mod report;
 mod wire;
@@ -52,10 +55,11 @@ pub use cells::{Cells, NARROW_MODULES, U256};
 pub use config::{Config, Space, MAX_MODULES, MAX_NARROW_MODULES};
 pub use counterexample::{Counterexample, Kind, Recall};
 pub use config::Key;
+pub use decisions::{Decided, Decisions};
 pub use explore::{
-    explore, explore_as, explore_within, BeyondLimit, Bounds, Decided, Decisions, Disconnection, Explored, QuickHasher,
-    Stop, ANALYSIS_BYTES_PER_STATE,
+    explore, explore_as, explore_within, BeyondLimit, Bounds, Disconnection, Explored, Stop, ANALYSIS_BYTES_PER_STATE,
 };
+pub use index::QuickHasher;
 pub use properties::{properties, Properties, Trap, TrapKind};
 
 /// The largest state bound: states are numbered in 32 bits, and a search
@@ -363,8 +367,8 @@ pub fn verify(
 /// The analysis's arrays for `states` states ([`properties`]), without its
 /// stacks (`Properties::stack_bytes` says how deep they went).
 pub(crate) fn analysis_bytes(states: usize) -> u64 {
-    // Number, low link, component; open, can-succeed, component answer.
-    states as u64 * (4 + 4 + 4 + 3)
+    // Pearce's number; open, can-succeed, component answer.
+    states as u64 * (4 + 3)
 }
 
 /// The search, the properties and the counterexamples of one start, with

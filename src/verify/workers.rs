@@ -62,12 +62,14 @@ use crate::runtime::{Controller, Label};
 use crate::sim::Start;
 
 use super::cells::{Cells, NARROW_MODULES, U256};
-use super::config::{turns, Config, Space, Turn};
+use super::config::{Config, Space};
 use super::counterexample::Recall;
+use super::decisions::Decisions;
+use super::expand::{Expander, Successor};
 use super::explore::{
-    graph_bytes, hash_key, list_after, lists_after_block, path_by, table_after, BeyondLimit,
-    Decisions, Disconnection, Explored, Stop, BLOCK,
+    graph_bytes, list_after, lists_after_block, path_by, BeyondLimit, Disconnection, Explored, Stop, BLOCK,
 };
+use super::index::{hash_key, StateIndex};
 use super::wire::{read_frame, write_frame, In, Malformed, Out};
 use super::{analysis_bytes, check_starts, properties, summarise, Picked, Report, StartReport, VerifySettings};
 
@@ -552,22 +554,10 @@ impl Coordinator {
             .ok()
             .and_then(|c| c.key().map(|_| c.goal_sum(start.goal_dx)))
             .ok_or_else(|| Error::internal("check_starts let a start that does not encode through"))?;
+        // The graph without keys or parents (those stay with the workers).
         let mut ex: Explored<()> = Explored {
-            space: Space::of(&start.world),
-            states: vec![()],
             parent: Vec::new(),
-            success: vec![false],
-            expanded: 0,
-            offsets: vec![0],
-            targets: Vec::new(),
-            disconnections: Vec::new(),
-            beyond_limit: Vec::new(),
-            goal_sum,
-            goal_dx: start.goal_dx,
-            levels: vec![0],
-            stop: None,
-            store_bytes: 0,
-            graph_bytes: 0,
+            ..Explored::new(Space::of(&start.world), (), goal_sum, start.goal_dx)
         };
         let most_turns = modules.len();
         let mut reserve = vec![0u64; workers];
@@ -937,13 +927,6 @@ struct Worker {
     blocks: u64,
 }
 
-/// One successor found while expanding a block.
-enum Found<B> {
-    Move { key: B, hash: u64, success: bool },
-    Disconnects { from: Pos, dir: Label },
-    BeyondLimit { from: Pos, dir: Label },
-}
-
 /// A worker's share of one start's store.
 struct Store<B> {
     keys: Vec<B>,
@@ -952,7 +935,7 @@ struct Store<B> {
     numbers: Vec<u32>,
     parents: Vec<u32>,
     /// Positions in the lists, hashed by key.
-    index: HashTable<u32>,
+    index: StateIndex,
     peak: u64,
 }
 
@@ -967,13 +950,13 @@ impl<B: Cells> Store<B> {
         list_after(self.keys.len(), self.keys.capacity(), add, std::mem::size_of::<B>())
             + list_after(self.numbers.len(), self.numbers.capacity(), add, 4)
             + list_after(self.parents.len(), self.parents.capacity(), add, 4)
-            + table_after(&self.index, add)
+            + self.index.bytes_after(add)
     }
 
     fn find(&self, key: B, hash: u64) -> Option<u32> {
         self.index
-            .find(hash, |&at| self.keys[at as usize] == key)
-            .map(|&at| self.numbers[at as usize])
+            .find(hash, |at| self.keys[at as usize] == key)
+            .map(|at| self.numbers[at as usize])
     }
 
     fn push(&mut self, key: B, hash: u64, number: u32, parent: u32) {
@@ -981,9 +964,8 @@ impl<B: Cells> Store<B> {
         self.keys.push(key);
         self.numbers.push(number);
         self.parents.push(parent);
-        let keys = &self.keys;
-        self.index
-            .insert_unique(hash, at, |&a| hash_key(keys[a as usize]));
+        let stored = self.index.insert_new(hash);
+        debug_assert_eq!(stored, at);
     }
 }
 
@@ -1025,7 +1007,7 @@ impl Worker {
             keys: Vec::new(),
             numbers: Vec::new(),
             parents: Vec::new(),
-            index: HashTable::new(),
+            index: StateIndex::new(),
             peak: 0,
         };
         let first_hash = hash_key(first);
@@ -1087,36 +1069,19 @@ impl Worker {
         let a = store.numbers.partition_point(|&n| n < lo);
         let b = store.numbers.partition_point(|&n| n < hi);
         // 1. Expand this worker's states of the block.
+        let expander = Expander::new(space, goal_sum);
         let expand = |range: std::ops::Range<usize>| {
-            let mut found = Vec::new();
-            let mut ends = Vec::with_capacity(range.len());
-            let mut turns_here = Vec::new();
-            for s in range {
-                let c = Config::from_key(store.keys[s]);
-                let sum = c.sum_x();
-                if sum < goal_sum {
-                    turns_here.clear();
-                    turns(space, c, |k| decisions.decided(k), &mut turns_here);
-                    for turn in &turns_here {
-                        found.push(match *turn {
-                            Turn::Move { from, dir, to } => match to.key() {
-                                Some(key) => Found::Move {
-                                    key,
-                                    hash: hash_key(key),
-                                    success: sum + (from.step(dir).x - from.x) as i64 >= goal_sum,
-                                },
-                                None => Found::BeyondLimit { from, dir },
-                            },
-                            Turn::Disconnects { from, dir } => Found::Disconnects { from, dir },
-                            Turn::BeyondLimit { from, dir } => Found::BeyondLimit { from, dir },
-                        });
-                    }
+            decisions.with_front(|front| {
+                let mut found = Vec::with_capacity(range.len() * 4);
+                let mut ends = Vec::with_capacity(range.len());
+                for s in range {
+                    expander.expand(front, store.keys[s], &mut found);
+                    ends.push(found.len());
                 }
-                ends.push(found.len());
-            }
-            (found, ends)
+                (found, ends)
+            })
         };
-        let results: Vec<(Vec<Found<B>>, Vec<usize>)> = (a..b)
+        let results: Vec<(Vec<Successor<B>>, Vec<usize>)> = (a..b)
             .step_by(256)
             .collect::<Vec<_>>()
             .into_par_iter()
@@ -1135,15 +1100,15 @@ impl Worker {
                 let number = store.numbers[s];
                 for (turn, f) in found[at..end].iter().enumerate() {
                     match *f {
-                        Found::Move { key, hash, success } => {
+                        Successor::Move { key, hash, success } => {
                             let o = owner(hash, w);
                             pending.push((o as u8, batches[o].len() as u32));
                             batches[o].push((key, hash, tag(number, turn, success)));
                         }
-                        Found::Disconnects { from, dir } => {
+                        Successor::Disconnects { from, dir } => {
                             disconnections.push(Disconnection { state: number, from, dir })
                         }
-                        Found::BeyondLimit { from, dir } => {
+                        Successor::BeyondLimit { from, dir } => {
                             beyond.push(BeyondLimit { state: number, from, dir })
                         }
                     }
