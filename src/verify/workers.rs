@@ -106,11 +106,13 @@ const PEER_HELLO: u8 = 40;
 const BATCH: u8 = 41;
 const REPLY: u8 = 42;
 
-/// The worker that owns a state of hash `hash` among `workers`: bits
-/// 25..57 of the hash, scaled (the hash table uses the low bits and the
-/// top seven, so the owner's share of the hash does not thin its buckets).
+/// The worker that owns a state of hash `hash` among `workers`: the low
+/// 32 bits of the hash, scaled. The state index (`StateIndex`) picks a
+/// bucket and a tag from the high 32 bits, so the owner's share of the
+/// hash does not thin a worker's buckets (owned by bits the index reads,
+/// a worker's keys would fill half of its buckets and probe long runs).
 fn owner(hash: u64, workers: usize) -> usize {
-    (((hash >> 25 & 0xffff_ffff) * workers as u64) >> 32) as usize
+    (((hash & 0xffff_ffff) * workers as u64) >> 32) as usize
 }
 
 /// A tag: the parent's number, the turn's place among its turns, and
