@@ -174,7 +174,7 @@ pub fn examine(
     human: &BTreeSet<WindowKey>,
     progress: &dyn Progress,
 ) -> Result<Examination> {
-    let mut ex = examine_controller(matrix, &table.controller(), teacher, human, progress)?;
+    let mut ex = episodes(matrix, &table.controller(), teacher, human, progress)?;
     ex.hazards = crate::check::check(table, &ex.windows)
         .hazards
         .values()
@@ -184,10 +184,32 @@ pub fn examine(
 }
 
 /// [`examine`] of any controller (a learned model's gait, for a round that
-/// examines the model). Its hazard windows are those where the controller
-/// moves and the guard cannot prove the robot stays connected (none for a
-/// model behind the guard).
+/// examines the model). Its hazard windows are those where `moves_of` (the
+/// model before the guard) fires a move the window cannot prove keeps the
+/// robot connected.
 pub fn examine_controller(
+    matrix: &RunMatrix,
+    controller: &dyn Controller,
+    moves_of: &dyn Controller,
+    teacher: Option<&dyn Decider>,
+    human: &BTreeSet<WindowKey>,
+    progress: &dyn Progress,
+) -> Result<Examination> {
+    let mut ex = episodes(matrix, controller, teacher, human, progress)?;
+    ex.hazards = ex
+        .windows
+        .iter()
+        .filter(|&&k| {
+            let label = moves_of.decide(k);
+            crate::runtime::guard(k, label) != label
+        })
+        .count();
+    Ok(ex)
+}
+
+/// The examination of `controller` but its hazard windows, which each
+/// caller counts its own way.
+fn episodes(
     matrix: &RunMatrix,
     controller: &dyn Controller,
     teacher: Option<&dyn Decider>,
@@ -297,21 +319,8 @@ pub fn examine_controller(
             }
         }
     }
-    ex.hazards = hazards(controller, &windows);
     ex.windows = windows;
     Ok(ex)
-}
-
-/// The windows of `windows` where `controller` fires a move the window
-/// cannot prove keeps the robot connected.
-pub fn hazards(controller: &dyn Controller, windows: &BTreeSet<WindowKey>) -> usize {
-    windows
-        .iter()
-        .filter(|&&k| {
-            let label = controller.decide(k);
-            crate::runtime::guard(k, label) != label
-        })
-        .count()
 }
 
 /// A run's episode name (`4x4 random seed 3`) and its settings with the

@@ -251,7 +251,7 @@ pub fn teach(
             return Ok((rounds, examined.distil(&demos, cfg, progress)?));
         }
         let lessons: Vec<Lesson> = all.into_iter().take(cfg.max_lessons).collect();
-        before = Some((score, examined.compiled, demos.files.len(), demos.demos.len()));
+        before = Some((score, examined.compiled(), demos.files.len(), demos.demos.len()));
         let text = lessons_text(&lessons, teacher_name, round + 1, cfg.command.as_deref())?;
         pending = lessons.clone();
         let name = format!("round-{:02}.demo", round + 1);
@@ -372,11 +372,15 @@ impl Context<'_> {
 
 /// What one round examines: the table compiled from its demonstrations,
 /// or only the model learned from them ([`Examine`]).
-struct Examined {
-    compiled: Option<Compiled>,
-    controller: Box<dyn Controller>,
-    /// The model before the guard, when the round examines the model.
-    model: Option<Memoized<crate::learn::Model>>,
+enum Examined {
+    Table(Box<Compiled>, crate::rules::TableController),
+    Model {
+        /// The gait the table would run: the model behind the guard (as
+        /// `compile` distils it), asked once per window.
+        gait: Box<dyn Controller>,
+        /// The model before the guard, for the hazard count.
+        model: Box<Memoized<crate::learn::Model>>,
+    },
 }
 
 impl Examined {
@@ -384,33 +388,29 @@ impl Examined {
         Ok(match cfg.examine {
             Examine::Table => {
                 let compiled = crate::compile::compile(demos, &cfg.compile, progress)?;
-                let controller = Box::new(compiled.table.controller());
-                Examined {
-                    compiled: Some(compiled),
-                    controller,
-                    model: None,
-                }
+                let controller = compiled.table.controller();
+                Examined::Table(Box::new(compiled), controller)
             }
             Examine::Model => {
                 let model = crate::compile::learn(demos, &cfg.compile, progress)?;
-                // The gait the table would run: the model behind the guard
-                // (as `compile` distils it), asked once per window.
-                let controller: Box<dyn Controller> = if cfg.compile.guarded() {
+                let gait: Box<dyn Controller> = if cfg.compile.guarded() {
                     Box::new(Memoized::new(crate::runtime::Guarded(model.clone())))
                 } else {
                     Box::new(Memoized::new(model.clone()))
                 };
-                Examined {
-                    compiled: None,
-                    controller,
-                    model: Some(Memoized::new(model)),
+                Examined::Model {
+                    gait,
+                    model: Box::new(Memoized::new(model)),
                 }
             }
         })
     }
 
     fn controller(&self) -> &dyn Controller {
-        self.controller.as_ref()
+        match self {
+            Examined::Table(_, controller) => controller,
+            Examined::Model { gait, .. } => gait.as_ref(),
+        }
     }
 
     fn examine(
@@ -420,24 +420,28 @@ impl Examined {
         human: &BTreeSet<WindowKey>,
         progress: &dyn Progress,
     ) -> Result<Examination> {
-        match (&self.compiled, &self.model) {
-            (Some(c), _) => examine(exam, &c.table, teacher, human, progress),
-            (None, model) => {
-                let mut ex = examine_controller(exam, self.controller(), teacher, human, progress)?;
-                if let Some(model) = model {
-                    // As a table's: the windows where the model fires a
-                    // move the window cannot prove safe (the guard stops
-                    // them).
-                    ex.hazards = hazards(model, &ex.windows);
-                }
-                Ok(ex)
+        match self {
+            Examined::Table(compiled, _) => examine(exam, &compiled.table, teacher, human, progress),
+            // As a table's, the hazard windows are those where the model
+            // fires a move the window cannot prove safe (the guard stops
+            // them).
+            Examined::Model { gait, model } => {
+                examine_controller(exam, gait.as_ref(), model.as_ref(), teacher, human, progress)
             }
+        }
+    }
+
+    /// The round's table, when it was compiled.
+    fn compiled(self) -> Option<Compiled> {
+        match self {
+            Examined::Table(compiled, _) => Some(*compiled),
+            Examined::Model { .. } => None,
         }
     }
 
     /// The round's table: compiled now when the round examined the model.
     fn distil(self, demos: &DemoSet, cfg: &TeachConfig, progress: &dyn Progress) -> Result<Compiled> {
-        distilled(self.compiled, demos, cfg, progress)
+        distilled(self.compiled(), demos, cfg, progress)
     }
 }
 

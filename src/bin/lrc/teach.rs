@@ -157,8 +157,6 @@ pub struct Args {
     answer_with: Option<String>,
 }
 
-/// The teacher of a run: as loaded, or the planner behind the labels of
-/// `--cover`.
 /// `--examine`: what each round examines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum ExamineArg {
@@ -177,6 +175,8 @@ enum WithdrawArg {
     OneByOne,
 }
 
+/// The teacher of a run: as loaded, or the planner behind the labels of
+/// `--cover`.
 enum Teacher {
     Any(lrc::controllers::AnyDecider),
     Covered(lrc::plan::Covered),
@@ -685,9 +685,9 @@ pub fn run(args: Args) -> lrc::Result<ExitCode> {
     }
     // The rounds examined the model: the table that is written is examined
     // now, and the exit code is its.
-    let table_exam = match args.examine {
-        ExamineArg::Table => None,
-        ExamineArg::Model => {
+    let table_exam = match cfg.examined() {
+        teach::Examine::Table => None,
+        teach::Examine::Model => {
             let exam = teach::examine(
                 cfg.exam(),
                 &compiled.table,
